@@ -1,0 +1,81 @@
+//! Element forces: bars (app. A) and rotational springs (§3.2, app. B), computed per element
+//! into per-element force slots. Particles gather their slots in a fixed order
+//! ([`crate::integrator`]), so the result does not depend on the number of threads.
+
+pub mod bar;
+pub mod crease;
+pub mod dihedral;
+
+use crate::model::Model;
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Elements per work item; fixed, so that the work split never depends on the thread count.
+pub const CHUNK: usize = 128;
+
+/// Scratch buffers owned by the stepper; contents are overwritten every step.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    /// (2·bars + 4·creases) force on one particle from one element, N (layout: see
+    /// [`Model::particle_slots`]).
+    pub slot_force: Vec<Vector3<f64>>,
+    /// (bars) strain energy ½·(EA/ℓ0)·(ℓ − ℓ0)² at the last evaluation, J.
+    pub bar_energy: Vec<f64>,
+    /// (creases) spring energy ½·k·ℓ·(θ − θN)² at the last evaluation, J.
+    pub crease_energy: Vec<f64>,
+    /// (particles) positions being computed for the next step, m.
+    pub next_position: Vec<Vector3<f64>>,
+    /// (particle chunks) damping power Σ μ·m·v² of each chunk of [`CHUNK`] particles, W.
+    pub chunk_power: Vec<f64>,
+    /// Whether element loops run on the rayon pool (large models) or inline (small ones).
+    pub parallel: bool,
+}
+
+impl Workspace {
+    /// Buffers sized for `model`; `parallel` is decided once from its size and the pool.
+    pub fn new(model: &Model) -> Workspace {
+        let elements = model.bars() + model.creases();
+        Workspace {
+            slot_force: vec![Vector3::zeros(); model.slots()],
+            bar_energy: vec![0.0; model.bars()],
+            crease_energy: vec![0.0; model.creases()],
+            next_position: vec![Vector3::zeros(); model.particles()],
+            chunk_power: vec![0.0; model.particles().div_ceil(CHUNK)],
+            parallel: rayon::current_num_threads() > 1 && elements >= 4 * CHUNK,
+        }
+    }
+}
+
+/// Evaluates every element at `position`: fills `ws.slot_force`, the element energies, and
+/// advances the tracked crease angles `crease_theta`.
+pub fn evaluate(model: &Model, position: &[Vector3<f64>], crease_theta: &mut [f64], ws: &mut Workspace) {
+    let nb = model.bars();
+    let (bar_slots, crease_slots) = ws.slot_force.split_at_mut(2 * nb);
+    let bar_work = |(c, (slots, energy)): (usize, (&mut [Vector3<f64>], &mut [f64]))| {
+        bar::forces(model, position, c * CHUNK, slots, energy)
+    };
+    let crease_work = |(c, ((slots, energy), theta)): (usize, ((&mut [Vector3<f64>], &mut [f64]), &mut [f64]))| {
+        crease::forces(model, position, c * CHUNK, slots, energy, theta)
+    };
+    if ws.parallel {
+        bar_slots
+            .par_chunks_mut(2 * CHUNK)
+            .zip(ws.bar_energy.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(bar_work);
+        crease_slots
+            .par_chunks_mut(4 * CHUNK)
+            .zip(ws.crease_energy.par_chunks_mut(CHUNK))
+            .zip(crease_theta.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(crease_work);
+    } else {
+        bar_slots.chunks_mut(2 * CHUNK).zip(ws.bar_energy.chunks_mut(CHUNK)).enumerate().for_each(bar_work);
+        crease_slots
+            .chunks_mut(4 * CHUNK)
+            .zip(ws.crease_energy.chunks_mut(CHUNK))
+            .zip(crease_theta.chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(crease_work);
+    }
+}

@@ -1,0 +1,73 @@
+//! One step of the explicit central difference with mass-proportional damping (eq. 2).
+//!
+//! From m·(x⁺ − 2x + x⁻)/Δt² = f − μ·m·(x⁺ − x⁻)/(2Δt):
+//! x⁺ = 2Δt²/(2 + μΔt)·f/m + 4/(2 + μΔt)·x − (2 − μΔt)/(2 + μΔt)·x⁻.
+//! (Eq. 2 lists f_dmp inside the bracket as well; with the damping already in the
+//! coefficients it must not be added again.) Stable for ω_max·Δt ≤ 2 and μ·Δt < 2.
+
+use crate::forces::{self, Workspace, CHUNK};
+use crate::model::Model;
+use crate::state::State;
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Advances `state` by one step of Δt = `model.opt.dt`.
+pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
+    // 1. Element forces at x_n into their slots.
+    forces::evaluate(model, &state.position, &mut state.crease_theta, ws);
+
+    // 2. Gather each particle's slots, integrate, and take v_n = (x_{n+1} − x_{n−1})/(2Δt).
+    let dt = model.opt.dt;
+    let mu = model.opt.damping;
+    let c1 = 2.0 * dt * dt / (2.0 + mu * dt);
+    let c2 = 4.0 / (2.0 + mu * dt);
+    let c3 = (2.0 - mu * dt) / (2.0 + mu * dt);
+    let inv_2dt = 0.5 / dt;
+    let slot_force = &ws.slot_force;
+    let x = &state.position;
+    let x_prev = &state.prev_position;
+    let work = |(chunk, ((next, vel), power)): (usize, ((&mut [Vector3<f64>], &mut [Vector3<f64>]), &mut f64))| {
+        let mut p_sum = 0.0;
+        for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
+            let p = chunk * CHUNK + o;
+            let (a, b) = (model.particle_slot_start[p] as usize, model.particle_slot_start[p + 1] as usize);
+            let mut f = Vector3::zeros();
+            for &s in &model.particle_slots[a..b] {
+                f += slot_force[s as usize];
+            }
+            let m = model.particle_mass[p];
+            *xn = f * (c1 / m) + x[p] * c2 - x_prev[p] * c3;
+            *v = (*xn - x_prev[p]) * inv_2dt;
+            p_sum += mu * m * v.norm_squared();
+        }
+        *power = p_sum;
+    };
+    if ws.parallel {
+        ws.next_position
+            .par_chunks_mut(CHUNK)
+            .zip(state.velocity.par_chunks_mut(CHUNK))
+            .zip(ws.chunk_power.par_iter_mut())
+            .enumerate()
+            .for_each(work);
+    } else {
+        ws.next_position
+            .chunks_mut(CHUNK)
+            .zip(state.velocity.chunks_mut(CHUNK))
+            .zip(ws.chunk_power.iter_mut())
+            .enumerate()
+            .for_each(work);
+    }
+
+    // 3. Rotate the position buffers: x_{n−1} ← x_n, x_n ← x_{n+1}.
+    std::mem::swap(&mut state.prev_position, &mut state.position);
+    std::mem::swap(&mut state.position, &mut ws.next_position);
+
+    // 4. Damping work by the trapezoidal rule (chunk sums in a fixed order: deterministic).
+    let power: f64 = ws.chunk_power.iter().sum();
+    if state.step > 0 {
+        state.damping_work += 0.5 * (state.damping_power + power) * dt;
+    }
+    state.damping_power = power;
+    state.step += 1;
+    state.time = state.step as f64 * dt;
+}

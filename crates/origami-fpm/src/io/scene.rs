@@ -1,0 +1,291 @@
+//! Scene files (TOML): what to simulate and how. Unknown keys are rejected with their name.
+//!
+//! Angles here are the paper's unsigned dihedral in degrees (0 = pressed together,
+//! 180 = flat sheet). Every other value is SI.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A whole scene: pattern, material, crease properties and solver settings.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Which crease pattern, and its size.
+    pub pattern: PatternSpec,
+    /// Sheet material (default: the paper's Ice paper).
+    #[serde(default)]
+    pub material: Material,
+    /// Neutral angles and stiffness overrides per crease kind.
+    #[serde(default)]
+    pub creases: Creases,
+    /// Time integration, damping, inertia regime and stop rules.
+    #[serde(default)]
+    pub solver: Solver,
+}
+
+/// The pattern kinds a scene can ask for.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PatternKind {
+    /// The triangular Resch pattern with `loops` loops.
+    #[default]
+    Resch,
+    /// Two equilateral triangles and one crease (validation).
+    SimpleFold,
+}
+
+/// `[pattern]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PatternSpec {
+    /// `"resch"` or `"simple_fold"`.
+    pub kind: PatternKind,
+    /// Resch: number of loops n ≥ 1 (1 + 3n(n−1) tucks).
+    pub loops: Option<u32>,
+    /// Resch: top-triangle side `a`; simple fold: triangle side. m.
+    pub side: f64,
+    /// Simple fold: start dihedral, degrees (paper convention).
+    pub initial_dihedral_deg: Option<f64>,
+    /// Resch: how far every Y crease is opened from the degenerate fully folded state, degrees.
+    pub opening_deg: Option<f64>,
+}
+
+impl Default for PatternSpec {
+    fn default() -> Self {
+        PatternSpec { kind: PatternKind::Resch, loops: Some(1), side: 0.03, initial_dihedral_deg: None, opening_deg: None }
+    }
+}
+
+/// Default Y-crease opening of the fully folded Resch state, degrees.
+pub const DEFAULT_OPENING_DEG: f64 = 0.05;
+
+/// `[material]`: defaults are the paper's Ice paper (§4, app. D).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    /// Young's modulus E, Pa.
+    pub youngs_modulus: f64,
+    /// Sheet thickness h, m.
+    pub thickness: f64,
+    /// Areal density, kg/m².
+    pub areal_density: f64,
+    /// Rotational stiffness of a crease per unit length, N·m/m/rad.
+    pub crease_stiffness: f64,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material { youngs_modulus: 1.30e9, thickness: 0.9e-3, areal_density: 0.320, crease_stiffness: 0.102 }
+    }
+}
+
+/// `[creases]`: neutral angles (paper's unsigned dihedral, degrees) and stiffness overrides.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Creases {
+    /// Neutral angle of the Y creases (Resch) or of the crease (simple fold), degrees.
+    pub neutral_angle_deg: f64,
+    /// Neutral angle of the axis creases; default: their folded angle (120°).
+    pub axis_neutral_angle_deg: Option<f64>,
+    /// Neutral angle of the tuck edges; default: their folded angle (90°).
+    pub tuck_edge_neutral_angle_deg: Option<f64>,
+    /// Stiffness of the axis creases, N·m/m/rad; default: `material.crease_stiffness`.
+    pub axis_stiffness: Option<f64>,
+    /// Stiffness of the tuck edges, N·m/m/rad; default: `material.crease_stiffness`.
+    pub tuck_edge_stiffness: Option<f64>,
+}
+
+impl Default for Creases {
+    fn default() -> Self {
+        Creases {
+            neutral_angle_deg: 104.05,
+            axis_neutral_angle_deg: None,
+            tuck_edge_neutral_angle_deg: None,
+            axis_stiffness: None,
+            tuck_edge_stiffness: None,
+        }
+    }
+}
+
+/// `[solver]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Solver {
+    /// Time step Δt, s.
+    pub dt: f64,
+    /// Damping factor μ of f = −μ·m·v, 1/s.
+    pub damping: f64,
+    /// Factor on every particle mass (and so on the damping force): 1 = physical inertia;
+    /// larger values make a larger Δt stable (dynamic-relaxation mass scaling).
+    pub mass_scaling: f64,
+    /// Simulated time at which the run stops if it has not come to rest, s.
+    pub t_end: f64,
+    /// Worker threads; 0 = all cores.
+    pub threads: usize,
+    /// At rest when the kinetic energy stays below `rest_tolerance` × its peak ...
+    pub rest_tolerance: f64,
+    /// ... for `rest_window` simulated seconds (longer than half the slowest fold period).
+    pub rest_window: f64,
+    /// Simulated time between energy samples, rest checks and observer calls, s.
+    pub sample_interval: f64,
+}
+
+impl Default for Solver {
+    fn default() -> Self {
+        Solver {
+            dt: 5e-6,
+            damping: 1.6,
+            mass_scaling: 1.0,
+            t_end: 10.0,
+            threads: 0,
+            rest_tolerance: 1e-10,
+            rest_window: 2.0,
+            sample_interval: 0.01,
+        }
+    }
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        Scene::parse(&text, path)
+    }
+
+    /// Parses and validates scene text; `path` only labels messages.
+    pub fn parse(text: &str, path: &Path) -> Result<Scene> {
+        let scene: Scene = toml::from_str(text).map_err(|e| {
+            let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+            let message = e.message().trim().replace('\n', " ");
+            Error::SceneSyntax {
+                path: path.to_path_buf(),
+                message: match line {
+                    Some(l) => format!("line {l}: {message}"),
+                    None => message,
+                },
+            }
+        })?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Checks every value against its physical range; the error names the field.
+    pub fn validate(&self) -> Result<()> {
+        let p = &self.pattern;
+        positive("pattern.side", p.side)?;
+        match p.kind {
+            PatternKind::Resch => {
+                let loops = p.loops.ok_or_else(|| Error::field("pattern.loops", "missing", "a Resch pattern needs `loops` (>= 1)"))?;
+                if loops == 0 {
+                    return Err(Error::field("pattern.loops", loops, "needs at least 1 loop"));
+                }
+                let need = crate::pattern::resch::estimated_bytes(loops);
+                let have = available_memory();
+                if need > have {
+                    return Err(Error::field(
+                        "pattern.loops",
+                        loops,
+                        format!("needs about {} GiB but {} GiB are available; use fewer loops", need >> 30, have >> 30),
+                    ));
+                }
+                not_for("pattern.initial_dihedral_deg", p.initial_dihedral_deg, "resch")?;
+                if let Some(o) = p.opening_deg {
+                    range("pattern.opening_deg", o, 0.0, 10.0, "must be in (0, 10] degrees")?;
+                }
+            }
+            PatternKind::SimpleFold => {
+                not_for("pattern.loops", p.loops, "simple_fold")?;
+                not_for("pattern.opening_deg", p.opening_deg, "simple_fold")?;
+                let d = p.initial_dihedral_deg.ok_or_else(|| {
+                    Error::field("pattern.initial_dihedral_deg", "missing", "a simple fold needs its start dihedral in degrees")
+                })?;
+                range("pattern.initial_dihedral_deg", d, 0.0, 360.0, "must be in (0, 360) degrees")?;
+            }
+        }
+        let m = &self.material;
+        positive("material.youngs_modulus", m.youngs_modulus)?;
+        positive("material.thickness", m.thickness)?;
+        positive("material.areal_density", m.areal_density)?;
+        positive("material.crease_stiffness", m.crease_stiffness)?;
+        let c = &self.creases;
+        angle("creases.neutral_angle_deg", Some(c.neutral_angle_deg))?;
+        angle("creases.axis_neutral_angle_deg", c.axis_neutral_angle_deg)?;
+        angle("creases.tuck_edge_neutral_angle_deg", c.tuck_edge_neutral_angle_deg)?;
+        if let Some(k) = c.axis_stiffness {
+            positive("creases.axis_stiffness", k)?;
+        }
+        if let Some(k) = c.tuck_edge_stiffness {
+            positive("creases.tuck_edge_stiffness", k)?;
+        }
+        let s = &self.solver;
+        positive("solver.dt", s.dt)?;
+        positive("solver.t_end", s.t_end)?;
+        positive("solver.mass_scaling", s.mass_scaling)?;
+        positive("solver.rest_tolerance", s.rest_tolerance)?;
+        positive("solver.rest_window", s.rest_window)?;
+        positive("solver.sample_interval", s.sample_interval)?;
+        if !(s.damping.is_finite() && s.damping >= 0.0) {
+            return Err(Error::field("solver.damping", s.damping, "must be finite and >= 0 (1/s)"));
+        }
+        if s.damping * s.dt >= 2.0 {
+            return Err(Error::field(
+                "solver.damping",
+                s.damping,
+                format!("mu*dt = {:.3} must stay below 2 for the central difference; lower damping or dt", s.damping * s.dt),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Y-crease opening of the Resch start state, degrees.
+    pub fn opening_deg(&self) -> f64 {
+        self.pattern.opening_deg.unwrap_or(DEFAULT_OPENING_DEG)
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::field(field, v, "must be a finite number > 0"))
+    }
+}
+
+fn range(field: &str, v: f64, lo: f64, hi: f64, reason: &str) -> Result<()> {
+    if v.is_finite() && v > lo && v <= hi && !(hi == 360.0 && v == hi) {
+        Ok(())
+    } else {
+        Err(Error::field(field, v, reason))
+    }
+}
+
+fn angle(field: &str, v: Option<f64>) -> Result<()> {
+    match v {
+        Some(v) if !(v.is_finite() && v > -180.0 && v < 360.0) => {
+            Err(Error::field(field, v, "must be a dihedral in degrees in (-180, 360); 180 = flat"))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn not_for<T: std::fmt::Debug>(field: &str, v: Option<T>, kind: &str) -> Result<()> {
+    match v {
+        Some(v) => Err(Error::field(field, format!("{v:?}"), format!("does not apply to pattern.kind = \"{kind}\"; remove it"))),
+        None => Ok(()),
+    }
+}
+
+/// Memory available to a run, bytes (Linux `MemAvailable`; 8 GiB where it cannot be read).
+fn available_memory() -> u64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
+        .map(|kb| kb * 1024)
+        .unwrap_or(8 << 30)
+}

@@ -1,0 +1,200 @@
+//! Scene → pattern → model: bars on every panel edge, a rotational spring on every edge two
+//! panels share, lumped masses, and the per-particle gather index.
+
+use super::{Model, Options};
+use crate::error::{Error, Result};
+use crate::forces::dihedral::dihedral;
+use crate::io::scene::{PatternKind, Scene};
+use crate::pattern::{self, edge_key, Assignment, CreaseKind, Pattern};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+
+impl Model {
+    /// Builds the pattern a scene names and its model.
+    pub fn build(scene: &Scene) -> Result<Model> {
+        scene.validate()?;
+        let p = &scene.pattern;
+        let pattern = match p.kind {
+            PatternKind::Resch => {
+                pattern::resch::build(p.loops.unwrap_or(1), p.side, scene.opening_deg().to_radians())?
+            }
+            PatternKind::SimpleFold => {
+                pattern::simple_fold::build(p.side, p.initial_dihedral_deg.unwrap_or(180.0).to_radians())
+            }
+        };
+        Model::from_pattern(&pattern, scene)
+    }
+
+    /// Turns a pattern into a model with the scene's material, crease and solver settings.
+    ///
+    /// Masses: each panel's mass (areal density × flat area) is lumped in thirds on its
+    /// particles, then multiplied by `solver.mass_scaling`. Bars: E·A with A = h·w, where the
+    /// tributary width w = Σ (adjacent panel area)/(3ℓ0) gives every bar a third of the volume of
+    /// each panel it borders, so the bars together hold the sheet's volume.
+    pub fn from_pattern(pattern: &Pattern, scene: &Scene) -> Result<Model> {
+        let np = pattern.flat.len();
+        let mat = &scene.material;
+        let flat = &pattern.flat;
+
+        // Edges with the panels on either side (panel, opposite particle).
+        let mut edges: BTreeMap<(u32, u32), Vec<(usize, u32)>> = BTreeMap::new();
+        let mut panel_area = Vec::with_capacity(pattern.panels.len());
+        let mut particle_mass = vec![0.0; np];
+        for (pi, tri) in pattern.panels.iter().enumerate() {
+            if tri.iter().any(|&v| v as usize >= np) {
+                return Err(Error::InvalidPattern(format!("panel {pi} names a particle beyond the {np} particles")));
+            }
+            let [a, b, c] = tri.map(|v| flat[v as usize]);
+            let area = 0.5 * (b - a).cross(&(c - a)).norm();
+            if !(area > 0.0 && area.is_finite()) {
+                return Err(Error::InvalidPattern(format!("panel {pi} is degenerate (area {area:e} m^2)")));
+            }
+            panel_area.push(area);
+            for k in 0..3 {
+                particle_mass[tri[k] as usize] += mat.areal_density * area / 3.0 * scene.solver.mass_scaling;
+                let (u, v, w) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+                edges.entry(edge_key(u, v)).or_default().push((pi, w));
+            }
+        }
+        if let Some(p) = particle_mass.iter().position(|&m| m <= 0.0) {
+            return Err(Error::InvalidPattern(format!("particle {p} belongs to no panel")));
+        }
+
+        let mut bar_nodes = Vec::with_capacity(edges.len());
+        let mut bar_rest_length = Vec::with_capacity(edges.len());
+        let mut bar_ea = Vec::with_capacity(edges.len());
+        let mut crease_nodes = Vec::new();
+        let mut crease_info = Vec::new();
+        for (&(a, b), sides) in &edges {
+            let len = (flat[a as usize] - flat[b as usize]).norm();
+            let tributary: f64 = sides.iter().map(|&(pi, _)| panel_area[pi] / (3.0 * len)).sum();
+            bar_nodes.push([a, b]);
+            bar_rest_length.push(len);
+            bar_ea.push(mat.youngs_modulus * mat.thickness * tributary);
+            match sides.len() {
+                1 => {}
+                2 => {
+                    let info = *pattern.creases.get(&(a, b)).ok_or_else(|| {
+                        Error::InvalidPattern(format!("edge {a}-{b} is shared by two panels but has no crease data"))
+                    })?;
+                    let (mut i, mut l) = (sides[0].1, sides[1].1);
+                    let (j, k) = (a, b);
+                    let turn = (flat[k as usize] - flat[j as usize]).cross(&(flat[i as usize] - flat[j as usize])).z;
+                    let wants_positive = info.assignment == Assignment::Valley;
+                    if (turn > 0.0) != wants_positive {
+                        std::mem::swap(&mut i, &mut l);
+                    }
+                    crease_nodes.push([i, j, k, l]);
+                    crease_info.push(info);
+                }
+                n => return Err(Error::InvalidPattern(format!("edge {a}-{b} is shared by {n} panels (non-manifold)"))),
+            }
+        }
+
+        let theta_of = |x: &[Vector3<f64>], n: &[u32; 4]| {
+            dihedral(&x[n[0] as usize], &x[n[1] as usize], &x[n[2] as usize], &x[n[3] as usize])
+        };
+        let c = &scene.creases;
+        let nc = crease_nodes.len();
+        let mut crease_length = Vec::with_capacity(nc);
+        let mut crease_stiffness = Vec::with_capacity(nc);
+        let mut crease_neutral = Vec::with_capacity(nc);
+        let mut crease_initial = Vec::with_capacity(nc);
+        for (n, info) in crease_nodes.iter().zip(&crease_info) {
+            crease_length.push((flat[n[1] as usize] - flat[n[2] as usize]).norm());
+            let folded = theta_of(&pattern.folded, n);
+            let (neutral, k) = match info.kind {
+                CreaseKind::Y | CreaseKind::Fold => (c.neutral_angle_deg.to_radians(), mat.crease_stiffness),
+                CreaseKind::Axis => (
+                    c.axis_neutral_angle_deg.map_or(folded, f64::to_radians),
+                    c.axis_stiffness.unwrap_or(mat.crease_stiffness),
+                ),
+                CreaseKind::TuckEdge => (
+                    c.tuck_edge_neutral_angle_deg.map_or(folded, f64::to_radians),
+                    c.tuck_edge_stiffness.unwrap_or(mat.crease_stiffness),
+                ),
+            };
+            crease_neutral.push(neutral);
+            crease_stiffness.push(k);
+            crease_initial.push(theta_of(&pattern.initial, n));
+        }
+
+        // Creases are keyed by their hinge; symmetries map hinges to hinges.
+        let hinge_index: BTreeMap<(u32, u32), u32> =
+            crease_nodes.iter().enumerate().map(|(ci, n)| (edge_key(n[1], n[2]), ci as u32)).collect();
+        let crease_symmetries = pattern
+            .symmetries
+            .iter()
+            .map(|perm| {
+                crease_nodes
+                    .iter()
+                    .map(|n| {
+                        hinge_index.get(&edge_key(perm[n[1] as usize], perm[n[2] as usize])).copied().ok_or_else(|| {
+                            Error::InvalidPattern("a pattern symmetry does not map creases to creases".into())
+                        })
+                    })
+                    .collect::<Result<Vec<u32>>>()
+            })
+            .collect::<Result<Vec<_>>>()?;
+
+        // Gather index: every particle's force slots, in slot order.
+        let nb = bar_nodes.len();
+        let mut per_particle: Vec<Vec<u32>> = vec![Vec::new(); np];
+        for (b, n) in bar_nodes.iter().enumerate() {
+            per_particle[n[0] as usize].push(2 * b as u32);
+            per_particle[n[1] as usize].push(2 * b as u32 + 1);
+        }
+        for (ci, n) in crease_nodes.iter().enumerate() {
+            for (s, &p) in n.iter().enumerate() {
+                per_particle[p as usize].push((2 * nb + 4 * ci + s) as u32);
+            }
+        }
+        let mut particle_slot_start = Vec::with_capacity(np + 1);
+        let mut particle_slots = Vec::with_capacity(2 * nb + 4 * nc);
+        particle_slot_start.push(0);
+        for slots in &per_particle {
+            particle_slots.extend_from_slice(slots);
+            particle_slot_start.push(particle_slots.len() as u32);
+        }
+
+        let s = &scene.solver;
+        let opt = Options {
+            dt: s.dt,
+            damping: s.damping,
+            mass_scaling: s.mass_scaling,
+            t_end: s.t_end,
+            rest_tolerance: s.rest_tolerance,
+            rest_window: s.rest_window,
+            sample_steps: ((s.sample_interval / s.dt).round() as u64).max(1),
+            threads: s.threads,
+        };
+        Ok(Model {
+            particle_mass,
+            particle_flat: pattern.flat.clone(),
+            particle_initial: pattern.initial.clone(),
+            bar_nodes,
+            bar_rest_length,
+            bar_ea,
+            crease_group: crease_info
+                .iter()
+                .map(|i| if i.kind == CreaseKind::Y { i.tuck } else { None })
+                .collect(),
+            crease_tuck: crease_info.iter().map(|i| i.tuck).collect(),
+            crease_kind: crease_info.iter().map(|i| i.kind).collect(),
+            crease_assignment: crease_info.iter().map(|i| i.assignment).collect(),
+            crease_nodes,
+            crease_length,
+            crease_stiffness,
+            crease_neutral,
+            crease_initial,
+            panel_nodes: pattern.panels.clone(),
+            tuck_ring: pattern.tucks.iter().map(|t| t.ring).collect(),
+            tuck_centre: pattern.tucks.iter().map(|t| t.centre).collect(),
+            particle_symmetries: pattern.symmetries.clone(),
+            crease_symmetries,
+            particle_slot_start,
+            particle_slots,
+            opt,
+        })
+    }
+}

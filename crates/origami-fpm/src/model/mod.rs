@@ -1,0 +1,123 @@
+//! The immutable model: particles, bars, rotational springs and panels as flat arrays, plus the
+//! solver options and the particle → force-slot index. Built once from a scene; never changed
+//! by a run (the changing part is [`crate::state::State`]).
+
+mod build;
+
+use crate::pattern::{Assignment, CreaseKind};
+use nalgebra::Vector3;
+
+/// Solver options copied from the scene's `[solver]` table (SI units).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Time step Δt, s.
+    pub dt: f64,
+    /// Damping factor μ, 1/s.
+    pub damping: f64,
+    /// Factor applied to every particle mass (already included in `particle_mass`).
+    pub mass_scaling: f64,
+    /// Stop time, s.
+    pub t_end: f64,
+    /// Rest when kinetic energy ≤ `rest_tolerance` × peak ...
+    pub rest_tolerance: f64,
+    /// ... for this long, s.
+    pub rest_window: f64,
+    /// Steps between energy samples, rest checks and observer calls.
+    pub sample_steps: u64,
+    /// Worker threads (0 = all cores).
+    pub threads: usize,
+}
+
+/// The bar-and-particle model (paper §3.1). Array fields are indexed by element id.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// (particles) lumped mass including `opt.mass_scaling`, kg.
+    pub particle_mass: Vec<f64>,
+    /// (particles) flat reference position, m.
+    pub particle_flat: Vec<Vector3<f64>>,
+    /// (particles) start position, m.
+    pub particle_initial: Vec<Vector3<f64>>,
+
+    /// (bars × 2) end particles.
+    pub bar_nodes: Vec<[u32; 2]>,
+    /// (bars) rest length ℓ0, m.
+    pub bar_rest_length: Vec<f64>,
+    /// (bars) axial rigidity E·A, N.
+    pub bar_ea: Vec<f64>,
+
+    /// (creases × 4) particles (i, j, k, l) of app. B: hinge j–k, wing tips i and l; oriented
+    /// so that folding the crease in its assigned direction lowers θ below π.
+    pub crease_nodes: Vec<[u32; 4]>,
+    /// (creases) hinge rest length ℓ, m.
+    pub crease_length: Vec<f64>,
+    /// (creases) rotational stiffness per unit length k, N·m/m/rad.
+    pub crease_stiffness: Vec<f64>,
+    /// (creases) neutral angle θN, internal convention (rad, π = flat).
+    pub crease_neutral: Vec<f64>,
+    /// (creases) dihedral in the start state, internal convention, rad.
+    pub crease_initial: Vec<f64>,
+    /// (creases) kind.
+    pub crease_kind: Vec<CreaseKind>,
+    /// (creases) mountain/valley assignment seen from +z in the flat state.
+    pub crease_assignment: Vec<Assignment>,
+    /// (creases) tuck the crease belongs to.
+    pub crease_tuck: Vec<Option<u32>>,
+    /// (creases) crease group (a tuck's three Y creases share the tuck id as group).
+    pub crease_group: Vec<Option<u32>>,
+
+    /// (panels × 3) particles, counter-clockwise from +z in the flat state.
+    pub panel_nodes: Vec<[u32; 3]>,
+    /// (tucks) ring of each tuck.
+    pub tuck_ring: Vec<u32>,
+    /// (tucks) particle at each tuck centre.
+    pub tuck_centre: Vec<u32>,
+    /// Particle permutations generating the pattern's symmetry group.
+    pub particle_symmetries: Vec<Vec<u32>>,
+    /// The same symmetries acting on creases: `crease_symmetries[s][c]` is the image of c.
+    pub crease_symmetries: Vec<Vec<u32>>,
+
+    /// (particles + 1) start of each particle's run in `particle_slots` (CSR offsets).
+    pub particle_slot_start: Vec<u32>,
+    /// Force slots gathered by each particle, in a fixed order: bar b writes slots 2b (node 0)
+    /// and 2b+1 (node 1); crease c writes slots 2·bars + 4c + s for s = i, j, k, l.
+    pub particle_slots: Vec<u32>,
+
+    /// Solver options.
+    pub opt: Options,
+}
+
+impl Model {
+    /// Number of particles.
+    pub fn particles(&self) -> usize {
+        self.particle_mass.len()
+    }
+    /// Number of bars.
+    pub fn bars(&self) -> usize {
+        self.bar_nodes.len()
+    }
+    /// Number of creases (rotational springs).
+    pub fn creases(&self) -> usize {
+        self.crease_nodes.len()
+    }
+    /// Number of panels.
+    pub fn panels(&self) -> usize {
+        self.panel_nodes.len()
+    }
+    /// Number of tucks.
+    pub fn tucks(&self) -> usize {
+        self.tuck_ring.len()
+    }
+    /// Number of per-element force slots (2 per bar + 4 per crease).
+    pub fn slots(&self) -> usize {
+        2 * self.bars() + 4 * self.creases()
+    }
+    /// Total spring energy at the start, Σ ½·k·ℓ·(θ0 − θN)², J (app. C with its ½ restored).
+    pub fn stored_energy(&self) -> f64 {
+        (0..self.creases())
+            .map(|c| {
+                let d = self.crease_initial[c] - self.crease_neutral[c];
+                0.5 * self.crease_stiffness[c] * self.crease_length[c] * d * d
+            })
+            .sum()
+    }
+}

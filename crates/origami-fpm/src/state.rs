@@ -1,0 +1,44 @@
+//! The mutable state of a run: everything a step changes, as flat per-particle and
+//! per-crease arrays (what is logged and checkpointed).
+
+use crate::model::Model;
+use nalgebra::Vector3;
+
+/// State after `step` steps, at time `time`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// (particles) positions x_n, m.
+    pub position: Vec<Vector3<f64>>,
+    /// (particles) positions x_{n−1} of the previous step, m.
+    pub prev_position: Vec<Vector3<f64>>,
+    /// (particles) central-difference velocity (x_n − x_{n−2})/(2Δt) at t_{n−1}, m/s: the
+    /// newest velocity the scheme defines.
+    pub velocity: Vec<Vector3<f64>>,
+    /// (creases) dihedral θ tracked continuously through the last force evaluation (at
+    /// t_{n−1}), internal convention, rad; may leave [0, 2π) when a crease passes 0 or 2π.
+    pub crease_theta: Vec<f64>,
+    /// Simulated time t_n = n·Δt, s.
+    pub time: f64,
+    /// Steps taken, n.
+    pub step: u64,
+    /// Work done by the damping forces up to t_{n−1}, Σ_q ∫ μ·m_q·v_q² dt, J.
+    pub damping_work: f64,
+    /// Damping power Σ μ·m·v² at t_{n−1}, W (for the trapezoidal rule).
+    pub damping_power: f64,
+}
+
+impl State {
+    /// The start state: particles at rest at the model's start positions.
+    pub fn new(model: &Model) -> State {
+        State {
+            position: model.particle_initial.clone(),
+            prev_position: model.particle_initial.clone(),
+            velocity: vec![Vector3::zeros(); model.particles()],
+            crease_theta: model.crease_initial.clone(),
+            time: 0.0,
+            step: 0,
+            damping_work: 0.0,
+            damping_power: 0.0,
+        }
+    }
+}

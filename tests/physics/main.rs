@@ -1,0 +1,12 @@
+//! Physics and spec tests of the origami-fpm core; each asserts a number from physics or from
+//! the spec. Run optimized: `cargo test --release`.
+
+mod common;
+mod determinism;
+mod dihedral_gradient;
+mod energy_balance;
+mod fig5_study;
+mod resch_geometry;
+mod scene_validation;
+mod simple_fold;
+mod symmetry;
