@@ -9,7 +9,11 @@ pub const PAPER_MASS_SCALING: f64 = 4.0e4;
 /// The n-loop Resch pattern with the paper's Ice paper, physical masses, Δt = 5 µs.
 pub fn resch(loops: u32) -> Scene {
     let mut s = Scene::default();
-    s.pattern = PatternSpec { kind: PatternKind::Resch, loops: Some(loops), ..PatternSpec::default() };
+    s.pattern = PatternSpec {
+        kind: PatternKind::Resch,
+        loops: Some(loops),
+        ..PatternSpec::default()
+    };
     s.solver.threads = 1;
     s
 }

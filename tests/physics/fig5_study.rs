@@ -1,0 +1,94 @@
+//! The paper's Fig. 5 study on the 1-loop unit: does the final Y-crease dihedral α1 depend on
+//! the damping μ and the crease stiffness k, or only on the neutral angle θN?
+//!
+//! Measured (README, "What the paper's Fig. 5 claim holds for"): in the paper's regime α1
+//! depends only on θN (μ, k change it by < 0.01°). With physical masses it holds for
+//! θN = 60° and 90°, but at θN = 120° the ballistic unfolding lands in one of two equilibria
+//! (α1 ≈ 113.9° or ≈ 157.0°) depending on μ and k.
+
+use crate::common::{resch, resch_paper};
+use origami_fpm::analysis::crease_angles;
+use origami_fpm::pattern::CreaseKind;
+use origami_fpm::{run, Model, NoObserver, Scene, State, StopReason};
+
+/// Final mean Y-crease dihedral (degrees) and the spread among the three Y creases.
+fn alpha1(mut scene: Scene, mu: f64, k: f64, neutral: f64) -> f64 {
+    scene.solver.damping = mu;
+    scene.material.crease_stiffness = k;
+    scene.creases.neutral_angle_deg = neutral;
+    scene.solver.t_end = 300.0;
+    let model = Model::build(&scene).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    assert_eq!(
+        report.stop_reason,
+        StopReason::Rest,
+        "mu={mu} k={k} thetaN={neutral} did not come to rest"
+    );
+    let theta = crease_angles(&model, &state);
+    let y: Vec<f64> = (0..model.creases())
+        .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
+        .map(|c| theta[c].to_degrees())
+        .collect();
+    let spread =
+        y.iter().cloned().fold(f64::MIN, f64::max) - y.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(spread < 0.01, "Y creases of the unit disagree by {spread}°");
+    y.iter().sum::<f64>() / y.len() as f64
+}
+
+fn spread(values: &[f64]) -> f64 {
+    values.iter().cloned().fold(f64::MIN, f64::max)
+        - values.iter().cloned().fold(f64::MAX, f64::min)
+}
+
+#[test]
+fn papers_regime_final_shape_depends_on_the_neutral_angle_only() {
+    let mut per_neutral = Vec::new();
+    for neutral in [60.0, 90.0, 120.0] {
+        let mut finals = Vec::new();
+        for mu in [0.2, 0.8, 1.6] {
+            for k in [0.005, 0.02, 0.08] {
+                finals.push(alpha1(resch_paper(1), mu, k, neutral));
+            }
+        }
+        let s = spread(&finals);
+        assert!(
+            s < 0.1,
+            "thetaN = {neutral}: alpha1 varies by {s}° over mu and k: {finals:?}"
+        );
+        per_neutral.push(finals[0]);
+    }
+    // θN decides the shape: measured α1 = 55.85°, 84.79°, 113.94°.
+    for (got, want) in per_neutral.iter().zip([55.845, 84.786, 113.943]) {
+        assert!(
+            (got - want).abs() < 0.05,
+            "alpha1 = {got}°, measured before {want}°"
+        );
+    }
+}
+
+#[test]
+fn physical_masses_keep_the_claim_at_60_but_not_at_120_degrees() {
+    // θN = 60°: independent of μ and k.
+    let at60 = [
+        alpha1(resch(1), 1.6, 0.02, 60.0),
+        alpha1(resch(1), 0.8, 0.005, 60.0),
+        alpha1(resch(1), 0.8, 0.08, 60.0),
+    ];
+    assert!(spread(&at60) < 0.1, "thetaN = 60: {at60:?}");
+    // θN = 120°: μ and k pick the equilibrium.
+    let soft = alpha1(resch(1), 0.8, 0.005, 120.0);
+    let stiff = alpha1(resch(1), 0.8, 0.08, 120.0);
+    let light_damping = alpha1(resch(1), 0.2, 0.02, 120.0);
+    let heavy_damping = alpha1(resch(1), 1.6, 0.02, 120.0);
+    assert!((soft - 113.94).abs() < 0.05, "k = 0.005: {soft}°");
+    assert!((stiff - 156.99).abs() < 0.05, "k = 0.08: {stiff}°");
+    assert!(
+        (light_damping - 113.94).abs() < 0.05,
+        "mu = 0.2: {light_damping}°"
+    );
+    assert!(
+        (heavy_damping - 156.99).abs() < 0.05,
+        "mu = 1.6: {heavy_damping}°"
+    );
+}

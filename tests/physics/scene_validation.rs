@@ -1,0 +1,90 @@
+//! Bad scenes fail with an error that names the field.
+
+use origami_fpm::{Error, Model, Scene};
+use std::path::Path;
+
+fn parse(text: &str) -> Result<Scene, Error> {
+    Scene::parse(text, Path::new("test.toml"))
+}
+
+const BASE: &str = "[pattern]\nkind = \"resch\"\nloops = 2\nside = 0.03\n";
+
+#[test]
+fn unknown_keys_are_named() {
+    let e = parse(&format!("{BASE}[solver]\ndtt = 1e-5\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("dtt") && e.contains("line 6"), "{e}");
+    let e = parse(&format!("{BASE}[solvr]\n")).unwrap_err().to_string();
+    assert!(e.contains("solvr"), "{e}");
+    assert!(!e.contains('\n'), "one line: {e}");
+}
+
+#[test]
+fn bad_values_name_their_field() {
+    for (extra, field) in [
+        ("[material]\nthickness = -1.0\n", "material.thickness"),
+        (
+            "[material]\nyoungs_modulus = 0.0\n",
+            "material.youngs_modulus",
+        ),
+        (
+            "[material]\nareal_density = nan\n",
+            "material.areal_density",
+        ),
+        (
+            "[material]\ncrease_stiffness = inf\n",
+            "material.crease_stiffness",
+        ),
+        ("[solver]\ndt = -1e-5\n", "solver.dt"),
+        ("[solver]\nmass_scaling = 0.0\n", "solver.mass_scaling"),
+        ("[solver]\ndamping = -0.1\n", "solver.damping"),
+        (
+            "[creases]\nneutral_angle_deg = 400.0\n",
+            "creases.neutral_angle_deg",
+        ),
+    ] {
+        let e = parse(&format!("{BASE}{extra}")).unwrap_err().to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
+    let e = parse("[pattern]\nkind = \"resch\"\nloops = 0\nside = 0.03\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pattern.loops"), "{e}");
+    let e = parse("[pattern]\nkind = \"resch\"\nloops = 100000000\nside = 0.03\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pattern.loops") && e.contains("GiB"), "{e}");
+    let e = parse("[pattern]\nkind = \"resch\"\nloops = \"three\"\nside = 0.03\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pattern.loops"), "{e}");
+    let e = parse("[pattern]\nkind = \"simple_fold\"\nside = 0.03\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pattern.initial_dihedral_deg"), "{e}");
+}
+
+#[test]
+fn missing_file_names_the_path() {
+    let e = Scene::load(Path::new("/nonexistent/scene.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("/nonexistent/scene.toml"), "{e}");
+}
+
+#[test]
+fn every_example_scene_builds() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            let model = Model::build(&scene).unwrap();
+            assert!(model.creases() > 0);
+            count += 1;
+        }
+    }
+    assert!(count >= 3, "{count} example scenes");
+}

@@ -1,1 +1,237 @@
-fn main(){}
+//! `origami-fpm`: run, check and draw origami unfolding scenes from the command line.
+//!
+//! Every failure ends the process with a non-zero status and one line on stderr.
+
+mod progress;
+
+use clap::{Parser, Subcommand};
+use origami_fpm::integrator::critical_dt;
+use origami_fpm::io::{scene::PatternKind, summary, svg, write_atomic};
+use origami_fpm::{Model, Scene, State, StopReason};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Parser)]
+#[command(
+    name = "origami-fpm",
+    version,
+    about = "Free unfolding of origami tessellations (bar-and-particle FPM)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene to rest or t_end; prints a short summary on stdout.
+    Run {
+        /// Scene file (TOML).
+        scene: PathBuf,
+        /// Write the full summary as JSON here.
+        #[arg(long)]
+        summary: Option<PathBuf>,
+        /// Worker threads (overrides solver.threads; 0 = all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a scene; print model sizes and the critical time step.
+    Check {
+        /// Scene file (TOML).
+        scene: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Generate a crease pattern.
+    Pattern {
+        #[command(subcommand)]
+        kind: PatternCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum PatternCommand {
+    /// The triangular Resch pattern.
+    Resch {
+        /// Number of loops (>= 1).
+        #[arg(long)]
+        loops: u32,
+        /// Top-triangle side, m.
+        #[arg(long, default_value_t = 0.03)]
+        side: f64,
+        /// Write the crease pattern as SVG here.
+        #[arg(long)]
+        svg: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let text = e.render().to_string();
+            eprintln!("{}", text.lines().next().unwrap_or("error: bad arguments"));
+            return ExitCode::from(2);
+        }
+    };
+    match execute(cli.command) {
+        Ok(code) => code,
+        Err(message) => {
+            eprintln!("error: {}", message.replace('\n', " "));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn execute(command: Command) -> Result<ExitCode, String> {
+    match command {
+        Command::Run {
+            scene,
+            summary: summary_path,
+            threads,
+            quiet,
+        } => {
+            let mut scene = Scene::load(&scene).map_err(|e| e.to_string())?;
+            if let Some(t) = threads {
+                scene.solver.threads = t;
+            }
+            let model = Model::build(&scene).map_err(|e| e.to_string())?;
+            let mut state = State::new(&model);
+            let interrupted = Arc::new(AtomicBool::new(false));
+            let flag = interrupted.clone();
+            ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
+                .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+            let mut bar = progress::Progress::new(model.opt.t_end, !quiet, interrupted);
+            let report = origami_fpm::run(&model, &mut state, &mut bar).map_err(|e| e.to_string());
+            bar.finish();
+            let report = report?;
+            let json = summary::summary(&model, &state, &report);
+            if let Some(path) = summary_path {
+                let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+                write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
+            }
+            print_run(&json);
+            Ok(if report.stop_reason == StopReason::Interrupted {
+                ExitCode::from(130)
+            } else {
+                ExitCode::SUCCESS
+            })
+        }
+        Command::Check { scene, json } => {
+            let scene = Scene::load(&scene).map_err(|e| e.to_string())?;
+            let model = Model::build(&scene).map_err(|e| e.to_string())?;
+            let dt = critical_dt(&model);
+            if json {
+                let out = serde_json::json!({
+                    "model": summary::model_sizes(&model),
+                    "dt": model.opt.dt,
+                    "dt_critical": dt.value,
+                    "dt_critical_bars": dt.bars,
+                    "dt_critical_creases": dt.creases,
+                    "stored_energy": model.stored_energy(),
+                });
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
+                );
+            } else {
+                let kind = match scene.pattern.kind {
+                    PatternKind::Resch => {
+                        format!("resch, {} loops", scene.pattern.loops.unwrap_or(1))
+                    }
+                    PatternKind::SimpleFold => "simple fold".to_string(),
+                };
+                println!("scene ok: {kind}");
+                println!(
+                    "model: {} particles, {} bars, {} creases, {} panels, {} tucks",
+                    model.particles(),
+                    model.bars(),
+                    model.creases(),
+                    model.panels(),
+                    model.tucks()
+                );
+                println!(
+                    "dt = {:.3e} s; critical dt = {:.3e} s (bars {:.3e}, creases {:.3e}){}",
+                    model.opt.dt,
+                    dt.value,
+                    dt.bars,
+                    dt.creases,
+                    if model.opt.dt > dt.value {
+                        "  WARNING: dt is above the critical step"
+                    } else {
+                        ""
+                    }
+                );
+                println!("stored spring energy = {:.6e} J", model.stored_energy());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Pattern {
+            kind:
+                PatternCommand::Resch {
+                    loops,
+                    side,
+                    svg: out,
+                },
+        } => {
+            let mut scene = Scene::default();
+            scene.pattern.loops = Some(loops);
+            scene.pattern.side = side;
+            let model = Model::build(&scene).map_err(|e| e.to_string())?;
+            write_atomic(&out, svg::crease_pattern_svg(&model).as_bytes())
+                .map_err(|e| e.to_string())?;
+            println!(
+                "wrote {} ({} tucks, {} creases)",
+                out.display(),
+                model.tucks(),
+                model.creases()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+/// The short human summary of a run.
+fn print_run(json: &serde_json::Value) {
+    let s = &json["solver"];
+    let e = &json["energy"];
+    println!(
+        "stopped: {} after {} steps, t = {:.4} s simulated, {:.2} s wall, {} thread(s)",
+        s["stop_reason"].as_str().unwrap_or("?"),
+        s["steps"],
+        s["sim_time"].as_f64().unwrap_or(0.0),
+        s["wall_time_s"].as_f64().unwrap_or(0.0),
+        s["threads"]
+    );
+    println!(
+        "energy [J]: stored {:.4e}, released {:.4e}, remaining {:.4e}, kinetic {:.3e}, damping {:.4e}; balance error {:.3e}",
+        e["stored"].as_f64().unwrap_or(0.0),
+        e["released"].as_f64().unwrap_or(0.0),
+        e["remaining"].as_f64().unwrap_or(0.0),
+        e["kinetic"].as_f64().unwrap_or(0.0),
+        e["damping"].as_f64().unwrap_or(0.0),
+        e["balance_error"].as_f64().unwrap_or(0.0)
+    );
+    let creases = json["creases"].as_array().cloned().unwrap_or_default();
+    let mut by_kind: std::collections::BTreeMap<String, (f64, f64)> = Default::default();
+    for c in &creases {
+        let d = c["dihedral_deg"].as_f64().unwrap_or(f64::NAN);
+        let entry = by_kind
+            .entry(c["kind"].as_str().unwrap_or("?").to_string())
+            .or_insert((f64::MAX, f64::MIN));
+        *entry = (entry.0.min(d), entry.1.max(d));
+    }
+    for (kind, (lo, hi)) in by_kind {
+        println!("final dihedral of {kind} creases: {lo:.3}° .. {hi:.3}°");
+    }
+}

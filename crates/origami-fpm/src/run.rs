@@ -3,7 +3,7 @@
 
 use crate::analysis::energy::{EnergyLedger, EnergySample};
 use crate::error::{Error, Result};
-use crate::forces::Workspace;
+use crate::forces::{self, Workspace};
 use crate::integrator::{critical_dt, step};
 use crate::model::Model;
 use crate::state::State;
@@ -92,7 +92,12 @@ pub fn run(model: &Model, state: &mut State, observer: &mut dyn Observer) -> Res
     pool.install(|| run_in_pool(model, state, observer, threads))
 }
 
-fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, threads: usize) -> Result<RunReport> {
+fn run_in_pool(
+    model: &Model,
+    state: &mut State,
+    observer: &mut dyn Observer,
+    threads: usize,
+) -> Result<RunReport> {
     let started = Instant::now();
     let mut ws = Workspace::new(model);
     let stored = model.stored_energy();
@@ -101,6 +106,9 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
     let end_step = (opt.t_end / opt.dt).round() as u64;
     let mut peak_kinetic: f64 = 0.0;
     let mut quiet_since: Option<f64> = None;
+    // The start sample: potentials of the start configuration, at rest.
+    forces::evaluate(model, &state.position, &mut state.crease_theta, &mut ws);
+    ledger.record(EnergySample::take(model, state, &ws, stored));
     let stop_reason = loop {
         step(model, state, &mut ws);
         let last = state.step >= end_step;
@@ -138,8 +146,18 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
 
 /// Fails with [`Error::Unstable`] naming the first non-finite particle or energy.
 fn check_finite(model: &Model, state: &State, sample: &EnergySample) -> Result<()> {
-    let bad_particle = state.position.iter().position(|x| !x.iter().all(|c| c.is_finite()));
-    let energies_ok = [sample.remaining, sample.strain, sample.kinetic, sample.damping].iter().all(|e| e.is_finite());
+    let bad_particle = state
+        .position
+        .iter()
+        .position(|x| !x.iter().all(|c| c.is_finite()));
+    let energies_ok = [
+        sample.remaining,
+        sample.strain,
+        sample.kinetic,
+        sample.damping,
+    ]
+    .iter()
+    .all(|e| e.is_finite());
     if bad_particle.is_none() && energies_ok {
         return Ok(());
     }

@@ -38,7 +38,12 @@ impl EnergySample {
         let remaining: f64 = ws.crease_energy.iter().sum();
         let strain: f64 = ws.bar_energy.iter().sum();
         let kinetic: f64 = 0.5
-            * state.velocity.iter().zip(&model.particle_mass).map(|(v, m)| m * v.norm_squared()).sum::<f64>();
+            * state
+                .velocity
+                .iter()
+                .zip(&model.particle_mass)
+                .map(|(v, m)| m * v.norm_squared())
+                .sum::<f64>();
         EnergySample {
             time: state.step.saturating_sub(1) as f64 * model.opt.dt,
             stored,

@@ -16,7 +16,12 @@ pub fn crease_angles(model: &Model, state: &State) -> Vec<f64> {
         .iter()
         .zip(&state.crease_theta)
         .map(|(n, &near)| {
-            let raw = dihedral(&x[n[0] as usize], &x[n[1] as usize], &x[n[2] as usize], &x[n[3] as usize]);
+            let raw = dihedral(
+                &x[n[0] as usize],
+                &x[n[1] as usize],
+                &x[n[2] as usize],
+                &x[n[3] as usize],
+            );
             unwrap_near(raw, near)
         })
         .collect()

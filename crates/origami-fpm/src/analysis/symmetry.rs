@@ -8,6 +8,10 @@ pub fn symmetry_deviation(model: &Model, theta: &[f64]) -> f64 {
     model
         .crease_symmetries
         .iter()
-        .flat_map(|perm| perm.iter().enumerate().map(move |(c, &img)| (theta[c] - theta[img as usize]).abs()))
+        .flat_map(|perm| {
+            perm.iter()
+                .enumerate()
+                .map(move |(c, &img)| (theta[c] - theta[img as usize]).abs())
+        })
         .fold(0.0, f64::max)
 }

@@ -23,8 +23,12 @@ pub fn forces(
     for (o, (e, th)) in energy.iter_mut().zip(theta.iter_mut()).enumerate() {
         let c = first + o;
         let [i, j, k, l] = model.crease_nodes[c];
-        let (raw, grad) =
-            dihedral_and_gradient(&x[i as usize], &x[j as usize], &x[k as usize], &x[l as usize]);
+        let (raw, grad) = dihedral_and_gradient(
+            &x[i as usize],
+            &x[j as usize],
+            &x[k as usize],
+            &x[l as usize],
+        );
         let t = unwrap_near(raw, *th);
         *th = t;
         let kl = model.crease_stiffness[c] * model.crease_length[c];

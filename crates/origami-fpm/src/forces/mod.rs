@@ -48,15 +48,21 @@ impl Workspace {
 
 /// Evaluates every element at `position`: fills `ws.slot_force`, the element energies, and
 /// advances the tracked crease angles `crease_theta`.
-pub fn evaluate(model: &Model, position: &[Vector3<f64>], crease_theta: &mut [f64], ws: &mut Workspace) {
+pub fn evaluate(
+    model: &Model,
+    position: &[Vector3<f64>],
+    crease_theta: &mut [f64],
+    ws: &mut Workspace,
+) {
     let nb = model.bars();
     let (bar_slots, crease_slots) = ws.slot_force.split_at_mut(2 * nb);
     let bar_work = |(c, (slots, energy)): (usize, (&mut [Vector3<f64>], &mut [f64]))| {
         bar::forces(model, position, c * CHUNK, slots, energy)
     };
-    let crease_work = |(c, ((slots, energy), theta)): (usize, ((&mut [Vector3<f64>], &mut [f64]), &mut [f64]))| {
-        crease::forces(model, position, c * CHUNK, slots, energy, theta)
-    };
+    let crease_work = |(c, ((slots, energy), theta)): (
+        usize,
+        ((&mut [Vector3<f64>], &mut [f64]), &mut [f64]),
+    )| { crease::forces(model, position, c * CHUNK, slots, energy, theta) };
     if ws.parallel {
         bar_slots
             .par_chunks_mut(2 * CHUNK)
@@ -70,7 +76,11 @@ pub fn evaluate(model: &Model, position: &[Vector3<f64>], crease_theta: &mut [f6
             .enumerate()
             .for_each(crease_work);
     } else {
-        bar_slots.chunks_mut(2 * CHUNK).zip(ws.bar_energy.chunks_mut(CHUNK)).enumerate().for_each(bar_work);
+        bar_slots
+            .chunks_mut(2 * CHUNK)
+            .zip(ws.bar_energy.chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(bar_work);
         crease_slots
             .chunks_mut(4 * CHUNK)
             .zip(ws.crease_energy.chunks_mut(CHUNK))

@@ -26,11 +26,17 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     let slot_force = &ws.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
-    let work = |(chunk, ((next, vel), power)): (usize, ((&mut [Vector3<f64>], &mut [Vector3<f64>]), &mut f64))| {
+    let work = |(chunk, ((next, vel), power)): (
+        usize,
+        ((&mut [Vector3<f64>], &mut [Vector3<f64>]), &mut f64),
+    )| {
         let mut p_sum = 0.0;
         for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
             let p = chunk * CHUNK + o;
-            let (a, b) = (model.particle_slot_start[p] as usize, model.particle_slot_start[p + 1] as usize);
+            let (a, b) = (
+                model.particle_slot_start[p] as usize,
+                model.particle_slot_start[p + 1] as usize,
+            );
             let mut f = Vector3::zeros();
             for &s in &model.particle_slots[a..b] {
                 f += slot_force[s as usize];

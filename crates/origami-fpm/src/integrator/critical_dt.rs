@@ -41,9 +41,24 @@ pub fn critical_dt(model: &Model) -> CriticalDt {
         let kl = model.crease_stiffness[c] * model.crease_length[c];
         omega2_creases = omega2_creases.max(kl * (1.0 / inertia(n[0]) + 1.0 / inertia(n[3])));
     }
-    let bound = |w2: f64| if w2 > 0.0 { 2.0 / w2.sqrt() } else { f64::INFINITY };
+    let bound = |w2: f64| {
+        if w2 > 0.0 {
+            2.0 / w2.sqrt()
+        } else {
+            f64::INFINITY
+        }
+    };
     let bars = bound(omega2_bars);
     let creases = bound(omega2_creases);
-    let damping = if model.opt.damping > 0.0 { 2.0 / model.opt.damping } else { f64::INFINITY };
-    CriticalDt { bars, creases, damping, value: bars.min(creases).min(damping) }
+    let damping = if model.opt.damping > 0.0 {
+        2.0 / model.opt.damping
+    } else {
+        f64::INFINITY
+    };
+    CriticalDt {
+        bars,
+        creases,
+        damping,
+        value: bars.min(creases).min(damping),
+    }
 }

@@ -53,12 +53,18 @@ pub struct PatternSpec {
 
 impl Default for PatternSpec {
     fn default() -> Self {
-        PatternSpec { kind: PatternKind::Resch, loops: Some(1), side: 0.03, initial_dihedral_deg: None, opening_deg: None }
+        PatternSpec {
+            kind: PatternKind::Resch,
+            loops: Some(1),
+            side: 0.03,
+            initial_dihedral_deg: None,
+            opening_deg: None,
+        }
     }
 }
 
 /// Default Y-crease opening of the fully folded Resch state, degrees.
-pub const DEFAULT_OPENING_DEG: f64 = 0.05;
+pub const DEFAULT_OPENING_DEG: f64 = 0.02;
 
 /// `[material]`: defaults are the paper's Ice paper (§4, app. D).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -76,7 +82,12 @@ pub struct Material {
 
 impl Default for Material {
     fn default() -> Self {
-        Material { youngs_modulus: 1.30e9, thickness: 0.9e-3, areal_density: 0.320, crease_stiffness: 0.102 }
+        Material {
+            youngs_modulus: 1.30e9,
+            thickness: 0.9e-3,
+            areal_density: 0.320,
+            crease_stiffness: 0.102,
+        }
     }
 }
 
@@ -149,19 +160,21 @@ impl Default for Solver {
 impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Scene::parse(&text, path)
     }
 
     /// Parses and validates scene text; `path` only labels messages.
     pub fn parse(text: &str, path: &Path) -> Result<Scene> {
         let scene: Scene = toml::from_str(text).map_err(|e| {
-            let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
             let message = e.message().trim().replace('\n', " ");
             Error::SceneSyntax {
                 path: path.to_path_buf(),
-                message: match line {
-                    Some(l) => format!("line {l}: {message}"),
+                message: match e.span() {
+                    Some(span) => format!("{}{message}", locate(text, span.start)),
                     None => message,
                 },
             }
@@ -176,9 +189,19 @@ impl Scene {
         positive("pattern.side", p.side)?;
         match p.kind {
             PatternKind::Resch => {
-                let loops = p.loops.ok_or_else(|| Error::field("pattern.loops", "missing", "a Resch pattern needs `loops` (>= 1)"))?;
+                let loops = p.loops.ok_or_else(|| {
+                    Error::field(
+                        "pattern.loops",
+                        "missing",
+                        "a Resch pattern needs `loops` (>= 1)",
+                    )
+                })?;
                 if loops == 0 {
-                    return Err(Error::field("pattern.loops", loops, "needs at least 1 loop"));
+                    return Err(Error::field(
+                        "pattern.loops",
+                        loops,
+                        "needs at least 1 loop",
+                    ));
                 }
                 let need = crate::pattern::resch::estimated_bytes(loops);
                 let have = available_memory();
@@ -186,21 +209,45 @@ impl Scene {
                     return Err(Error::field(
                         "pattern.loops",
                         loops,
-                        format!("needs about {} GiB but {} GiB are available; use fewer loops", need >> 30, have >> 30),
+                        format!(
+                            "needs about {} GiB but {} GiB are available; use fewer loops",
+                            need >> 30,
+                            have >> 30
+                        ),
                     ));
                 }
-                not_for("pattern.initial_dihedral_deg", p.initial_dihedral_deg, "resch")?;
+                not_for(
+                    "pattern.initial_dihedral_deg",
+                    p.initial_dihedral_deg,
+                    "resch",
+                )?;
                 if let Some(o) = p.opening_deg {
-                    range("pattern.opening_deg", o, 0.0, 10.0, "must be in (0, 10] degrees")?;
+                    range(
+                        "pattern.opening_deg",
+                        o,
+                        0.0,
+                        10.0,
+                        "must be in (0, 10] degrees",
+                    )?;
                 }
             }
             PatternKind::SimpleFold => {
                 not_for("pattern.loops", p.loops, "simple_fold")?;
                 not_for("pattern.opening_deg", p.opening_deg, "simple_fold")?;
                 let d = p.initial_dihedral_deg.ok_or_else(|| {
-                    Error::field("pattern.initial_dihedral_deg", "missing", "a simple fold needs its start dihedral in degrees")
+                    Error::field(
+                        "pattern.initial_dihedral_deg",
+                        "missing",
+                        "a simple fold needs its start dihedral in degrees",
+                    )
                 })?;
-                range("pattern.initial_dihedral_deg", d, 0.0, 360.0, "must be in (0, 360) degrees")?;
+                range(
+                    "pattern.initial_dihedral_deg",
+                    d,
+                    0.0,
+                    360.0,
+                    "must be in (0, 360) degrees",
+                )?;
             }
         }
         let m = &self.material;
@@ -211,7 +258,10 @@ impl Scene {
         let c = &self.creases;
         angle("creases.neutral_angle_deg", Some(c.neutral_angle_deg))?;
         angle("creases.axis_neutral_angle_deg", c.axis_neutral_angle_deg)?;
-        angle("creases.tuck_edge_neutral_angle_deg", c.tuck_edge_neutral_angle_deg)?;
+        angle(
+            "creases.tuck_edge_neutral_angle_deg",
+            c.tuck_edge_neutral_angle_deg,
+        )?;
         if let Some(k) = c.axis_stiffness {
             positive("creases.axis_stiffness", k)?;
         }
@@ -226,7 +276,11 @@ impl Scene {
         positive("solver.rest_window", s.rest_window)?;
         positive("solver.sample_interval", s.sample_interval)?;
         if !(s.damping.is_finite() && s.damping >= 0.0) {
-            return Err(Error::field("solver.damping", s.damping, "must be finite and >= 0 (1/s)"));
+            return Err(Error::field(
+                "solver.damping",
+                s.damping,
+                "must be finite and >= 0 (1/s)",
+            ));
         }
         if s.damping * s.dt >= 2.0 {
             return Err(Error::field(
@@ -241,6 +295,27 @@ impl Scene {
     /// Y-crease opening of the Resch start state, degrees.
     pub fn opening_deg(&self) -> f64 {
         self.pattern.opening_deg.unwrap_or(DEFAULT_OPENING_DEG)
+    }
+}
+
+/// "line N: `table.key`: " for a byte offset into scene text (the key when the offset is on
+/// a `key = value` line).
+fn locate(text: &str, offset: usize) -> String {
+    let offset = offset.min(text.len());
+    let line_no = text[..offset].matches('\n').count() + 1;
+    let line = text.lines().nth(line_no - 1).unwrap_or("").trim();
+    let table = text[..offset]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    match (line.split_once('='), table) {
+        (Some((key, _)), Some(t)) if !line.starts_with('[') => {
+            format!("line {line_no}: `{t}.{}`: ", key.trim())
+        }
+        (Some((key, _)), None) => format!("line {line_no}: `{}`: ", key.trim()),
+        _ => format!("line {line_no}: "),
     }
 }
 
@@ -262,16 +337,22 @@ fn range(field: &str, v: f64, lo: f64, hi: f64, reason: &str) -> Result<()> {
 
 fn angle(field: &str, v: Option<f64>) -> Result<()> {
     match v {
-        Some(v) if !(v.is_finite() && v > -180.0 && v < 360.0) => {
-            Err(Error::field(field, v, "must be a dihedral in degrees in (-180, 360); 180 = flat"))
-        }
+        Some(v) if !(v.is_finite() && v > -180.0 && v < 360.0) => Err(Error::field(
+            field,
+            v,
+            "must be a dihedral in degrees in (-180, 360); 180 = flat",
+        )),
         _ => Ok(()),
     }
 }
 
 fn not_for<T: std::fmt::Debug>(field: &str, v: Option<T>, kind: &str) -> Result<()> {
     match v {
-        Some(v) => Err(Error::field(field, format!("{v:?}"), format!("does not apply to pattern.kind = \"{kind}\"; remove it"))),
+        Some(v) => Err(Error::field(
+            field,
+            format!("{v:?}"),
+            format!("does not apply to pattern.kind = \"{kind}\"; remove it"),
+        )),
         None => Ok(()),
     }
 }

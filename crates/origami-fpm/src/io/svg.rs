@@ -16,10 +16,16 @@ pub fn crease_pattern_svg(model: &Model) -> String {
     let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     let scale = 800.0 / size;
     let margin = 20.0;
-    let (w, h) = ((hi[0] - lo[0]) * scale + 2.0 * margin, (hi[1] - lo[1]) * scale + 2.0 * margin + 30.0);
+    let (w, h) = (
+        (hi[0] - lo[0]) * scale + 2.0 * margin,
+        (hi[1] - lo[1]) * scale + 2.0 * margin + 30.0,
+    );
     let px = |i: u32| {
         let p = x[i as usize];
-        ((p.x - lo[0]) * scale + margin, (hi[1] - p.y) * scale + margin)
+        (
+            (p.x - lo[0]) * scale + margin,
+            (hi[1] - p.y) * scale + margin,
+        )
     };
     let mut s = String::new();
     let _ = writeln!(
@@ -38,8 +44,16 @@ pub fn crease_pattern_svg(model: &Model) -> String {
             Some(_) => "#ececec",
             None => "#ffffff",
         };
-        let pts: Vec<String> = tri.iter().map(|&v| px(v)).map(|(a, b)| format!("{a:.2},{b:.2}")).collect();
-        let _ = writeln!(s, r#"<polygon points="{}" fill="{fill}" stroke="none"/>"#, pts.join(" "));
+        let pts: Vec<String> = tri
+            .iter()
+            .map(|&v| px(v))
+            .map(|(a, b)| format!("{a:.2},{b:.2}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polygon points="{}" fill="{fill}" stroke="none"/>"#,
+            pts.join(" ")
+        );
     }
     let mut is_crease = std::collections::HashSet::new();
     for (c, n) in model.crease_nodes.iter().enumerate() {
@@ -63,7 +77,14 @@ pub fn crease_pattern_svg(model: &Model) -> String {
             );
         }
     }
-    let font = (0.25 * model.bar_rest_length.iter().cloned().fold(f64::MAX, f64::min) * scale).clamp(4.0, 14.0);
+    let font = (0.25
+        * model
+            .bar_rest_length
+            .iter()
+            .cloned()
+            .fold(f64::MAX, f64::min)
+        * scale)
+        .clamp(4.0, 14.0);
     for (t, &c) in model.tuck_centre.iter().enumerate() {
         let (a, b) = px(c);
         let _ = writeln!(

@@ -15,12 +15,15 @@ impl Model {
         scene.validate()?;
         let p = &scene.pattern;
         let pattern = match p.kind {
-            PatternKind::Resch => {
-                pattern::resch::build(p.loops.unwrap_or(1), p.side, scene.opening_deg().to_radians())?
-            }
-            PatternKind::SimpleFold => {
-                pattern::simple_fold::build(p.side, p.initial_dihedral_deg.unwrap_or(180.0).to_radians())
-            }
+            PatternKind::Resch => pattern::resch::build(
+                p.loops.unwrap_or(1),
+                p.side,
+                scene.opening_deg().to_radians(),
+            )?,
+            PatternKind::SimpleFold => pattern::simple_fold::build(
+                p.side,
+                p.initial_dihedral_deg.unwrap_or(180.0).to_radians(),
+            ),
         };
         Model::from_pattern(&pattern, scene)
     }
@@ -42,22 +45,29 @@ impl Model {
         let mut particle_mass = vec![0.0; np];
         for (pi, tri) in pattern.panels.iter().enumerate() {
             if tri.iter().any(|&v| v as usize >= np) {
-                return Err(Error::InvalidPattern(format!("panel {pi} names a particle beyond the {np} particles")));
+                return Err(Error::InvalidPattern(format!(
+                    "panel {pi} names a particle beyond the {np} particles"
+                )));
             }
             let [a, b, c] = tri.map(|v| flat[v as usize]);
             let area = 0.5 * (b - a).cross(&(c - a)).norm();
             if !(area > 0.0 && area.is_finite()) {
-                return Err(Error::InvalidPattern(format!("panel {pi} is degenerate (area {area:e} m^2)")));
+                return Err(Error::InvalidPattern(format!(
+                    "panel {pi} is degenerate (area {area:e} m^2)"
+                )));
             }
             panel_area.push(area);
             for k in 0..3 {
-                particle_mass[tri[k] as usize] += mat.areal_density * area / 3.0 * scene.solver.mass_scaling;
+                particle_mass[tri[k] as usize] +=
+                    mat.areal_density * area / 3.0 * scene.solver.mass_scaling;
                 let (u, v, w) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
                 edges.entry(edge_key(u, v)).or_default().push((pi, w));
             }
         }
         if let Some(p) = particle_mass.iter().position(|&m| m <= 0.0) {
-            return Err(Error::InvalidPattern(format!("particle {p} belongs to no panel")));
+            return Err(Error::InvalidPattern(format!(
+                "particle {p} belongs to no panel"
+            )));
         }
 
         let mut bar_nodes = Vec::with_capacity(edges.len());
@@ -67,7 +77,10 @@ impl Model {
         let mut crease_info = Vec::new();
         for (&(a, b), sides) in &edges {
             let len = (flat[a as usize] - flat[b as usize]).norm();
-            let tributary: f64 = sides.iter().map(|&(pi, _)| panel_area[pi] / (3.0 * len)).sum();
+            let tributary: f64 = sides
+                .iter()
+                .map(|&(pi, _)| panel_area[pi] / (3.0 * len))
+                .sum();
             bar_nodes.push([a, b]);
             bar_rest_length.push(len);
             bar_ea.push(mat.youngs_modulus * mat.thickness * tributary);
@@ -75,11 +88,15 @@ impl Model {
                 1 => {}
                 2 => {
                     let info = *pattern.creases.get(&(a, b)).ok_or_else(|| {
-                        Error::InvalidPattern(format!("edge {a}-{b} is shared by two panels but has no crease data"))
+                        Error::InvalidPattern(format!(
+                            "edge {a}-{b} is shared by two panels but has no crease data"
+                        ))
                     })?;
                     let (mut i, mut l) = (sides[0].1, sides[1].1);
                     let (j, k) = (a, b);
-                    let turn = (flat[k as usize] - flat[j as usize]).cross(&(flat[i as usize] - flat[j as usize])).z;
+                    let turn = (flat[k as usize] - flat[j as usize])
+                        .cross(&(flat[i as usize] - flat[j as usize]))
+                        .z;
                     let wants_positive = info.assignment == Assignment::Valley;
                     if (turn > 0.0) != wants_positive {
                         std::mem::swap(&mut i, &mut l);
@@ -87,12 +104,21 @@ impl Model {
                     crease_nodes.push([i, j, k, l]);
                     crease_info.push(info);
                 }
-                n => return Err(Error::InvalidPattern(format!("edge {a}-{b} is shared by {n} panels (non-manifold)"))),
+                n => {
+                    return Err(Error::InvalidPattern(format!(
+                        "edge {a}-{b} is shared by {n} panels (non-manifold)"
+                    )))
+                }
             }
         }
 
         let theta_of = |x: &[Vector3<f64>], n: &[u32; 4]| {
-            dihedral(&x[n[0] as usize], &x[n[1] as usize], &x[n[2] as usize], &x[n[3] as usize])
+            dihedral(
+                &x[n[0] as usize],
+                &x[n[1] as usize],
+                &x[n[2] as usize],
+                &x[n[3] as usize],
+            )
         };
         let c = &scene.creases;
         let nc = crease_nodes.len();
@@ -104,13 +130,16 @@ impl Model {
             crease_length.push((flat[n[1] as usize] - flat[n[2] as usize]).norm());
             let folded = theta_of(&pattern.folded, n);
             let (neutral, k) = match info.kind {
-                CreaseKind::Y | CreaseKind::Fold => (c.neutral_angle_deg.to_radians(), mat.crease_stiffness),
+                CreaseKind::Y | CreaseKind::Fold => {
+                    (c.neutral_angle_deg.to_radians(), mat.crease_stiffness)
+                }
                 CreaseKind::Axis => (
                     c.axis_neutral_angle_deg.map_or(folded, f64::to_radians),
                     c.axis_stiffness.unwrap_or(mat.crease_stiffness),
                 ),
                 CreaseKind::TuckEdge => (
-                    c.tuck_edge_neutral_angle_deg.map_or(folded, f64::to_radians),
+                    c.tuck_edge_neutral_angle_deg
+                        .map_or(folded, f64::to_radians),
                     c.tuck_edge_stiffness.unwrap_or(mat.crease_stiffness),
                 ),
             };
@@ -120,8 +149,11 @@ impl Model {
         }
 
         // Creases are keyed by their hinge; symmetries map hinges to hinges.
-        let hinge_index: BTreeMap<(u32, u32), u32> =
-            crease_nodes.iter().enumerate().map(|(ci, n)| (edge_key(n[1], n[2]), ci as u32)).collect();
+        let hinge_index: BTreeMap<(u32, u32), u32> = crease_nodes
+            .iter()
+            .enumerate()
+            .map(|(ci, n)| (edge_key(n[1], n[2]), ci as u32))
+            .collect();
         let crease_symmetries = pattern
             .symmetries
             .iter()
@@ -129,9 +161,14 @@ impl Model {
                 crease_nodes
                     .iter()
                     .map(|n| {
-                        hinge_index.get(&edge_key(perm[n[1] as usize], perm[n[2] as usize])).copied().ok_or_else(|| {
-                            Error::InvalidPattern("a pattern symmetry does not map creases to creases".into())
-                        })
+                        hinge_index
+                            .get(&edge_key(perm[n[1] as usize], perm[n[2] as usize]))
+                            .copied()
+                            .ok_or_else(|| {
+                                Error::InvalidPattern(
+                                    "a pattern symmetry does not map creases to creases".into(),
+                                )
+                            })
                     })
                     .collect::<Result<Vec<u32>>>()
             })
@@ -177,7 +214,13 @@ impl Model {
             bar_ea,
             crease_group: crease_info
                 .iter()
-                .map(|i| if i.kind == CreaseKind::Y { i.tuck } else { None })
+                .map(|i| {
+                    if i.kind == CreaseKind::Y {
+                        i.tuck
+                    } else {
+                        None
+                    }
+                })
                 .collect(),
             crease_tuck: crease_info.iter().map(|i| i.tuck).collect(),
             crease_kind: crease_info.iter().map(|i| i.kind).collect(),

@@ -24,7 +24,9 @@ pub fn tuck_count(loops: u32) -> u64 {
 /// A generous estimate of the memory a run of the n-loop pattern needs, bytes (about 4 KiB per
 /// tuck: 4 particles, 8 panels, 12 creases, 12 bars with their work buffers and build maps).
 pub fn estimated_bytes(loops: u32) -> u64 {
-    tuck_count(loops).saturating_add(12 * loops as u64).saturating_mul(4096)
+    tuck_count(loops)
+        .saturating_add(12 * loops as u64)
+        .saturating_mul(4096)
 }
 
 /// Hex ring of tuck (i, j): its distance from the centre tuck.
@@ -58,7 +60,9 @@ fn role((x, y): Lat) -> Option<Role> {
 fn folded_position(a: f64, p: Lat) -> Vector3<f64> {
     let s3 = 3f64.sqrt();
     match role(p).expect("every generated vertex has a role") {
-        Role::Centre(i, j) => flat_position(a, (3 * i, 3 * j)) / s3 - Vector3::new(0.0, 0.0, a / s3),
+        Role::Centre(i, j) => {
+            flat_position(a, (3 * i, 3 * j)) / s3 - Vector3::new(0.0, 0.0, a / s3)
+        }
         Role::Midpoint(i, j) => flat_position(a, (3 * i, 3 * j)) / s3,
     }
 }
@@ -67,7 +71,14 @@ fn folded_position(a: f64, p: Lat) -> Vector3<f64> {
 /// P30, Q90, P150, Q210, P270, Q330 (even index = edge midpoint P, odd = corner Q).
 fn tuck_boundary(i: i64, j: i64) -> [Lat; 6] {
     let (x, y) = (3 * i, 3 * j);
-    [(x + 1, y), (x, y + 2), (x - 1, y + 1), (x - 2, y), (x, y - 1), (x + 2, y - 2)]
+    [
+        (x + 1, y),
+        (x, y + 2),
+        (x - 1, y + 1),
+        (x - 2, y),
+        (x, y - 1),
+        (x + 2, y - 2),
+    ]
 }
 
 /// Rotation by −60° in lattice coordinates (u → u − v, v → u).
@@ -91,10 +102,18 @@ fn mirror((x, y): Lat) -> Lat {
 /// The opening moves each tuck's three edge midpoints outward from the tuck axis, along the
 /// bisector of the two fins they belong to, by `opening·a/(2√3)`: a fin's wing tip sits a/2
 /// from its Y crease and each of the two wings moves √3/2 of that distance out of the fin
-/// plane. It keeps the D3 symmetry and strains the bars only to second order in `opening`.
+/// plane. It keeps the D3 symmetry. It is not an isometry: the tuck half-edges shorten by
+/// about `shift/2`, which stores a strain energy ∝ opening² (≈ 0.6% of the spring energy at
+/// 0.05°, ≈ 0.1% at the default 0.02°) that the bars give back as vibration in the first steps; the energy ledger counts
+/// it from t = 0. (Projecting the pushed state back onto the bar lengths closes the opening
+/// again: the fully folded state is a singular point of the mechanism.)
 pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
     if loops == 0 {
-        return Err(Error::field("pattern.loops", loops, "needs at least 1 loop"));
+        return Err(Error::field(
+            "pattern.loops",
+            loops,
+            "needs at least 1 loop",
+        ));
     }
     let a = side;
     let n = loops as i64 - 1;
@@ -137,7 +156,11 @@ pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
     for (t, &(i, j)) in tucks_ij.iter().enumerate() {
         let t = t as u32;
         let c = id((3 * i, 3 * j), &mut coords);
-        tucks.push(Tuck { lattice: (i as i32, j as i32), ring: ring(i, j), centre: c });
+        tucks.push(Tuck {
+            lattice: (i as i32, j as i32),
+            ring: ring(i, j),
+            centre: c,
+        });
         let boundary = tuck_boundary(i, j);
         let b: Vec<u32> = boundary.iter().map(|&p| id(p, &mut coords)).collect();
         for k in 0..6 {
@@ -148,10 +171,21 @@ pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
             } else {
                 (CreaseKind::Y, Assignment::Valley)
             };
-            creases.insert(edge_key(c, b[k]), CreaseInfo { kind, assignment, tuck: Some(t) });
+            creases.insert(
+                edge_key(c, b[k]),
+                CreaseInfo {
+                    kind,
+                    assignment,
+                    tuck: Some(t),
+                },
+            );
             creases.insert(
                 edge_key(b[k], b[k1]),
-                CreaseInfo { kind: CreaseKind::TuckEdge, assignment: Assignment::Mountain, tuck: Some(t) },
+                CreaseInfo {
+                    kind: CreaseKind::TuckEdge,
+                    assignment: Assignment::Mountain,
+                    tuck: Some(t),
+                },
             );
             // The top triangle on the outer side of the half-edge b[k] → b[k1].
             let (p, q) = (boundary[k], boundary[k1]);
@@ -165,7 +199,11 @@ pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
         }
     }
     for tri in &top_triangles {
-        let ids = [id(tri[0], &mut coords), id(tri[1], &mut coords), id(tri[2], &mut coords)];
+        let ids = [
+            id(tri[0], &mut coords),
+            id(tri[1], &mut coords),
+            id(tri[2], &mut coords),
+        ];
         panels.push(ids);
     }
 
@@ -188,9 +226,22 @@ pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
 
     let mut symmetries = Vec::new();
     for map in [rot_120 as fn(Lat) -> Lat, mirror] {
-        let perm: Option<Vec<u32>> = coords.iter().map(|&p| index.get(&map(p)).copied()).collect();
-        symmetries.push(perm.ok_or_else(|| Error::InvalidPattern("Resch pattern is not D3-symmetric".into()))?);
+        let perm: Option<Vec<u32>> = coords
+            .iter()
+            .map(|&p| index.get(&map(p)).copied())
+            .collect();
+        symmetries.push(
+            perm.ok_or_else(|| Error::InvalidPattern("Resch pattern is not D3-symmetric".into()))?,
+        );
     }
 
-    Ok(Pattern { flat, initial, folded, panels, creases, tucks, symmetries })
+    Ok(Pattern {
+        flat,
+        initial,
+        folded,
+        panels,
+        creases,
+        tucks,
+        symmetries,
+    })
 }

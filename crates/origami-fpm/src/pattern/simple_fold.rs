@@ -21,7 +21,19 @@ pub fn build(side: f64, dihedral: f64) -> Pattern {
     let mut creases = BTreeMap::new();
     creases.insert(
         edge_key(1, 2),
-        CreaseInfo { kind: CreaseKind::Fold, assignment: Assignment::Valley, tuck: None },
+        CreaseInfo {
+            kind: CreaseKind::Fold,
+            assignment: Assignment::Valley,
+            tuck: None,
+        },
     );
-    Pattern { flat, folded: initial.clone(), initial, panels, creases, tucks: Vec::new(), symmetries: Vec::new() }
+    Pattern {
+        flat,
+        folded: initial.clone(),
+        initial,
+        panels,
+        creases,
+        tucks: Vec::new(),
+        symmetries: Vec::new(),
+    }
 }
