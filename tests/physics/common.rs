@@ -8,11 +8,13 @@ pub const PAPER_MASS_SCALING: f64 = 4.0e4;
 
 /// The n-loop Resch pattern with the paper's Ice paper, physical masses, Δt = 5 µs.
 pub fn resch(loops: u32) -> Scene {
-    let mut s = Scene::default();
-    s.pattern = PatternSpec {
-        kind: PatternKind::Resch,
-        loops: Some(loops),
-        ..PatternSpec::default()
+    let mut s = Scene {
+        pattern: PatternSpec {
+            kind: PatternKind::Resch,
+            loops: Some(loops),
+            ..PatternSpec::default()
+        },
+        ..Scene::default()
     };
     s.solver.threads = 1;
     s
@@ -29,13 +31,15 @@ pub fn resch_paper(loops: u32) -> Scene {
 
 /// The simple fold of side 30 mm opened to `initial_deg`.
 pub fn simple_fold(initial_deg: f64, neutral_deg: f64) -> Scene {
-    let mut s = Scene::default();
-    s.pattern = PatternSpec {
-        kind: PatternKind::SimpleFold,
-        loops: None,
-        side: 0.03,
-        initial_dihedral_deg: Some(initial_deg),
-        opening_deg: None,
+    let mut s = Scene {
+        pattern: PatternSpec {
+            kind: PatternKind::SimpleFold,
+            loops: None,
+            side: 0.03,
+            initial_dihedral_deg: Some(initial_deg),
+            opening_deg: None,
+        },
+        ..Scene::default()
     };
     s.creases.neutral_angle_deg = neutral_deg;
     s.solver.threads = 1;

@@ -9,7 +9,7 @@ fn gradient_matches_central_differences() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(7);
     let mut checked = 0;
     while checked < 2000 {
-        let mut p: [Vector3<f64>; 4] = std::array::from_fn(|_| {
+        let p: [Vector3<f64>; 4] = std::array::from_fn(|_| {
             Vector3::new(
                 rng.gen_range(-1.0..1.0),
                 rng.gen_range(-1.0..1.0),
@@ -24,7 +24,7 @@ fn gradient_matches_central_differences() {
             continue;
         }
         let (theta, grad) = dihedral_and_gradient(&p[0], &p[1], &p[2], &p[3]);
-        if theta < 0.05 || theta > std::f64::consts::TAU - 0.05 {
+        if !(0.05..=std::f64::consts::TAU - 0.05).contains(&theta) {
             continue;
         }
         let h = 1e-6;

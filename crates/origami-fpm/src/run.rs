@@ -107,7 +107,13 @@ fn run_in_pool(
     let mut peak_kinetic: f64 = 0.0;
     let mut quiet_since: Option<f64> = None;
     // The start sample: potentials of the start configuration, at rest.
-    forces::evaluate(model, &state.position, &mut state.crease_theta, &mut ws);
+    forces::evaluate(
+        model,
+        &state.position,
+        &mut state.crease_theta,
+        &mut state.crease_dir,
+        &mut ws,
+    );
     ledger.record(EnergySample::take(model, state, &ws, stored));
     let stop_reason = loop {
         step(model, state, &mut ws);

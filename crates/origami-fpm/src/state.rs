@@ -17,6 +17,9 @@ pub struct State {
     /// (creases) dihedral θ tracked continuously through the last force evaluation (at
     /// t_{n−1}), internal convention, rad; may leave [0, 2π) when a crease passes 0 or 2π.
     pub crease_theta: Vec<f64>,
+    /// (creases) (cos θ, sin θ) of `crease_theta`: lets the next evaluation find the change
+    /// of θ without a full atan2.
+    pub crease_dir: Vec<[f64; 2]>,
     /// Simulated time t_n = n·Δt, s.
     pub time: f64,
     /// Steps taken, n.
@@ -35,6 +38,11 @@ impl State {
             prev_position: model.particle_initial.clone(),
             velocity: vec![Vector3::zeros(); model.particles()],
             crease_theta: model.crease_initial.clone(),
+            crease_dir: model
+                .crease_initial
+                .iter()
+                .map(|t| [t.cos(), t.sin()])
+                .collect(),
             time: 0.0,
             step: 0,
             damping_work: 0.0,

@@ -2,34 +2,38 @@
 //! M = k·ℓ·(θ − θN), particle forces f = −M·∂θ/∂x. (App. C drops the ½ of U; we keep it so that
 //! M = ∂U/∂θ holds, and use the same U in the energy bookkeeping.)
 
-use super::dihedral::{dihedral_and_gradient, unwrap_near};
+use super::dihedral::tracked_dihedral_and_gradient;
 use crate::model::Model;
 use nalgebra::Vector3;
 
+/// The tracked angle of a run of creases: θ (rad) and (cos θ, sin θ), updated in place.
+pub struct Tracked<'a> {
+    /// (creases) θ, continuous in time, rad.
+    pub theta: &'a mut [f64],
+    /// (creases) (cos θ, sin θ).
+    pub dir: &'a mut [[f64; 2]],
+}
+
 /// Forces of creases `first..first + energy.len()` into their four slots each (i, j, k, l),
-/// their spring energies, and their tracked angles θ (updated in place).
+/// their spring energies, and their tracked angles.
 ///
-/// Temporary guard until panel contact exists: θ is tracked continuously (the 2π branch
-/// nearest the previous value), so a crease closing through 0 reads negative and its spring
-/// pushes it back open instead of wrapping to 2π and driving the panels through each other.
+/// Temporary guard until panel contact exists: θ is tracked continuously (previous θ plus its
+/// change over the step), so a crease closing through 0 reads negative and its spring pushes
+/// it back open instead of wrapping to 2π and driving the panels through each other.
 pub fn forces(
     model: &Model,
     x: &[Vector3<f64>],
     first: usize,
     slots: &mut [Vector3<f64>],
     energy: &mut [f64],
-    theta: &mut [f64],
+    tracked: Tracked,
 ) {
-    for (o, (e, th)) in energy.iter_mut().zip(theta.iter_mut()).enumerate() {
+    let angles = tracked.theta.iter_mut().zip(tracked.dir.iter_mut());
+    for (o, (e, (th, dir))) in energy.iter_mut().zip(angles).enumerate() {
         let c = first + o;
-        let [i, j, k, l] = model.crease_nodes[c];
-        let (raw, grad) = dihedral_and_gradient(
-            &x[i as usize],
-            &x[j as usize],
-            &x[k as usize],
-            &x[l as usize],
-        );
-        let t = unwrap_near(raw, *th);
+        let [i, j, k, l] = model.crease_nodes[c].map(|p| p as usize);
+        let (delta, grad) = tracked_dihedral_and_gradient(&x[i], &x[j], &x[k], &x[l], dir);
+        let t = *th + delta;
         *th = t;
         let kl = model.crease_stiffness[c] * model.crease_length[c];
         let dev = t - model.crease_neutral[c];

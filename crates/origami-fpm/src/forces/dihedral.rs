@@ -30,6 +30,23 @@ pub fn dihedral_and_gradient(
     xk: &Vector3<f64>,
     xl: &Vector3<f64>,
 ) -> (f64, [Vector3<f64>; 4]) {
+    let mut dir = [1.0, 0.0];
+    let (delta, grad) = tracked_dihedral_and_gradient(xi, xj, xk, xl, &mut dir);
+    (wrap(delta), grad)
+}
+
+/// Like [`dihedral_and_gradient`], but returns the change of θ since the direction
+/// `dir = (cos θ_prev, sin θ_prev)`, in (−π, π], and updates `dir` to the new θ. The change is
+/// the angle between two unit vectors; for the small changes of one time step a 4-term
+/// arctangent series replaces the far slower atan2 (error below 1e-17 rad).
+#[inline]
+pub fn tracked_dihedral_and_gradient(
+    xi: &Vector3<f64>,
+    xj: &Vector3<f64>,
+    xk: &Vector3<f64>,
+    xl: &Vector3<f64>,
+    dir: &mut [f64; 2],
+) -> (f64, [Vector3<f64>; 4]) {
     let r_ij = xi - xj;
     let r_kj = xk - xj;
     let r_kl = xk - xl;
@@ -37,14 +54,25 @@ pub fn dihedral_and_gradient(
     let n = r_kj.cross(&r_kl);
     let len_kj2 = r_kj.norm_squared();
     let len_kj = len_kj2.sqrt();
-    let theta = wrap(f64::atan2(len_kj * m.dot(&r_kl), m.dot(&n)));
+    let (y, x) = (len_kj * m.dot(&r_kl), m.dot(&n));
+    let r = (x * x + y * y).sqrt();
+    let (c, s) = (x / r, y / r);
+    let (cd, sd) = (c * dir[0] + s * dir[1], s * dir[0] - c * dir[1]);
+    let delta = if cd > 0.99995 {
+        let z = sd / cd;
+        let z2 = z * z;
+        z * (1.0 - z2 * (1.0 / 3.0 - z2 * (1.0 / 5.0 - z2 / 7.0)))
+    } else {
+        sd.atan2(cd)
+    };
+    *dir = [c, s];
     let gi = m * (len_kj / m.norm_squared());
     let gl = n * (-len_kj / n.norm_squared());
     let a = r_ij.dot(&r_kj) / len_kj2;
     let b = r_kl.dot(&r_kj) / len_kj2;
     let gj = gi * (a - 1.0) - gl * b;
     let gk = gl * (b - 1.0) - gi * a;
-    (theta, [gi, gj, gk, gl])
+    (delta, [gi, gj, gk, gl])
 }
 
 /// Maps an atan2 result from (−π, π] to [0, 2π).

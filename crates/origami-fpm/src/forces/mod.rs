@@ -47,22 +47,23 @@ impl Workspace {
 }
 
 /// Evaluates every element at `position`: fills `ws.slot_force`, the element energies, and
-/// advances the tracked crease angles `crease_theta`.
+/// advances the tracked crease angles `crease_theta` and their directions `crease_dir`.
 pub fn evaluate(
     model: &Model,
     position: &[Vector3<f64>],
     crease_theta: &mut [f64],
+    crease_dir: &mut [[f64; 2]],
     ws: &mut Workspace,
 ) {
     let nb = model.bars();
     let (bar_slots, crease_slots) = ws.slot_force.split_at_mut(2 * nb);
-    let bar_work = |(c, (slots, energy)): (usize, (&mut [Vector3<f64>], &mut [f64]))| {
+    let bar_work = |(c, (slots, energy)): (usize, BarChunk)| {
         bar::forces(model, position, c * CHUNK, slots, energy)
     };
-    let crease_work = |(c, ((slots, energy), theta)): (
-        usize,
-        ((&mut [Vector3<f64>], &mut [f64]), &mut [f64]),
-    )| { crease::forces(model, position, c * CHUNK, slots, energy, theta) };
+    let crease_work = |(c, (((slots, energy), theta), dir)): (usize, CreaseChunk)| {
+        let tracked = crease::Tracked { theta, dir };
+        crease::forces(model, position, c * CHUNK, slots, energy, tracked)
+    };
     if ws.parallel {
         bar_slots
             .par_chunks_mut(2 * CHUNK)
@@ -73,6 +74,7 @@ pub fn evaluate(
             .par_chunks_mut(4 * CHUNK)
             .zip(ws.crease_energy.par_chunks_mut(CHUNK))
             .zip(crease_theta.par_chunks_mut(CHUNK))
+            .zip(crease_dir.par_chunks_mut(CHUNK))
             .enumerate()
             .for_each(crease_work);
     } else {
@@ -85,7 +87,16 @@ pub fn evaluate(
             .chunks_mut(4 * CHUNK)
             .zip(ws.crease_energy.chunks_mut(CHUNK))
             .zip(crease_theta.chunks_mut(CHUNK))
+            .zip(crease_dir.chunks_mut(CHUNK))
             .enumerate()
             .for_each(crease_work);
     }
 }
+
+/// One work item of bars: their slots and energies.
+type BarChunk<'a> = (&'a mut [Vector3<f64>], &'a mut [f64]);
+/// One work item of creases: slots, energies, tracked θ and directions.
+type CreaseChunk<'a> = (
+    ((&'a mut [Vector3<f64>], &'a mut [f64]), &'a mut [f64]),
+    &'a mut [[f64; 2]],
+);

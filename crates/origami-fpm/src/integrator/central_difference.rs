@@ -14,7 +14,13 @@ use rayon::prelude::*;
 /// Advances `state` by one step of Δt = `model.opt.dt`.
 pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     // 1. Element forces at x_n into their slots.
-    forces::evaluate(model, &state.position, &mut state.crease_theta, ws);
+    forces::evaluate(
+        model,
+        &state.position,
+        &mut state.crease_theta,
+        &mut state.crease_dir,
+        ws,
+    );
 
     // 2. Gather each particle's slots, integrate, and take v_n = (x_{n+1} − x_{n−1})/(2Δt).
     let dt = model.opt.dt;
@@ -26,10 +32,7 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     let slot_force = &ws.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
-    let work = |(chunk, ((next, vel), power)): (
-        usize,
-        ((&mut [Vector3<f64>], &mut [Vector3<f64>]), &mut f64),
-    )| {
+    let work = |(chunk, ((next, vel), power)): (usize, ParticleChunk)| {
         let mut p_sum = 0.0;
         for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
             let p = chunk * CHUNK + o;
@@ -77,3 +80,9 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     state.step += 1;
     state.time = state.step as f64 * dt;
 }
+
+/// One work item of particles: next positions, velocities, and the chunk's damping power.
+type ParticleChunk<'a> = (
+    (&'a mut [Vector3<f64>], &'a mut [Vector3<f64>]),
+    &'a mut f64,
+);

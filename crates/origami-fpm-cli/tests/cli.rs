@@ -1,0 +1,190 @@
+//! The `origami-fpm` binary: run, check and pattern on real files; bad input exits non-zero
+//! with one line.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_origami-fpm"))
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("origami-fpm-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn stderr_line(out: &Output) -> String {
+    let text = String::from_utf8_lossy(&out.stderr).trim().to_string();
+    assert_eq!(text.lines().count(), 1, "one line on stderr, got: {text}");
+    text
+}
+
+#[test]
+fn run_writes_a_summary_with_the_documented_keys() {
+    let summary = tmp("simple.json");
+    let out = bin()
+        .args(["run", "--quiet", "--summary"])
+        .arg(&summary)
+        .arg(examples().join("simple-fold.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    for key in ["particles", "bars", "creases", "panels", "tucks"] {
+        assert!(json["model"][key].is_u64(), "model.{key}");
+    }
+    assert_eq!(json["model"]["creases"], 1);
+    for key in [
+        "dt",
+        "steps",
+        "sim_time",
+        "wall_time_s",
+        "threads",
+        "mass_scaling",
+    ] {
+        assert!(json["solver"][key].is_number(), "solver.{key}");
+    }
+    assert_eq!(json["solver"]["stop_reason"], "rest");
+    for key in [
+        "stored",
+        "released",
+        "remaining",
+        "strain",
+        "kinetic",
+        "damping",
+        "balance_error",
+    ] {
+        assert!(json["energy"][key].is_number(), "energy.{key}");
+    }
+    let crease = &json["creases"][0];
+    assert_eq!(crease["kind"], "fold");
+    assert!(crease["tuck"].is_null() && crease["ring"].is_null());
+    let d = crease["dihedral_deg"].as_f64().unwrap();
+    assert!((d - 104.05).abs() < 0.01, "final dihedral {d}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("stopped: rest"), "{stdout}");
+}
+
+#[test]
+fn resch_summary_names_tucks_and_rings() {
+    let summary = tmp("resch1.json");
+    let out = bin()
+        .args(["run", "--quiet", "--threads", "1", "--summary"])
+        .arg(&summary)
+        .arg(examples().join("resch-1-paper.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(json["model"]["tucks"], 1);
+    assert_eq!(json["solver"]["threads"], 1);
+    let creases = json["creases"].as_array().unwrap();
+    assert_eq!(creases.len(), 12);
+    let y: Vec<f64> = creases
+        .iter()
+        .filter(|c| c["kind"] == "y")
+        .map(|c| c["dihedral_deg"].as_f64().unwrap())
+        .collect();
+    assert_eq!(y.len(), 3);
+    for c in creases {
+        assert_eq!(c["tuck"], 0);
+        assert_eq!(c["ring"], 0);
+    }
+    // Paper's regime, θN = 90°, k = 0.02: α1 = 84.79° (tests/physics/fig5_study.rs).
+    for d in y {
+        assert!((d - 84.786).abs() < 0.01, "Y dihedral {d}");
+    }
+}
+
+#[test]
+fn check_prints_sizes_and_the_critical_step() {
+    let out = bin()
+        .args(["check", "--json"])
+        .arg(examples().join("resch-3-paper.toml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["model"]["particles"], 109);
+    assert_eq!(json["model"]["creases"], 228);
+    assert_eq!(json["model"]["tucks"], 19);
+    let dt = json["dt_critical"].as_f64().unwrap();
+    // Masses ×4e4 make the bars' critical step 200× the physical ~1.1e-5 s.
+    assert!(dt > 1e-3 && dt < 5e-3, "dt_critical {dt}");
+}
+
+#[test]
+fn pattern_writes_an_svg_with_every_crease() {
+    let svg = tmp("resch2.svg");
+    let out = bin()
+        .args(["pattern", "resch", "--loops", "2", "--svg"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    // 84 creases in red/blue, and 114 − 84 = 30 free edges in black.
+    let creases =
+        text.matches("stroke=\"#d62728\"").count() + text.matches("stroke=\"#1f77b4\"").count();
+    assert_eq!(creases, 84);
+    assert_eq!(text.matches("stroke=\"black\"").count(), 30);
+}
+
+#[test]
+fn bad_input_fails_with_one_line() {
+    let cases: [(&str, &str); 4] = [
+        (
+            "[pattern]\nkind = \"resch\"\nloops = 2\nside = 0.03\n[solver]\nbogus = 1\n",
+            "bogus",
+        ),
+        (
+            "[pattern]\nkind = \"resch\"\nloops = 0\nside = 0.03\n",
+            "pattern.loops",
+        ),
+        (
+            "[pattern]\nkind = \"resch\"\nloops = 2\nside = -0.03\n",
+            "pattern.side",
+        ),
+        ("this is not toml", "line 1"),
+    ];
+    for (i, (text, needle)) in cases.iter().enumerate() {
+        let path = tmp(&format!("bad{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = bin().arg("run").arg(&path).output().unwrap();
+        assert!(!out.status.success());
+        let line = stderr_line(&out);
+        assert!(line.contains(needle), "{needle}: {line}");
+    }
+    let out = bin().args(["run", "/nonexistent.toml"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(stderr_line(&out).contains("/nonexistent.toml"));
+    let out = bin().args(["run"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    stderr_line(&out);
+    let out = bin()
+        .args(["pattern", "resch", "--loops", "0", "--svg", "/tmp/x.svg"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(stderr_line(&out).contains("pattern.loops"));
+}
