@@ -51,6 +51,7 @@ fn papers_regime_final_shape_depends_on_the_neutral_angle_only() {
                 finals.push(alpha1(resch_paper(1), mu, k, neutral));
             }
         }
+        eprintln!("paper's regime, thetaN = {neutral}: alpha1 over (mu, k) = {finals:.4?}");
         let s = spread(&finals);
         assert!(
             s < 0.1,
@@ -75,12 +76,14 @@ fn physical_masses_keep_the_claim_at_60_but_not_at_120_degrees() {
         alpha1(resch(1), 0.8, 0.005, 60.0),
         alpha1(resch(1), 0.8, 0.08, 60.0),
     ];
+    eprintln!("physical masses, thetaN = 60: alpha1 = {at60:.4?}");
     assert!(spread(&at60) < 0.1, "thetaN = 60: {at60:?}");
     // θN = 120°: μ and k pick the equilibrium.
     let soft = alpha1(resch(1), 0.8, 0.005, 120.0);
     let stiff = alpha1(resch(1), 0.8, 0.08, 120.0);
     let light_damping = alpha1(resch(1), 0.2, 0.02, 120.0);
     let heavy_damping = alpha1(resch(1), 1.6, 0.02, 120.0);
+    eprintln!("physical masses, thetaN = 120: k=0.005 {soft:.4}, k=0.08 {stiff:.4}, mu=0.2 {light_damping:.4}, mu=1.6 {heavy_damping:.4}");
     assert!((soft - 113.94).abs() < 0.05, "k = 0.005: {soft}°");
     assert!((stiff - 156.99).abs() < 0.05, "k = 0.08: {stiff}°");
     assert!(
