@@ -1,5 +1,6 @@
 # The project's commands, in one place. CI runs `make test` (.ci/run).
 CARGO ?= cargo
+SHELL := /bin/bash
 
 .PHONY: demo test bench
 
@@ -16,7 +17,8 @@ test:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
-	$(CARGO) test --release --workspace
+	set -o pipefail; $(CARGO) test --release --workspace 2>&1 | tee target/test.log
+	@awk '/^test result:/ {p += $$4; f += $$6} END {printf "tests: %d passed, %d failed\n", p, f}' target/test.log
 
 # Criterion benchmarks of one time step (1-, 3-, 8-loop Resch).
 bench:

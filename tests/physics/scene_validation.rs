@@ -88,3 +88,22 @@ fn every_example_scene_builds() {
     }
     assert!(count >= 3, "{count} example scenes");
 }
+
+#[test]
+fn a_time_step_far_above_critical_is_an_unstable_error() {
+    let mut scene = crate::common::simple_fold(1.0, 104.05);
+    scene.solver.dt = 2e-4; // critical step 1.6e-5 s
+    let model = Model::build(&scene).unwrap();
+    let crit = origami_fpm::integrator::critical_dt(&model).value;
+    assert!((crit - 1.569e-5).abs() < 1e-7, "critical dt {crit:e}");
+    let mut state = origami_fpm::State::new(&model);
+    match origami_fpm::run(&model, &mut state, &mut origami_fpm::NoObserver) {
+        Err(Error::Unstable {
+            step, suggested_dt, ..
+        }) => {
+            assert!(step > 0);
+            assert!((suggested_dt - 0.5 * crit).abs() < 1e-12);
+        }
+        other => panic!("expected an instability, got {other:?}"),
+    }
+}

@@ -188,3 +188,61 @@ fn bad_input_fails_with_one_line() {
     assert!(!out.status.success());
     assert!(stderr_line(&out).contains("pattern.loops"));
 }
+
+#[test]
+fn ctrl_c_stops_cleanly_with_a_summary() {
+    let summary = tmp("interrupted.json");
+    let child = bin()
+        .args(["run", "--quiet", "--summary"])
+        .arg(&summary)
+        .arg(examples().join("resch-3-physical.toml"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let started = std::time::Instant::now();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        started.elapsed().as_secs_f64() < 2.0,
+        "took {:?} to stop",
+        started.elapsed()
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(json["solver"]["stop_reason"], "interrupted");
+    let t = json["solver"]["sim_time"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 20.0, "stopped at t = {t}");
+}
+
+#[test]
+fn an_unstable_time_step_stops_with_one_line_not_nan() {
+    let scene = tmp("unstable.toml");
+    let text = std::fs::read_to_string(examples().join("simple-fold.toml")).unwrap();
+    std::fs::write(&scene, text.replace("dt = 5e-6 ", "dt = 2e-4 ")).unwrap();
+    let summary = tmp("unstable.json");
+    let out = bin()
+        .args(["run", "--quiet", "--summary"])
+        .arg(&summary)
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let line = stderr_line(&out);
+    assert!(
+        line.contains("unstable at step") && line.contains("solver.dt"),
+        "{line}"
+    );
+    assert!(!summary.exists(), "no summary with non-finite numbers");
+}
