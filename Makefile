@@ -17,8 +17,9 @@ test:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
-	set -o pipefail; $(CARGO) test --release --workspace 2>&1 | tee target/test.log
-	@awk '/^test result:/ {p += $$4; f += $$6} END {printf "tests: %d passed, %d failed\n", p, f}' target/test.log
+	set -o pipefail; $(CARGO) test --release --workspace 2>&1 | tee .test.log
+	@awk '/^test result:/ {p += $$4; f += $$6} END {printf "tests: %d passed, %d failed\n", p, f}' .test.log
+	@rm -f .test.log
 
 # Criterion benchmarks of one time step (1-, 3-, 8-loop Resch).
 bench:

@@ -17,11 +17,7 @@ fn one_and_two_threads_agree_to_the_bit() {
         finals.push((state, report.final_energy()));
     }
     let (a, b) = (&finals[0], &finals[1]);
-    let moved =
-        a.0.position
-            .iter()
-            .zip(&a.0.prev_position)
-            .any(|(x, y)| x != y);
+    let moved = a.0.position.iter().zip(&a.0.prev_position).any(|(x, y)| x != y);
     assert!(moved, "the run did not move");
     for (p, (x, y)) in a.0.position.iter().zip(&b.0.position).enumerate() {
         for d in 0..3 {

@@ -18,8 +18,7 @@ fn gradient_matches_central_differences() {
         });
         // Keep configurations non-degenerate: panels with a decent area, θ away from the
         // 0/2π cut of the atan2 branch.
-        let area =
-            |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| (b - a).cross(&(c - a)).norm();
+        let area = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| (b - a).cross(&(c - a)).norm();
         if area(p[0], p[1], p[2]) < 0.1 || area(p[3], p[2], p[1]) < 0.1 {
             continue;
         }

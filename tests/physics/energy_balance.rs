@@ -17,10 +17,7 @@ fn one_loop_balances_in_the_papers_regime() {
     s.solver.t_end = 40.0;
     let (err, released) = balance(&s);
     assert!(err < 5e-3, "balance error {err:e}");
-    assert!(
-        released > 0.5,
-        "only {released} of the stored energy released"
-    );
+    assert!(released > 0.5, "only {released} of the stored energy released");
 }
 
 #[test]
@@ -29,10 +26,7 @@ fn three_loops_balance_in_the_papers_regime() {
     s.solver.t_end = 40.0;
     let (err, released) = balance(&s);
     assert!(err < 5e-3, "balance error {err:e}");
-    assert!(
-        released > 0.5,
-        "only {released} of the stored energy released"
-    );
+    assert!(released > 0.5, "only {released} of the stored energy released");
 }
 
 #[test]
@@ -41,10 +35,7 @@ fn one_loop_balances_with_physical_masses() {
     s.solver.t_end = 4.0;
     let (err, released) = balance(&s);
     assert!(err < 5e-3, "balance error {err:e}");
-    assert!(
-        released > 0.5,
-        "only {released} of the stored energy released"
-    );
+    assert!(released > 0.5, "only {released} of the stored energy released");
 }
 
 #[test]
@@ -53,8 +44,5 @@ fn three_loops_balance_with_physical_masses() {
     s.solver.t_end = 2.0;
     let (err, released) = balance(&s);
     assert!(err < 5e-3, "balance error {err:e}");
-    assert!(
-        released > 0.5,
-        "only {released} of the stored energy released"
-    );
+    assert!(released > 0.5, "only {released} of the stored energy released");
 }

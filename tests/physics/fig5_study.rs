@@ -1,10 +1,10 @@
 //! The paper's Fig. 5 study on the 1-loop unit: does the final Y-crease dihedral α1 depend on
 //! the damping μ and the crease stiffness k, or only on the neutral angle θN?
 //!
-//! Measured (README, "What the paper's Fig. 5 claim holds for"): in the paper's regime α1
-//! depends only on θN (μ, k change it by < 0.01°). With physical masses it holds for
-//! θN = 60° and 90°, but at θN = 120° the ballistic unfolding lands in one of two equilibria
-//! (α1 ≈ 113.9° or ≈ 157.0°) depending on μ and k.
+//! Measured (README, "Inertia regimes"): in the paper's regime α1 depends only on θN (μ, k
+//! change it by < 0.01°). With physical masses it holds for θN = 60° and 90°, but at
+//! θN = 120° the ballistic unfolding is bistable (α1 ≈ 113.9° or ≈ 157.0°), and which state
+//! it reaches flips with μ, k and even Δt.
 
 use crate::common::{resch, resch_paper};
 use origami_fpm::analysis::crease_angles;
@@ -30,15 +30,13 @@ fn alpha1(mut scene: Scene, mu: f64, k: f64, neutral: f64) -> f64 {
         .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
         .map(|c| theta[c].to_degrees())
         .collect();
-    let spread =
-        y.iter().cloned().fold(f64::MIN, f64::max) - y.iter().cloned().fold(f64::MAX, f64::min);
+    let spread = y.iter().cloned().fold(f64::MIN, f64::max) - y.iter().cloned().fold(f64::MAX, f64::min);
     assert!(spread < 0.01, "Y creases of the unit disagree by {spread}°");
     y.iter().sum::<f64>() / y.len() as f64
 }
 
 fn spread(values: &[f64]) -> f64 {
-    values.iter().cloned().fold(f64::MIN, f64::max)
-        - values.iter().cloned().fold(f64::MAX, f64::min)
+    values.iter().cloned().fold(f64::MIN, f64::max) - values.iter().cloned().fold(f64::MAX, f64::min)
 }
 
 #[test]
@@ -61,10 +59,7 @@ fn papers_regime_final_shape_depends_on_the_neutral_angle_only() {
     }
     // θN decides the shape: measured α1 = 55.85°, 84.79°, 113.94°.
     for (got, want) in per_neutral.iter().zip([55.845, 84.786, 113.943]) {
-        assert!(
-            (got - want).abs() < 0.05,
-            "alpha1 = {got}°, measured before {want}°"
-        );
+        assert!((got - want).abs() < 0.05, "alpha1 = {got}°, measured before {want}°");
     }
 }
 
@@ -78,20 +73,19 @@ fn physical_masses_keep_the_claim_at_60_but_not_at_120_degrees() {
     ];
     eprintln!("physical masses, thetaN = 60: alpha1 = {at60:.4?}");
     assert!(spread(&at60) < 0.1, "thetaN = 60: {at60:?}");
-    // θN = 120°: μ and k pick the equilibrium.
-    let soft = alpha1(resch(1), 0.8, 0.005, 120.0);
-    let stiff = alpha1(resch(1), 0.8, 0.08, 120.0);
-    let light_damping = alpha1(resch(1), 0.2, 0.02, 120.0);
-    let heavy_damping = alpha1(resch(1), 1.6, 0.02, 120.0);
-    eprintln!("physical masses, thetaN = 120: k=0.005 {soft:.4}, k=0.08 {stiff:.4}, mu=0.2 {light_damping:.4}, mu=1.6 {heavy_damping:.4}");
-    assert!((soft - 113.94).abs() < 0.05, "k = 0.005: {soft}°");
-    assert!((stiff - 156.99).abs() < 0.05, "k = 0.08: {stiff}°");
+    // θN = 120°: the ballistic unfolding is bistable. It ends in the paper-regime state
+    // (113.94°) or in a second one (156.99°, axis creases at 97.6°), and which one is close to
+    // chaotic in μ, k and Δt (README). Measured at Δt = 5 µs: (μ, k) = (0.2, 0.02) → 113.94°,
+    // (0.8, 0.02) → 156.99°.
+    let first = alpha1(resch(1), 0.2, 0.02, 120.0);
+    let second = alpha1(resch(1), 0.8, 0.02, 120.0);
+    eprintln!("physical masses, thetaN = 120: (0.2, 0.02) {first:.4}, (0.8, 0.02) {second:.4}");
+    for a in [first, second] {
+        let near = [113.943, 156.993].iter().any(|e| (a - e).abs() < 0.05);
+        assert!(near, "alpha1 = {a}° is neither equilibrium");
+    }
     assert!(
-        (light_damping - 113.94).abs() < 0.05,
-        "mu = 0.2: {light_damping}°"
-    );
-    assert!(
-        (heavy_damping - 156.99).abs() < 0.05,
-        "mu = 1.6: {heavy_damping}°"
+        (first - second).abs() > 40.0,
+        "both runs reached the same equilibrium: {first}°, {second}°"
     );
 }

@@ -2,10 +2,12 @@
 //! the spec. Run optimized: `cargo test --release`.
 
 mod common;
+mod contact;
 mod determinism;
 mod dihedral_gradient;
 mod energy_balance;
 mod fig5_study;
+mod intersection;
 mod resch_geometry;
 mod scene_validation;
 mod simple_fold;

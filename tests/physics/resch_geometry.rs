@@ -38,10 +38,7 @@ fn folded_state_is_isometric_with_the_spec_dihedrals() {
         for (b, e) in m.bar_nodes.iter().enumerate() {
             let folded = (p.folded[e[0] as usize] - p.folded[e[1] as usize]).norm();
             let rel = (folded - m.bar_rest_length[b]).abs() / m.bar_rest_length[b];
-            assert!(
-                rel < 1e-12,
-                "{n} loops, bar {b}: relative length error {rel:e}"
-            );
+            assert!(rel < 1e-12, "{n} loops, bar {b}: relative length error {rel:e}");
         }
         for c in 0..m.creases() {
             let expected = match m.crease_kind[c] {
@@ -66,10 +63,7 @@ fn folded_state_is_isometric_with_the_spec_dihedrals() {
             .filter(|t| !t.iter().any(|v| m.tuck_centre.contains(v)));
         for t in tops {
             let [a, b, c] = t.map(|v| p.folded[v as usize]);
-            assert!(
-                (b - a).cross(&(c - a)).z > 0.0,
-                "{n} loops: a top triangle faces down"
-            );
+            assert!((b - a).cross(&(c - a)).z > 0.0, "{n} loops: a top triangle faces down");
         }
     }
 }
@@ -81,16 +75,11 @@ fn opening_sets_every_y_crease_near_the_requested_angle() {
     let m = Model::build(&scene).unwrap();
     for c in (0..m.creases()).filter(|&c| m.crease_kind[c] == CreaseKind::Y) {
         let got = m.crease_initial[c].to_degrees();
-        assert!(
-            (got - 0.1).abs() < 0.02,
-            "Y crease {c} opens to {got}°, asked 0.1°"
-        );
+        assert!((got - 0.1).abs() < 0.02, "Y crease {c} opens to {got}°, asked 0.1°");
     }
     // The other creases stay at their folded angles to first order.
     for c in (0..m.creases()).filter(|&c| m.crease_kind[c] != CreaseKind::Y) {
-        let dev = (m.crease_initial[c] - m.crease_neutral[c])
-            .to_degrees()
-            .abs();
+        let dev = (m.crease_initial[c] - m.crease_neutral[c]).to_degrees().abs();
         assert!(dev < 0.1, "crease {c} moved {dev}° from its folded angle");
     }
 }
@@ -101,10 +90,6 @@ fn tucks_are_numbered_by_ring() {
     assert!(m.tuck_ring.windows(2).all(|w| w[0] <= w[1]));
     for r in 0..4u32 {
         let count = m.tuck_ring.iter().filter(|&&x| x == r).count();
-        assert_eq!(
-            count,
-            if r == 0 { 1 } else { 6 * r as usize },
-            "tucks in ring {r}"
-        );
+        assert_eq!(count, if r == 0 { 1 } else { 6 * r as usize }, "tucks in ring {r}");
     }
 }

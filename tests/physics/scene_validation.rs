@@ -11,9 +11,7 @@ const BASE: &str = "[pattern]\nkind = \"resch\"\nloops = 2\nside = 0.03\n";
 
 #[test]
 fn unknown_keys_are_named() {
-    let e = parse(&format!("{BASE}[solver]\ndtt = 1e-5\n"))
-        .unwrap_err()
-        .to_string();
+    let e = parse(&format!("{BASE}[solver]\ndtt = 1e-5\n")).unwrap_err().to_string();
     assert!(e.contains("dtt") && e.contains("line 6"), "{e}");
     let e = parse(&format!("{BASE}[solvr]\n")).unwrap_err().to_string();
     assert!(e.contains("solvr"), "{e}");
@@ -24,25 +22,13 @@ fn unknown_keys_are_named() {
 fn bad_values_name_their_field() {
     for (extra, field) in [
         ("[material]\nthickness = -1.0\n", "material.thickness"),
-        (
-            "[material]\nyoungs_modulus = 0.0\n",
-            "material.youngs_modulus",
-        ),
-        (
-            "[material]\nareal_density = nan\n",
-            "material.areal_density",
-        ),
-        (
-            "[material]\ncrease_stiffness = inf\n",
-            "material.crease_stiffness",
-        ),
+        ("[material]\nyoungs_modulus = 0.0\n", "material.youngs_modulus"),
+        ("[material]\nareal_density = nan\n", "material.areal_density"),
+        ("[material]\ncrease_stiffness = inf\n", "material.crease_stiffness"),
         ("[solver]\ndt = -1e-5\n", "solver.dt"),
         ("[solver]\nmass_scaling = 0.0\n", "solver.mass_scaling"),
         ("[solver]\ndamping = -0.1\n", "solver.damping"),
-        (
-            "[creases]\nneutral_angle_deg = 400.0\n",
-            "creases.neutral_angle_deg",
-        ),
+        ("[creases]\nneutral_angle_deg = 400.0\n", "creases.neutral_angle_deg"),
     ] {
         let e = parse(&format!("{BASE}{extra}")).unwrap_err().to_string();
         assert!(e.contains(field), "{field}: {e}");
@@ -98,9 +84,7 @@ fn a_time_step_far_above_critical_is_an_unstable_error() {
     assert!((crit - 1.569e-5).abs() < 1e-7, "critical dt {crit:e}");
     let mut state = origami_fpm::State::new(&model);
     match origami_fpm::run(&model, &mut state, &mut origami_fpm::NoObserver) {
-        Err(Error::Unstable {
-            step, suggested_dt, ..
-        }) => {
+        Err(Error::Unstable { step, suggested_dt, .. }) => {
             assert!(step > 0);
             assert!((suggested_dt - 0.5 * crit).abs() < 1e-12);
         }

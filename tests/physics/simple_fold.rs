@@ -13,8 +13,7 @@ impl Observer for Trace {
     fn observe(&mut self, model: &Model, state: &State, sample: &EnergySample) -> Flow {
         let n = model.crease_nodes[0].map(|p| p as usize);
         let x: Vec<Vector3<f64>> = n.iter().map(|&p| state.prev_position[p]).collect();
-        self.0
-            .push((sample.time, dihedral(&x[0], &x[1], &x[2], &x[3])));
+        self.0.push((sample.time, dihedral(&x[0], &x[1], &x[2], &x[3])));
         Flow::Continue
     }
 }
@@ -55,8 +54,7 @@ fn small_oscillation_period_matches_the_free_hinge() {
     let h = side * 3f64.sqrt() / 2.0;
     let half = neutral.to_radians() / 2.0;
     let inertia = m * h * h * (half.sin().powi(2) / 3.0 + half.cos().powi(2) / 2.0);
-    let period =
-        2.0 * std::f64::consts::PI * (inertia / (scene.material.crease_stiffness * side)).sqrt();
+    let period = 2.0 * std::f64::consts::PI * (inertia / (scene.material.crease_stiffness * side)).sqrt();
 
     let mut state = State::new(&model);
     let mut trace = Trace(Vec::new());
@@ -69,11 +67,7 @@ fn small_oscillation_period_matches_the_free_hinge() {
         .filter(|w| w[0].1 < target && w[1].1 >= target)
         .map(|w| w[0].0 + (target - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
         .collect();
-    assert!(
-        crossings.len() >= 5,
-        "only {} periods seen",
-        crossings.len()
-    );
+    assert!(crossings.len() >= 5, "only {} periods seen", crossings.len());
     let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     let rel = (measured - period).abs() / period;
     assert!(
@@ -101,20 +95,8 @@ fn total_energy_is_conserved_without_damping() {
         .map(|s| (s.total() - e0).abs())
         .fold(0.0, f64::max);
     assert!(e0 > 0.0);
-    assert!(
-        worst / e0 < 1e-3,
-        "energy drift {:.3e} of {e0:.3e} J",
-        worst
-    );
+    assert!(worst / e0 < 1e-3, "energy drift {:.3e} of {e0:.3e} J", worst);
     // and it really swings: the crease passes its neutral angle many times.
-    let max_kinetic = report
-        .energy
-        .history
-        .iter()
-        .map(|s| s.kinetic)
-        .fold(0.0, f64::max);
-    assert!(
-        max_kinetic > 0.5 * e0,
-        "max kinetic {max_kinetic:e} of {e0:e}"
-    );
+    let max_kinetic = report.energy.history.iter().map(|s| s.kinetic).fold(0.0, f64::max);
+    assert!(max_kinetic > 0.5 * e0, "max kinetic {max_kinetic:e} of {e0:e}");
 }

@@ -33,6 +33,9 @@ enum Command {
         /// Write the full summary as JSON here.
         #[arg(long)]
         summary: Option<PathBuf>,
+        /// Write the final state (positions, panels) as JSON here.
+        #[arg(long)]
+        state: Option<PathBuf>,
         /// Worker threads (overrides solver.threads; 0 = all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -98,6 +101,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
         Command::Run {
             scene,
             summary: summary_path,
+            state: state_path,
             threads,
             quiet,
         } => {
@@ -120,6 +124,10 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                 let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
                 write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
             }
+            if let Some(path) = state_path {
+                let text = serde_json::to_string(&summary::state_json(&model, &state)).map_err(|e| e.to_string())?;
+                write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
+            }
             print_run(&json);
             Ok(if report.stop_reason == StopReason::Interrupted {
                 ExitCode::from(130)
@@ -140,10 +148,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                     "dt_critical_creases": dt.creases,
                     "stored_energy": model.stored_energy(),
                 });
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
-                );
+                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
             } else {
                 let kind = match scene.pattern.kind {
                     PatternKind::Resch => {
@@ -177,19 +182,13 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Pattern {
-            kind:
-                PatternCommand::Resch {
-                    loops,
-                    side,
-                    svg: out,
-                },
+            kind: PatternCommand::Resch { loops, side, svg: out },
         } => {
             let mut scene = Scene::default();
             scene.pattern.loops = Some(loops);
             scene.pattern.side = side;
             let model = Model::build(&scene).map_err(|e| e.to_string())?;
-            write_atomic(&out, svg::crease_pattern_svg(&model).as_bytes())
-                .map_err(|e| e.to_string())?;
+            write_atomic(&out, svg::crease_pattern_svg(&model).as_bytes()).map_err(|e| e.to_string())?;
             println!(
                 "wrote {} ({} tucks, {} creases)",
                 out.display(),
@@ -221,6 +220,14 @@ fn print_run(json: &serde_json::Value) {
         e["kinetic"].as_f64().unwrap_or(0.0),
         e["damping"].as_f64().unwrap_or(0.0),
         e["balance_error"].as_f64().unwrap_or(0.0)
+    );
+    let c = &json["contact"];
+    println!(
+        "contact: mode {}, layers {}, {} events, max penetration {:.3e} m",
+        c["mode"].as_str().unwrap_or("?"),
+        c["layers"],
+        c["events"],
+        c["max_penetration"].as_f64().unwrap_or(0.0)
     );
     let creases = json["creases"].as_array().cloned().unwrap_or_default();
     let mut by_kind: std::collections::BTreeMap<String, (f64, f64)> = Default::default();

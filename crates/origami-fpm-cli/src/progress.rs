@@ -40,11 +40,7 @@ impl Observer for Progress {
         if self.interrupted.load(Ordering::SeqCst) {
             return Flow::Stop;
         }
-        if self.draw
-            && self
-                .last
-                .is_none_or(|t| t.elapsed() > Duration::from_millis(100))
-        {
+        if self.draw && self.last.is_none_or(|t| t.elapsed() > Duration::from_millis(100)) {
             self.last = Some(Instant::now());
             let frac = (sample.time / self.t_end).clamp(0.0, 1.0);
             let filled = (frac * 30.0) as usize;

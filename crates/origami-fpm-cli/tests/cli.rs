@@ -27,31 +27,22 @@ fn stderr_line(out: &Output) -> String {
 #[test]
 fn run_writes_a_summary_with_the_documented_keys() {
     let summary = tmp("simple.json");
+    let state = tmp("simple-state.json");
     let out = bin()
         .args(["run", "--quiet", "--summary"])
         .arg(&summary)
+        .arg("--state")
+        .arg(&state)
         .arg(examples().join("simple-fold.toml"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
     for key in ["particles", "bars", "creases", "panels", "tucks"] {
         assert!(json["model"][key].is_u64(), "model.{key}");
     }
     assert_eq!(json["model"]["creases"], 1);
-    for key in [
-        "dt",
-        "steps",
-        "sim_time",
-        "wall_time_s",
-        "threads",
-        "mass_scaling",
-    ] {
+    for key in ["dt", "steps", "sim_time", "wall_time_s", "threads", "mass_scaling"] {
         assert!(json["solver"][key].is_number(), "solver.{key}");
     }
     assert_eq!(json["solver"]["stop_reason"], "rest");
@@ -66,6 +57,16 @@ fn run_writes_a_summary_with_the_documented_keys() {
     ] {
         assert!(json["energy"][key].is_number(), "energy.{key}");
     }
+    assert_eq!(json["contact"]["mode"], "off");
+    assert_eq!(json["contact"]["events"], 0);
+    assert!(json["energy"]["contact"].is_number());
+    let st: serde_json::Value = serde_json::from_slice(&std::fs::read(&state).unwrap()).unwrap();
+    assert_eq!(st["positions"].as_array().unwrap().len(), 4);
+    assert_eq!(st["panels"], serde_json::json!([[0, 1, 2], [3, 2, 1]]));
+    // The free hinge keeps its side length: |x0 − x1| = 30 mm.
+    let p: Vec<Vec<f64>> = serde_json::from_value(st["positions"].clone()).unwrap();
+    let d = ((p[0][0] - p[1][0]).powi(2) + (p[0][1] - p[1][1]).powi(2) + (p[0][2] - p[1][2]).powi(2)).sqrt();
+    assert!((d - 0.03).abs() < 1e-9, "edge length {d}");
     let crease = &json["creases"][0];
     assert_eq!(crease["kind"], "fold");
     assert!(crease["tuck"].is_null() && crease["ring"].is_null());
@@ -84,13 +85,8 @@ fn resch_summary_names_tucks_and_rings() {
         .arg(examples().join("resch-1-paper.toml"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
     assert_eq!(json["model"]["tucks"], 1);
     assert_eq!(json["solver"]["threads"], 1);
     let creases = json["creases"].as_array().unwrap();
@@ -136,16 +132,11 @@ fn pattern_writes_an_svg_with_every_crease() {
         .arg(&svg)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
     // 84 creases in red/blue, and 114 − 84 = 30 free edges in black.
-    let creases =
-        text.matches("stroke=\"#d62728\"").count() + text.matches("stroke=\"#1f77b4\"").count();
+    let creases = text.matches("stroke=\"#d62728\"").count() + text.matches("stroke=\"#1f77b4\"").count();
     assert_eq!(creases, 84);
     assert_eq!(text.matches("stroke=\"black\"").count(), 30);
 }
@@ -157,14 +148,8 @@ fn bad_input_fails_with_one_line() {
             "[pattern]\nkind = \"resch\"\nloops = 2\nside = 0.03\n[solver]\nbogus = 1\n",
             "bogus",
         ),
-        (
-            "[pattern]\nkind = \"resch\"\nloops = 0\nside = 0.03\n",
-            "pattern.loops",
-        ),
-        (
-            "[pattern]\nkind = \"resch\"\nloops = 2\nside = -0.03\n",
-            "pattern.side",
-        ),
+        ("[pattern]\nkind = \"resch\"\nloops = 0\nside = 0.03\n", "pattern.loops"),
+        ("[pattern]\nkind = \"resch\"\nloops = 2\nside = -0.03\n", "pattern.side"),
         ("this is not toml", "line 1"),
     ];
     for (i, (text, needle)) in cases.iter().enumerate() {
@@ -213,14 +198,8 @@ fn ctrl_c_stops_cleanly_with_a_summary() {
         "took {:?} to stop",
         started.elapsed()
     );
-    assert_eq!(
-        out.status.code(),
-        Some(130),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
     assert_eq!(json["solver"]["stop_reason"], "interrupted");
     let t = json["solver"]["sim_time"].as_f64().unwrap();
     assert!(t > 0.0 && t < 20.0, "stopped at t = {t}");

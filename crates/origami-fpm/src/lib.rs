@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod contact;
 pub mod error;
 pub mod forces;
 pub mod integrator;

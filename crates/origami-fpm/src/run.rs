@@ -92,12 +92,7 @@ pub fn run(model: &Model, state: &mut State, observer: &mut dyn Observer) -> Res
     pool.install(|| run_in_pool(model, state, observer, threads))
 }
 
-fn run_in_pool(
-    model: &Model,
-    state: &mut State,
-    observer: &mut dyn Observer,
-    threads: usize,
-) -> Result<RunReport> {
+fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, threads: usize) -> Result<RunReport> {
     let started = Instant::now();
     let mut ws = Workspace::new(model);
     let stored = model.stored_energy();
@@ -152,18 +147,10 @@ fn run_in_pool(
 
 /// Fails with [`Error::Unstable`] naming the first non-finite particle or energy.
 fn check_finite(model: &Model, state: &State, sample: &EnergySample) -> Result<()> {
-    let bad_particle = state
-        .position
+    let bad_particle = state.position.iter().position(|x| !x.iter().all(|c| c.is_finite()));
+    let energies_ok = [sample.remaining, sample.strain, sample.kinetic, sample.damping]
         .iter()
-        .position(|x| !x.iter().all(|c| c.is_finite()));
-    let energies_ok = [
-        sample.remaining,
-        sample.strain,
-        sample.kinetic,
-        sample.damping,
-    ]
-    .iter()
-    .all(|e| e.is_finite());
+        .all(|e| e.is_finite());
     if bad_particle.is_none() && energies_ok {
         return Ok(());
     }

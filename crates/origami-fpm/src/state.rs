@@ -28,6 +28,14 @@ pub struct State {
     pub damping_work: f64,
     /// Damping power Σ μ·m·v² at t_{n−1}, W (for the trapezoidal rule).
     pub damping_power: f64,
+    /// Energy taken out by contact forces up to t_{n−1}, −Σ ∫ f_con·v dt, J.
+    pub contact_work: f64,
+    /// Power −Σ f_con·v of the contact forces at t_{n−1}, W.
+    pub contact_power: f64,
+    /// Contact events so far (penetrations found and removed).
+    pub contact_events: u64,
+    /// Deepest penetration left after any step so far, m.
+    pub contact_max_penetration: f64,
 }
 
 impl State {
@@ -38,15 +46,15 @@ impl State {
             prev_position: model.particle_initial.clone(),
             velocity: vec![Vector3::zeros(); model.particles()],
             crease_theta: model.crease_initial.clone(),
-            crease_dir: model
-                .crease_initial
-                .iter()
-                .map(|t| [t.cos(), t.sin()])
-                .collect(),
+            crease_dir: model.crease_initial.iter().map(|t| [t.cos(), t.sin()]).collect(),
             time: 0.0,
             step: 0,
             damping_work: 0.0,
             damping_power: 0.0,
+            contact_work: 0.0,
+            contact_power: 0.0,
+            contact_events: 0,
+            contact_max_penetration: 0.0,
         }
     }
 }

@@ -28,6 +28,8 @@ pub struct EnergySample {
     pub kinetic: f64,
     /// Accumulated damping work, W_damp.
     pub damping: f64,
+    /// Energy taken out by contact forces, W_con.
+    pub contact: f64,
 }
 
 impl EnergySample {
@@ -52,6 +54,7 @@ impl EnergySample {
             strain,
             kinetic,
             damping: state.damping_work,
+            contact: state.contact_work,
         }
     }
 
@@ -86,9 +89,9 @@ impl EnergyLedger {
         self.history.push(s);
     }
 
-    /// W_rel − (ΔW_strain + W_kin + W_damp) of one sample, J.
+    /// W_rel − (ΔW_strain + W_kin + W_damp + W_con) of one sample, J.
     pub fn imbalance(&self, s: &EnergySample) -> f64 {
-        s.released - (s.strain - self.strain0 + s.kinetic + s.damping)
+        s.released - (s.strain - self.strain0 + s.kinetic + s.damping + s.contact)
     }
 
     /// Balance error: max over time of |imbalance| / max over time of W_rel (W_rel passes

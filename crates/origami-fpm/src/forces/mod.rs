@@ -29,6 +29,8 @@ pub struct Workspace {
     pub chunk_power: Vec<f64>,
     /// Whether element loops run on the rayon pool (large models) or inline (small ones).
     pub parallel: bool,
+    /// Contact solver scratch, when the model has contact.
+    pub contact: Option<crate::contact::ContactWorkspace>,
 }
 
 impl Workspace {
@@ -42,6 +44,10 @@ impl Workspace {
             next_position: vec![Vector3::zeros(); model.particles()],
             chunk_power: vec![0.0; model.particles().div_ceil(CHUNK)],
             parallel: rayon::current_num_threads() > 1 && elements >= 4 * CHUNK,
+            contact: model
+                .contact
+                .as_ref()
+                .map(|_| crate::contact::ContactWorkspace::new(model)),
         }
     }
 }
@@ -57,9 +63,7 @@ pub fn evaluate(
 ) {
     let nb = model.bars();
     let (bar_slots, crease_slots) = ws.slot_force.split_at_mut(2 * nb);
-    let bar_work = |(c, (slots, energy)): (usize, BarChunk)| {
-        bar::forces(model, position, c * CHUNK, slots, energy)
-    };
+    let bar_work = |(c, (slots, energy)): (usize, BarChunk)| bar::forces(model, position, c * CHUNK, slots, energy);
     let crease_work = |(c, (((slots, energy), theta), dir)): (usize, CreaseChunk)| {
         let tracked = crease::Tracked { theta, dir };
         crease::forces(model, position, c * CHUNK, slots, energy, tracked)

@@ -4,7 +4,10 @@
 //! x⁺ = 2Δt²/(2 + μΔt)·f/m + 4/(2 + μΔt)·x − (2 − μΔt)/(2 + μΔt)·x⁻.
 //! (Eq. 2 lists f_dmp inside the bracket as well; with the damping already in the
 //! coefficients it must not be added again.) Stable for ω_max·Δt ≤ 2 and μ·Δt < 2.
+//! Contact (§3.3) corrects the predicted x⁺; a correction δx of particle q is the effect of a
+//! contact force f_con = m_q·δx/c1 in the same formula.
 
+use crate::contact;
 use crate::forces::{self, Workspace, CHUNK};
 use crate::model::Model;
 use crate::state::State;
@@ -22,17 +25,19 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         ws,
     );
 
-    // 2. Gather each particle's slots, integrate, and take v_n = (x_{n+1} − x_{n−1})/(2Δt).
+    // 2. Gather each particle's slots and predict x_{n+1}; without contact the prediction is
+    //    final and the velocity v_n = (x_{n+1} − x_{n−1})/(2Δt) is taken in the same pass.
     let dt = model.opt.dt;
     let mu = model.opt.damping;
     let c1 = 2.0 * dt * dt / (2.0 + mu * dt);
     let c2 = 4.0 / (2.0 + mu * dt);
     let c3 = (2.0 - mu * dt) / (2.0 + mu * dt);
     let inv_2dt = 0.5 / dt;
+    let final_prediction = model.contact.is_none();
     let slot_force = &ws.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
-    let work = |(chunk, ((next, vel), power)): (usize, ParticleChunk)| {
+    let predict = |(chunk, ((next, vel), power)): (usize, ParticleChunk)| {
         let mut p_sum = 0.0;
         for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
             let p = chunk * CHUNK + o;
@@ -46,43 +51,75 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
             }
             let m = model.particle_mass[p];
             *xn = f * (c1 / m) + x[p] * c2 - x_prev[p] * c3;
-            *v = (*xn - x_prev[p]) * inv_2dt;
-            p_sum += mu * m * v.norm_squared();
+            if final_prediction {
+                *v = (*xn - x_prev[p]) * inv_2dt;
+                p_sum += mu * m * v.norm_squared();
+            }
         }
         *power = p_sum;
     };
     if ws.parallel {
-        ws.next_position
+        let chunks = ws
+            .next_position
             .par_chunks_mut(CHUNK)
-            .zip(state.velocity.par_chunks_mut(CHUNK))
-            .zip(ws.chunk_power.par_iter_mut())
-            .enumerate()
-            .for_each(work);
+            .zip(state.velocity.par_chunks_mut(CHUNK));
+        chunks.zip(ws.chunk_power.par_iter_mut()).enumerate().for_each(predict);
     } else {
-        ws.next_position
-            .chunks_mut(CHUNK)
-            .zip(state.velocity.chunks_mut(CHUNK))
-            .zip(ws.chunk_power.iter_mut())
-            .enumerate()
-            .for_each(work);
+        let chunks = ws.next_position.chunks_mut(CHUNK).zip(state.velocity.chunks_mut(CHUNK));
+        chunks.zip(ws.chunk_power.iter_mut()).enumerate().for_each(predict);
     }
 
-    // 3. Rotate the position buffers: x_{n−1} ← x_n, x_n ← x_{n+1}.
+    // 3. Contact: remove penetrations from the prediction, then take velocities and the
+    //    power of the contact forces f_con = m·δx/c1.
+    let mut contact_power = 0.0;
+    if let (Some(cm), Some(cw)) = (&model.contact, ws.contact.as_mut()) {
+        let sc = contact::resolve(
+            model,
+            cm,
+            &state.position,
+            &mut ws.next_position,
+            &state.crease_theta,
+            cw,
+        );
+        state.contact_events += sc.events as u64;
+        state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
+        let next = &ws.next_position;
+        for (c, (vel, power)) in state
+            .velocity
+            .chunks_mut(CHUNK)
+            .zip(ws.chunk_power.iter_mut())
+            .enumerate()
+        {
+            let mut p_sum = 0.0;
+            for (o, v) in vel.iter_mut().enumerate() {
+                let p = c * CHUNK + o;
+                *v = (next[p] - x_prev[p]) * inv_2dt;
+                p_sum += mu * model.particle_mass[p] * v.norm_squared();
+            }
+            *power = p_sum;
+        }
+        for &p in &cw.touched {
+            let p = p as usize;
+            let force = cw.correction[p] * (model.particle_mass[p] / c1);
+            contact_power -= force.dot(&state.velocity[p]);
+        }
+    }
+
+    // 4. Rotate the position buffers: x_{n−1} ← x_n, x_n ← x_{n+1}.
     std::mem::swap(&mut state.prev_position, &mut state.position);
     std::mem::swap(&mut state.position, &mut ws.next_position);
 
-    // 4. Damping work by the trapezoidal rule (chunk sums in a fixed order: deterministic).
+    // 5. Damping and contact work by the trapezoidal rule (sums in a fixed order).
     let power: f64 = ws.chunk_power.iter().sum();
     if state.step > 0 {
         state.damping_work += 0.5 * (state.damping_power + power) * dt;
+        state.contact_work += 0.5 * (state.contact_power + contact_power) * dt;
     }
     state.damping_power = power;
+    state.contact_power = contact_power;
     state.step += 1;
     state.time = state.step as f64 * dt;
 }
 
 /// One work item of particles: next positions, velocities, and the chunk's damping power.
-type ParticleChunk<'a> = (
-    (&'a mut [Vector3<f64>], &'a mut [Vector3<f64>]),
-    &'a mut f64,
-);
+type ParticleChunk<'a> = ((&'a mut [Vector3<f64>], &'a mut [Vector3<f64>]), &'a mut f64);

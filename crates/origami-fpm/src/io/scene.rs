@@ -3,6 +3,7 @@
 //! Angles here are the paper's unsigned dihedral in degrees (0 = pressed together,
 //! 180 = flat sheet). Every other value is SI.
 
+use crate::contact::ContactMode;
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -22,6 +23,23 @@ pub struct Scene {
     /// Time integration, damping, inertia regime and stop rules.
     #[serde(default)]
     pub solver: Solver,
+    /// Contact between panels.
+    #[serde(default)]
+    pub contact: Contact,
+}
+
+/// `[contact]`: which contact layers run.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Contact {
+    /// `"off"` (default for now), `"auto"` (each layer only when the scene can need it), `"on"`.
+    pub mode: ContactMode,
+    /// Force the hinge layer (panels sharing a crease) on or off.
+    pub hinge: Option<bool>,
+    /// Force the vertex–panel layer (pairs sharing no crease) on or off.
+    pub vertex_panel: Option<bool>,
+    /// Candidate-list margin, m; default a tenth of the shortest bar.
+    pub margin: Option<f64>,
 }
 
 /// The pattern kinds a scene can ask for.
@@ -187,21 +205,16 @@ impl Scene {
     pub fn validate(&self) -> Result<()> {
         let p = &self.pattern;
         positive("pattern.side", p.side)?;
+        if p.side > 1e3 {
+            return Err(Error::field("pattern.side", p.side, "must be at most 1000 m"));
+        }
         match p.kind {
             PatternKind::Resch => {
-                let loops = p.loops.ok_or_else(|| {
-                    Error::field(
-                        "pattern.loops",
-                        "missing",
-                        "a Resch pattern needs `loops` (>= 1)",
-                    )
-                })?;
+                let loops = p
+                    .loops
+                    .ok_or_else(|| Error::field("pattern.loops", "missing", "a Resch pattern needs `loops` (>= 1)"))?;
                 if loops == 0 {
-                    return Err(Error::field(
-                        "pattern.loops",
-                        loops,
-                        "needs at least 1 loop",
-                    ));
+                    return Err(Error::field("pattern.loops", loops, "needs at least 1 loop"));
                 }
                 let need = crate::pattern::resch::estimated_bytes(loops);
                 let have = available_memory();
@@ -216,19 +229,9 @@ impl Scene {
                         ),
                     ));
                 }
-                not_for(
-                    "pattern.initial_dihedral_deg",
-                    p.initial_dihedral_deg,
-                    "resch",
-                )?;
+                not_for("pattern.initial_dihedral_deg", p.initial_dihedral_deg, "resch")?;
                 if let Some(o) = p.opening_deg {
-                    range(
-                        "pattern.opening_deg",
-                        o,
-                        0.0,
-                        10.0,
-                        "must be in (0, 10] degrees",
-                    )?;
+                    range("pattern.opening_deg", o, 0.0, 10.0, "must be in (0, 10] degrees")?;
                 }
             }
             PatternKind::SimpleFold => {
@@ -258,10 +261,7 @@ impl Scene {
         let c = &self.creases;
         angle("creases.neutral_angle_deg", Some(c.neutral_angle_deg))?;
         angle("creases.axis_neutral_angle_deg", c.axis_neutral_angle_deg)?;
-        angle(
-            "creases.tuck_edge_neutral_angle_deg",
-            c.tuck_edge_neutral_angle_deg,
-        )?;
+        angle("creases.tuck_edge_neutral_angle_deg", c.tuck_edge_neutral_angle_deg)?;
         if let Some(k) = c.axis_stiffness {
             positive("creases.axis_stiffness", k)?;
         }
@@ -269,6 +269,13 @@ impl Scene {
             positive("creases.tuck_edge_stiffness", k)?;
         }
         let s = &self.solver;
+        if s.threads > 1024 {
+            return Err(Error::field(
+                "solver.threads",
+                s.threads,
+                "must be at most 1024 (0 = all cores)",
+            ));
+        }
         positive("solver.dt", s.dt)?;
         positive("solver.t_end", s.t_end)?;
         positive("solver.mass_scaling", s.mass_scaling)?;
@@ -282,11 +289,17 @@ impl Scene {
                 "must be finite and >= 0 (1/s)",
             ));
         }
+        if let Some(m) = self.contact.margin {
+            positive("contact.margin", m)?;
+        }
         if s.damping * s.dt >= 2.0 {
             return Err(Error::field(
                 "solver.damping",
                 s.damping,
-                format!("mu*dt = {:.3} must stay below 2 for the central difference; lower damping or dt", s.damping * s.dt),
+                format!(
+                    "mu*dt = {:.3} must stay below 2 for the central difference; lower damping or dt",
+                    s.damping * s.dt
+                ),
             ));
         }
         Ok(())

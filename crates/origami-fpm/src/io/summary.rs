@@ -55,8 +55,40 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {
             "strain": e.strain,
             "kinetic": e.kinetic,
             "damping": e.damping,
+            "contact": e.contact,
             "balance_error": report.energy.balance_error(),
         },
+        "contact": contact_summary(model, state),
         "creases": creases,
     })
+}
+
+/// `contact.{mode,layers,events,max_penetration}`.
+pub fn contact_summary(model: &Model, state: &State) -> Value {
+    match &model.contact {
+        None => json!({"mode": "off", "layers": [], "events": 0, "max_penetration": 0.0}),
+        Some(c) => {
+            let mut layers = Vec::new();
+            if c.hinge {
+                layers.push("hinge");
+            }
+            if c.vertex_panel {
+                layers.push("vertex_panel");
+            }
+            json!({
+                "mode": c.mode,
+                "layers": layers,
+                "events": state.contact_events,
+                "max_penetration": state.contact_max_penetration,
+                "margin": c.margin,
+            })
+        }
+    }
+}
+
+/// The final state for anyone's own tools: `{"positions": [[x, y, z], ...], "panels": [[i, j, k], ...]}`
+/// (m; particle order as in the model).
+pub fn state_json(model: &Model, state: &State) -> Value {
+    let positions: Vec<[f64; 3]> = state.position.iter().map(|p| [p.x, p.y, p.z]).collect();
+    json!({"positions": positions, "panels": model.panel_nodes})
 }

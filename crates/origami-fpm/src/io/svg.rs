@@ -22,10 +22,7 @@ pub fn crease_pattern_svg(model: &Model) -> String {
     );
     let px = |i: u32| {
         let p = x[i as usize];
-        (
-            (p.x - lo[0]) * scale + margin,
-            (hi[1] - p.y) * scale + margin,
-        )
+        ((p.x - lo[0]) * scale + margin, (hi[1] - p.y) * scale + margin)
     };
     let mut s = String::new();
     let _ = writeln!(
@@ -77,14 +74,7 @@ pub fn crease_pattern_svg(model: &Model) -> String {
             );
         }
     }
-    let font = (0.25
-        * model
-            .bar_rest_length
-            .iter()
-            .cloned()
-            .fold(f64::MAX, f64::min)
-        * scale)
-        .clamp(4.0, 14.0);
+    let font = (0.25 * model.bar_rest_length.iter().cloned().fold(f64::MAX, f64::min) * scale).clamp(4.0, 14.0);
     for (t, &c) in model.tuck_centre.iter().enumerate() {
         let (a, b) = px(c);
         let _ = writeln!(

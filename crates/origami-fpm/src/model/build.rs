@@ -2,12 +2,14 @@
 //! panels share, lumped masses, and the per-particle gather index.
 
 use super::{Model, Options};
+use crate::contact::{ContactMode, ContactModel};
 use crate::error::{Error, Result};
 use crate::forces::dihedral::dihedral;
 use crate::io::scene::{PatternKind, Scene};
 use crate::pattern::{self, edge_key, Assignment, CreaseKind, Pattern};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
+use std::f64::consts::TAU;
 
 impl Model {
     /// Builds the pattern a scene names and its model.
@@ -15,15 +17,12 @@ impl Model {
         scene.validate()?;
         let p = &scene.pattern;
         let pattern = match p.kind {
-            PatternKind::Resch => pattern::resch::build(
-                p.loops.unwrap_or(1),
-                p.side,
-                scene.opening_deg().to_radians(),
-            )?,
-            PatternKind::SimpleFold => pattern::simple_fold::build(
-                p.side,
-                p.initial_dihedral_deg.unwrap_or(180.0).to_radians(),
-            ),
+            PatternKind::Resch => {
+                pattern::resch::build(p.loops.unwrap_or(1), p.side, scene.opening_deg().to_radians())?
+            }
+            PatternKind::SimpleFold => {
+                pattern::simple_fold::build(p.side, p.initial_dihedral_deg.unwrap_or(180.0).to_radians())
+            }
         };
         Model::from_pattern(&pattern, scene)
     }
@@ -58,16 +57,13 @@ impl Model {
             }
             panel_area.push(area);
             for k in 0..3 {
-                particle_mass[tri[k] as usize] +=
-                    mat.areal_density * area / 3.0 * scene.solver.mass_scaling;
+                particle_mass[tri[k] as usize] += mat.areal_density * area / 3.0 * scene.solver.mass_scaling;
                 let (u, v, w) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
                 edges.entry(edge_key(u, v)).or_default().push((pi, w));
             }
         }
         if let Some(p) = particle_mass.iter().position(|&m| m <= 0.0) {
-            return Err(Error::InvalidPattern(format!(
-                "particle {p} belongs to no panel"
-            )));
+            return Err(Error::InvalidPattern(format!("particle {p} belongs to no panel")));
         }
 
         let mut bar_nodes = Vec::with_capacity(edges.len());
@@ -75,12 +71,10 @@ impl Model {
         let mut bar_ea = Vec::with_capacity(edges.len());
         let mut crease_nodes = Vec::new();
         let mut crease_info = Vec::new();
+        let mut crease_panels: Vec<[u32; 2]> = Vec::new();
         for (&(a, b), sides) in &edges {
             let len = (flat[a as usize] - flat[b as usize]).norm();
-            let tributary: f64 = sides
-                .iter()
-                .map(|&(pi, _)| panel_area[pi] / (3.0 * len))
-                .sum();
+            let tributary: f64 = sides.iter().map(|&(pi, _)| panel_area[pi] / (3.0 * len)).sum();
             bar_nodes.push([a, b]);
             bar_rest_length.push(len);
             bar_ea.push(mat.youngs_modulus * mat.thickness * tributary);
@@ -88,11 +82,10 @@ impl Model {
                 1 => {}
                 2 => {
                     let info = *pattern.creases.get(&(a, b)).ok_or_else(|| {
-                        Error::InvalidPattern(format!(
-                            "edge {a}-{b} is shared by two panels but has no crease data"
-                        ))
+                        Error::InvalidPattern(format!("edge {a}-{b} is shared by two panels but has no crease data"))
                     })?;
                     let (mut i, mut l) = (sides[0].1, sides[1].1);
+                    let (mut pa, mut pb) = (sides[0].0 as u32, sides[1].0 as u32);
                     let (j, k) = (a, b);
                     let turn = (flat[k as usize] - flat[j as usize])
                         .cross(&(flat[i as usize] - flat[j as usize]))
@@ -100,8 +93,10 @@ impl Model {
                     let wants_positive = info.assignment == Assignment::Valley;
                     if (turn > 0.0) != wants_positive {
                         std::mem::swap(&mut i, &mut l);
+                        std::mem::swap(&mut pa, &mut pb);
                     }
                     crease_nodes.push([i, j, k, l]);
+                    crease_panels.push([pa, pb]);
                     crease_info.push(info);
                 }
                 n => {
@@ -130,16 +125,13 @@ impl Model {
             crease_length.push((flat[n[1] as usize] - flat[n[2] as usize]).norm());
             let folded = theta_of(&pattern.folded, n);
             let (neutral, k) = match info.kind {
-                CreaseKind::Y | CreaseKind::Fold => {
-                    (c.neutral_angle_deg.to_radians(), mat.crease_stiffness)
-                }
+                CreaseKind::Y | CreaseKind::Fold => (c.neutral_angle_deg.to_radians(), mat.crease_stiffness),
                 CreaseKind::Axis => (
                     c.axis_neutral_angle_deg.map_or(folded, f64::to_radians),
                     c.axis_stiffness.unwrap_or(mat.crease_stiffness),
                 ),
                 CreaseKind::TuckEdge => (
-                    c.tuck_edge_neutral_angle_deg
-                        .map_or(folded, f64::to_radians),
+                    c.tuck_edge_neutral_angle_deg.map_or(folded, f64::to_radians),
                     c.tuck_edge_stiffness.unwrap_or(mat.crease_stiffness),
                 ),
             };
@@ -165,9 +157,7 @@ impl Model {
                             .get(&edge_key(perm[n[1] as usize], perm[n[2] as usize]))
                             .copied()
                             .ok_or_else(|| {
-                                Error::InvalidPattern(
-                                    "a pattern symmetry does not map creases to creases".into(),
-                                )
+                                Error::InvalidPattern("a pattern symmetry does not map creases to creases".into())
                             })
                     })
                     .collect::<Result<Vec<u32>>>()
@@ -205,7 +195,7 @@ impl Model {
             sample_steps: ((s.sample_interval / s.dt).round() as u64).max(1),
             threads: s.threads,
         };
-        Ok(Model {
+        let mut model = Model {
             particle_mass,
             particle_flat: pattern.flat.clone(),
             particle_initial: pattern.initial.clone(),
@@ -214,13 +204,7 @@ impl Model {
             bar_ea,
             crease_group: crease_info
                 .iter()
-                .map(|i| {
-                    if i.kind == CreaseKind::Y {
-                        i.tuck
-                    } else {
-                        None
-                    }
-                })
+                .map(|i| if i.kind == CreaseKind::Y { i.tuck } else { None })
                 .collect(),
             crease_tuck: crease_info.iter().map(|i| i.tuck).collect(),
             crease_kind: crease_info.iter().map(|i| i.kind).collect(),
@@ -237,7 +221,76 @@ impl Model {
             crease_symmetries,
             particle_slot_start,
             particle_slots,
+            contact: None,
             opt,
-        })
+        };
+        model.contact = contact_model(&model, scene, pattern, crease_panels);
+        Ok(model)
     }
+}
+
+/// The contact layers the scene needs (see [`crate::contact::ContactModel`]).
+///
+/// Rules of `mode = "auto"`: the hinge layer runs if some crease could close through 0 or 2π
+/// with the energy the system has: ½·k·ℓ·θN² (or ½·k·ℓ·(2π − θN)²) ≤ the start energy
+/// (spring + strain) — no crease can reach an angle whose spring energy exceeds the total.
+/// The vertex–panel layer runs if some vertex has a panel it shares no crease or panel with.
+/// `"on"` runs both, `"off"` neither; `contact.hinge` / `contact.vertex_panel` override.
+fn contact_model(
+    model: &Model,
+    scene: &Scene,
+    pattern: &Pattern,
+    crease_panels: Vec<[u32; 2]>,
+) -> Option<ContactModel> {
+    let np = model.particles();
+    let mut excluded: Vec<Vec<u32>> = vec![Vec::new(); np];
+    for (p, tri) in pattern.panels.iter().enumerate() {
+        for &v in tri {
+            excluded[v as usize].push(p as u32);
+        }
+    }
+    for (n, panels) in model.crease_nodes.iter().zip(&crease_panels) {
+        excluded[n[3] as usize].push(panels[0]);
+        excluded[n[0] as usize].push(panels[1]);
+    }
+    let mut excluded_start = vec![0u32];
+    let mut flat = Vec::new();
+    let mut any_pair = false;
+    for list in &mut excluded {
+        list.sort_unstable();
+        list.dedup();
+        any_pair |= list.len() < model.panels();
+        flat.extend_from_slice(list);
+        excluded_start.push(flat.len() as u32);
+    }
+    let energy = 1.01 * (model.stored_energy() + model.initial_strain_energy());
+    let can_close = (0..model.creases()).any(|c| {
+        let kl = model.crease_stiffness[c] * model.crease_length[c];
+        let t = model.crease_neutral[c];
+        0.5 * kl * t * t <= energy || 0.5 * kl * (TAU - t) * (TAU - t) <= energy
+    });
+    let cfg = &scene.contact;
+    let (hinge, vertex_panel) = match cfg.mode {
+        ContactMode::Auto => (can_close, any_pair),
+        ContactMode::On => (true, true),
+        ContactMode::Off => (false, false),
+    };
+    let hinge = cfg.hinge.unwrap_or(hinge) && model.creases() > 0;
+    let vertex_panel = cfg.vertex_panel.unwrap_or(vertex_panel) && any_pair;
+    if !hinge && !vertex_panel {
+        return None;
+    }
+    let shortest = model.bar_rest_length.iter().cloned().fold(f64::INFINITY, f64::min);
+    let longest = model.bar_rest_length.iter().cloned().fold(0.0, f64::max);
+    Some(ContactModel {
+        mode: cfg.mode,
+        hinge,
+        vertex_panel,
+        margin: cfg.margin.unwrap_or(0.1 * shortest),
+        tolerance: 1e-12 * longest,
+        max_passes: 2000,
+        crease_panels,
+        excluded_start,
+        excluded: flat,
+    })
 }

@@ -4,6 +4,7 @@
 
 mod build;
 
+use crate::contact::ContactModel;
 use crate::pattern::{Assignment, CreaseKind};
 use nalgebra::Vector3;
 
@@ -82,6 +83,9 @@ pub struct Model {
     /// and 2b+1 (node 1); crease c writes slots 2·bars + 4c + s for s = i, j, k, l.
     pub particle_slots: Vec<u32>,
 
+    /// Contact layers and their topology; `None` when the scene needs no contact.
+    pub contact: Option<ContactModel>,
+
     /// Solver options.
     pub opt: Options,
 }
@@ -111,6 +115,19 @@ impl Model {
     pub fn slots(&self) -> usize {
         2 * self.bars() + 4 * self.creases()
     }
+    /// Bar strain energy at the start positions, Σ ½·(EA/ℓ0)·(ℓ − ℓ0)², J.
+    pub fn initial_strain_energy(&self) -> f64 {
+        self.bar_nodes
+            .iter()
+            .enumerate()
+            .map(|(b, n)| {
+                let len = (self.particle_initial[n[0] as usize] - self.particle_initial[n[1] as usize]).norm();
+                let d = len - self.bar_rest_length[b];
+                0.5 * self.bar_ea[b] / self.bar_rest_length[b] * d * d
+            })
+            .sum()
+    }
+
     /// Total spring energy at the start, Σ ½·k·ℓ·(θ0 − θN)², J (app. C with its ½ restored).
     pub fn stored_energy(&self) -> f64 {
         (0..self.creases())

@@ -18,15 +18,16 @@ type Lat = (i64, i64);
 /// Number of tucks of the n-loop pattern: 1 + 3n(n−1).
 pub fn tuck_count(loops: u32) -> u64 {
     let n = loops as u64;
-    1 + 3 * n * n.saturating_sub(1)
+    n.saturating_sub(1)
+        .saturating_mul(n)
+        .saturating_mul(3)
+        .saturating_add(1)
 }
 
 /// A generous estimate of the memory a run of the n-loop pattern needs, bytes (about 4 KiB per
 /// tuck: 4 particles, 8 panels, 12 creases, 12 bars with their work buffers and build maps).
 pub fn estimated_bytes(loops: u32) -> u64 {
-    tuck_count(loops)
-        .saturating_add(12 * loops as u64)
-        .saturating_mul(4096)
+    tuck_count(loops).saturating_add(12 * loops as u64).saturating_mul(4096)
 }
 
 /// Hex ring of tuck (i, j): its distance from the centre tuck.
@@ -60,9 +61,7 @@ fn role((x, y): Lat) -> Option<Role> {
 fn folded_position(a: f64, p: Lat) -> Vector3<f64> {
     let s3 = 3f64.sqrt();
     match role(p).expect("every generated vertex has a role") {
-        Role::Centre(i, j) => {
-            flat_position(a, (3 * i, 3 * j)) / s3 - Vector3::new(0.0, 0.0, a / s3)
-        }
+        Role::Centre(i, j) => flat_position(a, (3 * i, 3 * j)) / s3 - Vector3::new(0.0, 0.0, a / s3),
         Role::Midpoint(i, j) => flat_position(a, (3 * i, 3 * j)) / s3,
     }
 }
@@ -109,11 +108,7 @@ fn mirror((x, y): Lat) -> Lat {
 /// again: the fully folded state is a singular point of the mechanism.)
 pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
     if loops == 0 {
-        return Err(Error::field(
-            "pattern.loops",
-            loops,
-            "needs at least 1 loop",
-        ));
+        return Err(Error::field("pattern.loops", loops, "needs at least 1 loop"));
     }
     let a = side;
     let n = loops as i64 - 1;
@@ -133,11 +128,7 @@ pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
             c.y.atan2(c.x).rem_euclid(std::f64::consts::TAU)
         }
     };
-    tucks_ij.sort_by(|p, q| {
-        ring(p.0, p.1)
-            .cmp(&ring(q.0, q.1))
-            .then(angle(p).partial_cmp(&angle(q)).expect("finite angles"))
-    });
+    tucks_ij.sort_by(|p, q| ring(p.0, p.1).cmp(&ring(q.0, q.1)).then(angle(p).total_cmp(&angle(q))));
 
     let mut index: HashMap<Lat, u32> = HashMap::new();
     let mut coords: Vec<Lat> = Vec::new();
@@ -210,29 +201,30 @@ pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
     let flat: Vec<Vector3<f64>> = coords.iter().map(|&p| flat_position(a, p)).collect();
     let folded: Vec<Vector3<f64>> = coords.iter().map(|&p| folded_position(a, p)).collect();
 
-    // Open the Y creases: move each tuck's midpoints out along the bisector of their fins.
+    // Open the Y creases: move every tuck's midpoints out along the bisector of their fins,
+    // also for the tucks just outside the pattern, whose three midpoints (corners of boundary
+    // tucks) would otherwise stay coincident.
     let mut initial = folded.clone();
     let shift = opening * a / (2.0 * 3f64.sqrt());
-    for tuck in &tucks {
-        let boundary = tuck_boundary(tuck.lattice.0 as i64, tuck.lattice.1 as i64);
-        for k in [0usize, 2, 4] {
-            let p = index[&boundary[k]] as usize;
-            let qa = index[&boundary[(k + 5) % 6]] as usize;
-            let qb = index[&boundary[k + 1]] as usize;
-            let bisector = (folded[qa] - folded[p]) + (folded[qb] - folded[p]);
-            initial[p] += bisector.normalize() * shift;
-        }
+    for (p, &lat) in coords.iter().enumerate() {
+        let Some(Role::Midpoint(i, j)) = role(lat) else {
+            continue;
+        };
+        let boundary = tuck_boundary(i, j);
+        let k = boundary
+            .iter()
+            .position(|&q| q == lat)
+            .expect("a midpoint lies on its tuck");
+        let qa = folded_position(a, boundary[(k + 5) % 6]);
+        let qb = folded_position(a, boundary[k + 1]);
+        let bisector = (qa - folded[p]) + (qb - folded[p]);
+        initial[p] += bisector.normalize() * shift;
     }
 
     let mut symmetries = Vec::new();
     for map in [rot_120 as fn(Lat) -> Lat, mirror] {
-        let perm: Option<Vec<u32>> = coords
-            .iter()
-            .map(|&p| index.get(&map(p)).copied())
-            .collect();
-        symmetries.push(
-            perm.ok_or_else(|| Error::InvalidPattern("Resch pattern is not D3-symmetric".into()))?,
-        );
+        let perm: Option<Vec<u32>> = coords.iter().map(|&p| index.get(&map(p)).copied()).collect();
+        symmetries.push(perm.ok_or_else(|| Error::InvalidPattern("Resch pattern is not D3-symmetric".into()))?);
     }
 
     Ok(Pattern {

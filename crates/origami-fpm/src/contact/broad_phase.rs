@@ -1,0 +1,165 @@
+//! Broad phase of the vertex–panel layer: parry BVHs over the panels' and the edges' swept
+//! boxes, loosened by the margin, yield Verlet-style candidate lists (vertex–panel and
+//! edge–edge pairs) sorted by distance.
+//!
+//! The list is rebuilt only when some particle has moved more than `margin/2` since the last
+//! build (a pair farther apart than `margin` cannot meet before that), so for most steps the
+//! broad phase costs one pass over the particles. Rebuilding the BVH from scratch at those
+//! moments is cheaper than refitting it every step, since between rebuilds it is not used.
+
+use super::narrow_phase::{closest_point, segment_params};
+use super::ContactModel;
+use crate::model::Model;
+use nalgebra::{Point3, Vector3};
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
+
+/// A vertex–panel pair that may come into contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    /// The vertex (particle).
+    pub vertex: u32,
+    /// The panel.
+    pub panel: u32,
+    /// Which side of the panel's plane the vertex belongs on: ±1, or 0 while it lies in the
+    /// plane (then its first clear move decides).
+    pub side: f64,
+    /// Distance from the vertex to the panel when the list was built, m.
+    pub distance: f64,
+}
+
+/// An edge–edge pair (no shared particle) that may come into contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeCandidate {
+    /// The two edges (bar ids).
+    pub edges: [u32; 2],
+    /// Sign of ((p1 − p0) × (q1 − q0))·(q0 − p0) to keep: ±1, or 0 while undecided.
+    pub side: f64,
+    /// Distance between the segments when the list was built, m.
+    pub distance: f64,
+}
+
+/// The candidate pairs and the positions they were found at.
+#[derive(Clone, Debug, Default)]
+pub struct CandidateList {
+    /// Vertex–panel pairs closer than the margin at the last build, sorted by distance.
+    pub candidates: Vec<Candidate>,
+    /// Edge–edge pairs closer than the margin at the last build, sorted by distance.
+    pub edge_candidates: Vec<EdgeCandidate>,
+    /// (particles) positions at the last build, m.
+    pub anchor: Vec<Vector3<f64>>,
+    /// Number of builds so far.
+    pub builds: u64,
+}
+
+impl CandidateList {
+    /// Rebuilds the list if needed for the step x0 → x1 and returns the distance below which
+    /// candidates must be checked this step (twice the largest displacement since the build).
+    pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
+        let largest = |from: &[Vector3<f64>]| from.iter().zip(x1).map(|(a, b)| (b - a).norm()).fold(0.0, f64::max);
+        let mut moved = if self.anchor.is_empty() {
+            f64::INFINITY
+        } else {
+            largest(&self.anchor)
+        };
+        if 2.0 * moved > cm.margin {
+            self.build(model, cm, x0, x1);
+            moved = largest(x0);
+        }
+        2.0 * moved + cm.tolerance
+    }
+
+    fn build(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        let boxes: Vec<Aabb> = model
+            .panel_nodes
+            .iter()
+            .map(|tri| {
+                let pts = tri.iter().flat_map(|&p| [x0[p as usize], x1[p as usize]]);
+                let mut lo = Vector3::repeat(f64::INFINITY);
+                let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+                for q in pts {
+                    lo = lo.inf(&q);
+                    hi = hi.sup(&q);
+                }
+                let m = Vector3::repeat(cm.margin);
+                Aabb::new(Point3::from(lo - m), Point3::from(hi + m))
+            })
+            .collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+        self.candidates.clear();
+        for v in 0..model.particles() {
+            let (a, b) = (x0[v], x1[v]);
+            let query = Aabb::new(Point3::from(a.inf(&b)), Point3::from(a.sup(&b)));
+            let excluded = &cm.excluded[cm.excluded_start[v] as usize..cm.excluded_start[v + 1] as usize];
+            for panel in bvh.intersect_aabb(&query) {
+                if excluded.binary_search(&panel).is_ok() {
+                    continue;
+                }
+                let [pa, pb, pc] = model.panel_nodes[panel as usize].map(|p| x0[p as usize]);
+                let (_, closest) = closest_point(&a, &pa, &pb, &pc);
+                let normal = (pb - pa).cross(&(pc - pa)).normalize();
+                let d = normal.dot(&(a - pa));
+                let side = if d.abs() > cm.tolerance { d.signum() } else { 0.0 };
+                self.candidates.push(Candidate {
+                    vertex: v as u32,
+                    panel,
+                    side,
+                    distance: (a - closest).norm(),
+                });
+            }
+        }
+        self.candidates.sort_by(|p, q| {
+            p.distance
+                .total_cmp(&q.distance)
+                .then(p.vertex.cmp(&q.vertex))
+                .then(p.panel.cmp(&q.panel))
+        });
+        self.build_edges(model, cm, x0, x1);
+        self.anchor = x0.to_vec();
+        self.builds += 1;
+    }
+
+    fn build_edges(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        let swept = |e: &[u32; 2], grow: f64| {
+            let mut lo = Vector3::repeat(f64::INFINITY);
+            let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+            for q in e.iter().flat_map(|&p| [x0[p as usize], x1[p as usize]]) {
+                lo = lo.inf(&q);
+                hi = hi.sup(&q);
+            }
+            let g = Vector3::repeat(grow);
+            Aabb::new(Point3::from(lo - g), Point3::from(hi + g))
+        };
+        let boxes: Vec<Aabb> = model.bar_nodes.iter().map(|e| swept(e, cm.margin)).collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+        self.edge_candidates.clear();
+        for (e, nodes) in model.bar_nodes.iter().enumerate() {
+            let query = swept(nodes, 0.0);
+            for f in bvh.intersect_aabb(&query) {
+                let other = model.bar_nodes[f as usize];
+                if f as usize <= e || other.iter().any(|v| nodes.contains(v)) {
+                    continue;
+                }
+                let [p0, p1] = nodes.map(|v| x0[v as usize]);
+                let [q0, q1] = other.map(|v| x0[v as usize]);
+                let (s, u) = segment_params(&p0, &p1, &q0, &q1);
+                let distance = ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm();
+                let n = (p1 - p0).cross(&(q1 - q0));
+                let nn = n.norm();
+                let d = if nn > 1e-12 * (p1 - p0).norm() * (q1 - q0).norm() {
+                    n.dot(&(q0 - p0)) / nn
+                } else {
+                    0.0
+                };
+                let side = if d.abs() > cm.tolerance { d.signum() } else { 0.0 };
+                self.edge_candidates.push(EdgeCandidate {
+                    edges: [e as u32, f],
+                    side,
+                    distance,
+                });
+            }
+        }
+        self.edge_candidates
+            .sort_by(|p, q| p.distance.total_cmp(&q.distance).then(p.edges.cmp(&q.edges)));
+    }
+}

@@ -1,0 +1,434 @@
+//! Contact between panels (paper §3.3): panels never pass through each other.
+//!
+//! Two detection layers run on the predicted positions of every step:
+//! * **hinge** (panels that share a crease): the sign indicator η of the dihedral (app. B)
+//!   flips when a wing tip passes through the neighbouring panel, i.e. θ crosses 0 or 2π. Every
+//!   crease within a quarter turn of closing is checked every step, O(creases).
+//! * **vertex–panel** (pairs that share no crease): a parry BVH over panel boxes builds a
+//!   Verlet-style candidate list (pairs closer than `margin`), rebuilt only when some particle
+//!   has moved `margin/2` since; each step checks only the candidates closer than twice the
+//!   largest displacement since the rebuild, with the exact swept narrow phase of
+//!   [`narrow_phase`].
+//!
+//! The response ([`response`]) is eqs. (6)–(9): a virtual particle l″ on the panel where the
+//! vertex's path crosses it, and the force pair that removes the penetration in this step.
+//! All events of a pass are corrected from the same positions, each scaled down by how many
+//! corrections its busiest particle receives (under-relaxed Jacobi); detection and correction
+//! repeat until no penetration is left. So a vertex touching several panels, a panel touched
+//! by several vertices, and a vertex wedged between closing panels are handled by the same
+//! loop, and the result does not depend on the order of events: a symmetric unfolding stays
+//! symmetric. (Gauss–Seidel converges in fewer passes but breaks the D3 symmetry.)
+
+pub mod broad_phase;
+pub mod narrow_phase;
+pub mod response;
+
+use crate::model::Model;
+use broad_phase::CandidateList;
+use nalgebra::Vector3;
+use narrow_phase::{closest_point, inside, EdgeSweep, Sweep};
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+/// A crossing within this barycentric distance of a panel's corner is a vertex–vertex touch,
+/// not a vertex–panel penetration: the folded Resch state has many coincident vertices, and
+/// whether one of them "crosses" the corner of the other's panel is otherwise decided by
+/// rounding (which breaks the pattern's symmetry).
+pub const CORNER_SLACK: f64 = 1e-9;
+
+/// What the scene asked for.
+///
+/// The default is `Off` while contact is incomplete: coplanar panels that start with
+/// coincident edges (around the tucks just outside a Resch pattern) can still slide through
+/// each other, and the iterative correction can need thousands of passes in the ballistic
+/// regime (README, "Contact").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactMode {
+    /// Run each layer only when the scene can need it (rules in `model/build.rs`).
+    Auto,
+    /// Run both layers (unless a per-layer switch turns one off).
+    On,
+    /// No contact: panels may pass through each other.
+    #[default]
+    Off,
+}
+
+/// Contact settings and topology, fixed when the model is built.
+#[derive(Clone, Debug)]
+pub struct ContactModel {
+    /// The mode the scene asked for.
+    pub mode: ContactMode,
+    /// Layer (a): panels sharing a crease.
+    pub hinge: bool,
+    /// Layer (b): vertex–panel pairs sharing no crease.
+    pub vertex_panel: bool,
+    /// Candidate-list margin, m.
+    pub margin: f64,
+    /// Penetration tolerated after a step, m (1e-12 of the longest bar).
+    pub tolerance: f64,
+    /// Most detection–correction passes per step.
+    pub max_passes: usize,
+    /// (creases) panel holding (i, j, k) and panel holding (l, k, j).
+    pub crease_panels: Vec<[u32; 2]>,
+    /// (particles + 1) CSR offsets into `excluded`.
+    pub excluded_start: Vec<u32>,
+    /// Panels never paired with each particle in layer (b): its own panels and the panels it
+    /// faces across a crease (those are layer (a)'s), sorted per particle.
+    pub excluded: Vec<u32>,
+}
+
+/// Per-step contact figures.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepContact {
+    /// Penetrations found in the first pass.
+    pub events: u32,
+    /// Deepest penetration left after the correction, m.
+    pub residual: f64,
+}
+
+/// Scratch and history of the contact solver, owned by the stepper.
+#[derive(Clone, Debug, Default)]
+pub struct ContactWorkspace {
+    /// Layer (b) candidates.
+    pub list: CandidateList,
+    /// (particles) correction applied to each particle's predicted position this step, m.
+    pub correction: Vec<Vector3<f64>>,
+    /// Particles corrected this step, in first-touch order.
+    pub touched: Vec<u32>,
+    /// (particles) whether a particle is in `touched`.
+    pub is_touched: Vec<bool>,
+    /// Corrections proposed this pass: (event, particle, displacement in m).
+    proposals: Vec<(u32, u32, Vector3<f64>)>,
+    /// (particles) proposals this pass per particle.
+    count: Vec<u32>,
+    /// (events) the largest count among each event's particles.
+    event_load: Vec<u32>,
+    /// The event whose proposals are being staged.
+    current: u32,
+    events: Vec<Event>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Event {
+    /// Crease c closed through 0 (or 2π).
+    Hinge(u32),
+    /// Candidate k's vertex crossed its panel at weights w.
+    Pair(u32, [f64; 3]),
+    /// Edge candidate k's edges crossed at parameters (s, u).
+    Edge(u32, f64, f64),
+}
+
+impl ContactWorkspace {
+    /// Buffers for `model`.
+    pub fn new(model: &Model) -> ContactWorkspace {
+        ContactWorkspace {
+            correction: vec![Vector3::zeros(); model.particles()],
+            is_touched: vec![false; model.particles()],
+            count: vec![0; model.particles()],
+            ..Default::default()
+        }
+    }
+
+    /// Proposes moving particle p by dx for the current event.
+    pub(crate) fn stage(&mut self, p: u32, dx: Vector3<f64>) {
+        debug_assert!(dx.iter().all(|c| c.is_finite()), "non-finite contact correction");
+        self.proposals.push((self.current, p, dx));
+        self.count[p as usize] += 1;
+    }
+
+    /// Applies the pass's proposals, each event's scaled by 1/(the largest number of proposals
+    /// any of its particles received): an under-relaxed Jacobi step that keeps every event's
+    /// momentum balance (all its particles share one factor) and does not depend on the order
+    /// of events.
+    fn commit(&mut self, x1: &mut [Vector3<f64>]) {
+        self.event_load.clear();
+        self.event_load.resize(self.current as usize, 1);
+        for &(e, p, _) in &self.proposals {
+            let load = &mut self.event_load[e as usize];
+            *load = (*load).max(self.count[p as usize]);
+        }
+        for &(e, p, dx) in &self.proposals {
+            let dx = dx / self.event_load[e as usize] as f64;
+            x1[p as usize] += dx;
+            self.correction[p as usize] += dx;
+            if !self.is_touched[p as usize] {
+                self.is_touched[p as usize] = true;
+                self.touched.push(p);
+            }
+        }
+        for &(_, p, _) in &self.proposals {
+            self.count[p as usize] = 0;
+        }
+        self.proposals.clear();
+        self.current = 0;
+    }
+}
+
+/// Removes every penetration from the predicted positions `x1` (step n+1) of a step that
+/// starts at `x0` (step n), where `theta0` are the crease angles at `x0`.
+pub fn resolve(
+    model: &Model,
+    cm: &ContactModel,
+    x0: &[Vector3<f64>],
+    x1: &mut [Vector3<f64>],
+    theta0: &[f64],
+    cw: &mut ContactWorkspace,
+) -> StepContact {
+    for &p in &cw.touched {
+        cw.correction[p as usize] = Vector3::zeros();
+        cw.is_touched[p as usize] = false;
+    }
+    cw.touched.clear();
+    let scan = if cm.vertex_panel {
+        cw.list.maintain(model, cm, x0, x1)
+    } else {
+        0.0
+    };
+    let mut out = StepContact::default();
+    for pass in 0..=cm.max_passes {
+        cw.events.clear();
+        if cm.hinge {
+            detect_hinges(model, cm, x1, theta0, &mut cw.events);
+        }
+        if cm.vertex_panel {
+            detect_pairs(model, cm, x0, x1, scan, &mut cw.list, &mut cw.events);
+            detect_edges(model, cm, x0, x1, scan, &mut cw.list, &mut cw.events);
+        }
+        if cw.events.is_empty() {
+            break;
+        }
+        if pass == cm.max_passes {
+            // Passes exhausted: report what is left.
+            out.residual = cw
+                .events
+                .iter()
+                .map(|e| depth(model, x1, &cw.list, e))
+                .fold(0.0, f64::max);
+            break;
+        }
+        if pass == 0 {
+            out.events = cw.events.len() as u32;
+        }
+        for k in 0..cw.events.len() {
+            cw.current = k as u32;
+            apply(model, cm, x0, x1, theta0, cw, k);
+        }
+        cw.current = cw.events.len() as u32;
+        cw.commit(x1);
+    }
+    out
+}
+
+/// Signed distance of the tip l of crease c from the plane of its panel (i, j, k), positive on
+/// the side the tip starts on for θ ∈ (0, π); and whether the panels face each other
+/// (cos θ > 0).
+fn hinge_gap(model: &Model, c: usize, x: &[Vector3<f64>]) -> (f64, bool) {
+    let [i, j, k, l] = model.crease_nodes[c].map(|p| p as usize);
+    let (r_ij, r_kj, r_kl) = (x[i] - x[j], x[k] - x[j], x[k] - x[l]);
+    let m = r_ij.cross(&r_kj);
+    let n = r_kj.cross(&r_kl);
+    (m.dot(&r_kl) / m.norm(), m.dot(&n) > 0.0)
+}
+
+fn detect_hinges(model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], events: &mut Vec<Event>) {
+    for (c, &t) in theta0.iter().enumerate() {
+        let near_zero = t < FRAC_PI_2;
+        if !near_zero && t <= TAU - FRAC_PI_2 {
+            continue;
+        }
+        let (gap, facing) = hinge_gap(model, c, x1);
+        let crossed = if near_zero {
+            gap < -cm.tolerance
+        } else {
+            gap > cm.tolerance
+        };
+        if crossed && facing {
+            events.push(Event::Hinge(c as u32));
+        }
+    }
+}
+
+fn detect_pairs(
+    model: &Model,
+    cm: &ContactModel,
+    x0: &[Vector3<f64>],
+    x1: &[Vector3<f64>],
+    scan: f64,
+    list: &mut CandidateList,
+    events: &mut Vec<Event>,
+) {
+    for (k, cand) in list.candidates.iter_mut().enumerate() {
+        if cand.distance > scan {
+            break;
+        }
+        let v = cand.vertex as usize;
+        let [a, b, c] = model.panel_nodes[cand.panel as usize].map(|p| p as usize);
+        let normal = (x1[b] - x1[a]).cross(&(x1[c] - x1[a]));
+        let d = normal.dot(&(x1[v] - x1[a])) / normal.norm();
+        if cand.side == 0.0 {
+            if d.abs() > cm.tolerance {
+                cand.side = d.signum();
+            }
+            continue;
+        }
+        if d * cand.side >= -cm.tolerance {
+            continue;
+        }
+        let sweep = Sweep {
+            p: [x0[v], x1[v]],
+            tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
+        };
+        let t = sweep.crossing_time();
+        let w = sweep.weights_at(t);
+        let at_corner = w.iter().filter(|&&x| x < CORNER_SLACK).count() >= 2;
+        if inside(&w, 1e-12) && !at_corner {
+            events.push(Event::Pair(k as u32, w));
+        } else {
+            // Passed beside the panel: it is now legitimately on the other side.
+            cand.side = -cand.side;
+        }
+    }
+}
+
+/// Unit normal of two edges' directions and the signed distance between their lines along
+/// it, n·(q0 − p0); (0, 0) for parallel edges.
+fn edge_separation(x: &[Vector3<f64>], p: [u32; 2], q: [u32; 2]) -> (Vector3<f64>, f64) {
+    let [p0, p1] = p.map(|v| x[v as usize]);
+    let [q0, q1] = q.map(|v| x[v as usize]);
+    let n = (p1 - p0).cross(&(q1 - q0));
+    let nn = n.norm();
+    if nn <= 1e-12 * (p1 - p0).norm() * (q1 - q0).norm() {
+        return (Vector3::zeros(), 0.0);
+    }
+    let n = n / nn;
+    (n, n.dot(&(q0 - p0)))
+}
+
+fn detect_edges(
+    model: &Model,
+    cm: &ContactModel,
+    x0: &[Vector3<f64>],
+    x1: &[Vector3<f64>],
+    scan: f64,
+    list: &mut CandidateList,
+    events: &mut Vec<Event>,
+) {
+    for (k, cand) in list.edge_candidates.iter_mut().enumerate() {
+        if cand.distance > scan {
+            break;
+        }
+        let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
+        let (n, d) = edge_separation(x1, p, q);
+        // Edges coplanar when the list was built (crossing lines, e.g. at coincident
+        // vertices) have no side yet; the next build, made from a clear configuration, gives
+        // them one. Deciding it from their first move would leave it to rounding.
+        if n == Vector3::zeros() || cand.side == 0.0 {
+            continue;
+        }
+        if d * cand.side >= -cm.tolerance {
+            continue;
+        }
+        let at = |e: [u32; 2]| e.map(|v| [x0[v as usize], x1[v as usize]]);
+        let sweep = EdgeSweep { p: at(p), q: at(q) };
+        let (s, u) = sweep.params_at(sweep.crossing_time());
+        let at_end = |t: f64| !(CORNER_SLACK..=1.0 - CORNER_SLACK).contains(&t);
+        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u) && !(at_end(s) || at_end(u)) {
+            events.push(Event::Edge(k as u32, s, u));
+        } else {
+            // The edges passed each other's lines beside the segments.
+            cand.side = -cand.side;
+        }
+    }
+}
+
+/// Penetration depth of an event at positions x, m.
+fn depth(model: &Model, x: &[Vector3<f64>], list: &CandidateList, e: &Event) -> f64 {
+    match *e {
+        Event::Hinge(c) => hinge_gap(model, c as usize, x).0.abs(),
+        Event::Edge(k, _, _) => {
+            let cand = &list.edge_candidates[k as usize];
+            let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
+            (edge_separation(x, p, q).1 * cand.side).min(0.0).abs()
+        }
+        Event::Pair(k, _) => {
+            let cand = &list.candidates[k as usize];
+            let [a, b, c] = model.panel_nodes[cand.panel as usize].map(|p| p as usize);
+            let normal = (x[b] - x[a]).cross(&(x[c] - x[a]));
+            (normal.dot(&(x[cand.vertex as usize] - x[a])) / normal.norm() * cand.side)
+                .min(0.0)
+                .abs()
+        }
+    }
+}
+
+/// Applies the correction of event k (eqs. 6–9).
+fn apply(
+    model: &Model,
+    cm: &ContactModel,
+    x0: &[Vector3<f64>],
+    x1: &[Vector3<f64>],
+    theta0: &[f64],
+    cw: &mut ContactWorkspace,
+    k: usize,
+) {
+    match cw.events[k] {
+        Event::Pair(cand, w) => {
+            let cand = cw.list.candidates[cand as usize];
+            let tri = model.panel_nodes[cand.panel as usize];
+            let gap = normal_gap(x1, cand.vertex, tri, cand.side, cm.tolerance);
+            let panel = [(tri[0], w[0]), (tri[1], w[1]), (tri[2], w[2])];
+            response::push(model, cw, &[(cand.vertex, 1.0)], &panel, gap);
+        }
+        Event::Hinge(c) => {
+            // Both wing tips against the opposite panel, half the penetration each: the pair
+            // of corrections is symmetric in (i, l), so a symmetric fold stays symmetric.
+            let [i, j, k, l] = model.crease_nodes[c as usize];
+            let side = if theta0[c as usize] < FRAC_PI_2 { 1.0 } else { -1.0 };
+            let mut planned = [(0u32, [0u32; 3], [0.0; 3], Vector3::zeros()); 2];
+            for (s, (tip, tri)) in [(l, [i, j, k]), (i, [l, k, j])].into_iter().enumerate() {
+                let [a, b, cc] = tri.map(|p| p as usize);
+                let t = tip as usize;
+                let sweep = Sweep {
+                    p: [x0[t], x1[t]],
+                    tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[cc], x1[cc]]],
+                };
+                let mut w = sweep.weights_at(sweep.crossing_time());
+                if !inside(&w, 0.0) {
+                    // The tip crossed the plane beside the panel: clamp l″ into the panel.
+                    w = closest_point(&x1[t], &x1[a], &x1[b], &x1[cc]).0;
+                }
+                // Tip l lies on the +normal side of (i, j, k) for θ ∈ (0, π); the same holds
+                // for tip i and (l, k, j).
+                let gap = normal_gap(x1, tip, tri, side, cm.tolerance);
+                planned[s] = (tip, tri, w, gap * 0.5);
+            }
+            for (tip, tri, w, gap) in planned {
+                let panel = [(tri[0], w[0]), (tri[1], w[1]), (tri[2], w[2])];
+                response::push(model, cw, &[(tip, 1.0)], &panel, gap);
+            }
+        }
+        Event::Edge(k, s, u) => {
+            let cand = cw.list.edge_candidates[k as usize];
+            let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
+            let (n, d) = edge_separation(x1, p, q);
+            let gap = n * (d - 2.0 * cm.tolerance * cand.side);
+            // A = the point of edge q, B = the point of edge p: d = n·(A − B).
+            response::push(
+                model,
+                cw,
+                &[(q[0], 1.0 - u), (q[1], u)],
+                &[(p[0], 1.0 - s), (p[1], s)],
+                gap,
+            );
+        }
+    }
+}
+
+/// The penetration vector of `vertex` below the plane of `tri` on the wrong side of `side`
+/// (normal part of eq. 8's g_n), plus a push of 2·tolerance so rounding cannot leave it
+/// inside: removing it leaves the vertex just on its own side of the plane.
+fn normal_gap(x: &[Vector3<f64>], vertex: u32, tri: [u32; 3], side: f64, tolerance: f64) -> Vector3<f64> {
+    let [a, b, c] = tri.map(|p| x[p as usize]);
+    let n = (b - a).cross(&(c - a)).normalize();
+    n * (n.dot(&(x[vertex as usize] - a)) - 2.0 * tolerance * side)
+}

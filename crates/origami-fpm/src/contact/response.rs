@@ -1,0 +1,37 @@
+//! Contact response, eqs. (6)–(9): a point-to-point collision between the vertex l and the
+//! virtual particle l″ of the panel, with the force pair that removes the gap in this step.
+//!
+//! With the central difference, a force F on particle q moves its new position by c1·F/m_q
+//! (c1 = 2Δt²/(2 + μΔt), eq. 2). The panel's virtual particle l″ = Σ w_a x_a receives −F,
+//! shared as −w_a·F among its corners. Requiring the gap g between l and l″ to vanish gives
+//! F = −g / (c1·(1/m_l + Σ w_a²/m_a)): eq. (9) with the virtual particle's mass taken as the
+//! effective mass 1/Σ(w_a²/m_a), the value for which the interpolated corners really do close
+//! the gap (the paper's linear interpolation of the mass equals it when l″ sits on a corner).
+//! The pair conserves linear momentum (Σ w_a = 1). Only positions are corrected here; the
+//! force itself is recovered from the correction for the energy bookkeeping.
+//!
+//! We remove the normal part of eq. (8)'s g_n (the penetration depth), not all of it: the
+//! paper's full vector sticks the vertex to l″ (infinite friction), and with several coincident
+//! vertices pressing on each other's panels those sticking corrections fail to converge,
+//! while the frictionless normal ones converge in a few passes. The same response, with two
+//! weights per side, separates two crossing edges.
+
+use super::ContactWorkspace;
+use crate::model::Model;
+use nalgebra::Vector3;
+
+/// Proposes the corrections that remove `gap` from A − B, where A = Σ α·x and B = Σ β·x are
+/// points of two features given as (particle, weight) lists: a vertex (weight 1) against a
+/// panel point (barycentric weights), or two edge points. A moves by −g·(Σα²/m)/M⁻¹ and B by
+/// +g·(Σβ²/m)/M⁻¹ with M⁻¹ = Σα²/m + Σβ²/m, shared over the particles in proportion to w/m.
+pub fn push(model: &Model, cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], gap: Vector3<f64>) {
+    let m = &model.particle_mass;
+    let inv_eff: f64 = a.iter().chain(b).map(|&(p, w)| w * w / m[p as usize]).sum();
+    let scale = gap / inv_eff;
+    for &(p, w) in a {
+        cw.stage(p, -scale * (w / m[p as usize]));
+    }
+    for &(p, w) in b {
+        cw.stage(p, scale * (w / m[p as usize]));
+    }
+}

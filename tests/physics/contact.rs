@@ -1,0 +1,325 @@
+//! Contact (paper §3.3): panels never pass through each other. Penetrations are measured by
+//! the independent check of `intersection.rs`, not by the contact code.
+
+use crate::common::{resch, resch_paper, simple_fold};
+use crate::intersection::penetrations;
+use nalgebra::Vector3;
+use origami_fpm::analysis::energy::EnergySample;
+use origami_fpm::analysis::{crease_angles, symmetry::symmetry_deviation};
+use origami_fpm::contact::ContactMode;
+use origami_fpm::pattern::{CreaseKind, Pattern};
+use origami_fpm::{run, Flow, Model, Observer, Scene, State, StopReason};
+use std::collections::BTreeMap;
+
+/// Runs the independent penetration check every `every` samples; keeps the deepest.
+struct Watch {
+    every: u64,
+    seen: u64,
+    frames: u64,
+    deepest: f64,
+    /// Panels (or crease twice) of the deepest penetration.
+    worst: (usize, usize),
+    tol: f64,
+}
+
+impl Watch {
+    fn new(every: u64, tol: f64) -> Watch {
+        Watch {
+            every,
+            seen: 0,
+            frames: 0,
+            deepest: 0.0,
+            worst: (0, 0),
+            tol,
+        }
+    }
+}
+
+impl Observer for Watch {
+    fn observe(&mut self, model: &Model, state: &State, _: &EnergySample) -> Flow {
+        self.seen += 1;
+        if self.seen % self.every == 0 {
+            self.frames += 1;
+            for p in penetrations(model, state, self.tol) {
+                if p.depth > self.deepest {
+                    self.deepest = p.depth;
+                    self.worst = (p.a, p.b);
+                }
+            }
+        }
+        Flow::Continue
+    }
+}
+
+#[test]
+fn a_fold_driven_past_zero_stops_at_contact_and_settles() {
+    // Neutral angle −30°: the spring drives the fold closed and beyond.
+    let mut scene = simple_fold(60.0, -30.0);
+    scene.contact.mode = ContactMode::Auto;
+    scene.solver.t_end = 40.0;
+    scene.solver.sample_interval = 1e-3;
+    let side = scene.pattern.side;
+    let model = Model::build(&scene).unwrap();
+    let cm = model.contact.as_ref().expect("auto turns the hinge layer on");
+    assert!(cm.hinge && !cm.vertex_panel, "two panels need only the hinge layer");
+    let mut state = State::new(&model);
+    let mut watch = Watch::new(1, 1e-9 * side);
+    let report = run(&model, &mut state, &mut watch).unwrap();
+    assert_eq!(report.stop_reason, StopReason::Rest);
+    assert!(
+        watch.deepest <= 1e-9 * side,
+        "penetration {:e} m at {:?}",
+        watch.deepest,
+        watch.worst
+    );
+    assert!(state.contact_max_penetration <= 1e-9 * side);
+    let theta = crease_angles(&model, &state)[0];
+    assert!(theta.abs() < 1e-9, "rests pressed flat: theta = {theta:e} rad");
+    assert!(state.contact_events > 100, "{} contact events", state.contact_events);
+    let err = report.energy.balance_error();
+    assert!(err < 5e-3, "balance error {err:e}");
+    // The spring still holds the energy of its last 30°: ½·k·ℓ·θN².
+    let k_l = scene.material.crease_stiffness * side;
+    let left = report.final_energy().remaining;
+    let expect = 0.5 * k_l * (30f64.to_radians()).powi(2);
+    assert!(
+        (left - expect).abs() < 1e-6 * expect,
+        "remaining {left:e} vs {expect:e} J"
+    );
+}
+
+/// A big panel (particles 0–2) at z = 0 and a small one (3–5) above it, tip 3 down.
+fn vertex_and_panel() -> (Pattern, Scene) {
+    let a = 0.03;
+    let flat = vec![
+        Vector3::new(0.0, 0.0, 0.0),
+        Vector3::new(a, 0.0, 0.0),
+        Vector3::new(0.5 * a, 0.8 * a, 0.0),
+        Vector3::new(0.5 * a, 0.3 * a, 0.002),
+        Vector3::new(0.45 * a, 0.3 * a, 0.006),
+        Vector3::new(0.55 * a, 0.32 * a, 0.006),
+    ];
+    let pattern = Pattern {
+        initial: flat.clone(),
+        folded: flat.clone(),
+        flat,
+        panels: vec![[0, 1, 2], [3, 4, 5]],
+        creases: BTreeMap::new(),
+        tucks: Vec::new(),
+        symmetries: Vec::new(),
+    };
+    let mut scene = simple_fold(90.0, 90.0);
+    scene.contact.mode = ContactMode::Auto;
+    scene.solver.dt = 2e-7; // the small panel's bars allow 8e-7 s
+    scene.solver.damping = 0.0;
+    scene.solver.t_end = 1e-3;
+    scene.solver.sample_interval = 2e-7;
+    (pattern, scene)
+}
+
+/// Σ m·(x_n − x_{n−1})/Δt: the half-step momentum, which the scheme conserves exactly when
+/// all forces come in pairs.
+fn momentum(model: &Model, state: &State) -> Vector3<f64> {
+    (state.position.iter().zip(&state.prev_position))
+        .zip(&model.particle_mass)
+        .map(|((x, y), m)| (x - y) * (*m / model.opt.dt))
+        .sum()
+}
+
+/// Throws particles `moving` with velocity `v` and returns the run's deepest penetration of
+/// vertex 3 below panel 0 (independent check), the momentum drift, and the contact events.
+fn throw(moving: &[usize], v: Vector3<f64>) -> (f64, f64, u64, Model, State) {
+    let (pattern, scene) = vertex_and_panel();
+    let model = Model::from_pattern(&pattern, &scene).unwrap();
+    let cm = model.contact.as_ref().expect("auto turns contact on");
+    assert!(cm.vertex_panel && !cm.hinge);
+    let mut state = State::new(&model);
+    for &p in moving {
+        state.prev_position[p] -= v * scene.solver.dt;
+    }
+    let mut watch = Watch::new(1, 1e-9 * 0.03);
+    let p0 = momentum(&model, &state);
+    run(&model, &mut state, &mut watch).unwrap();
+    let drift = (momentum(&model, &state) - p0).norm() / p0.norm();
+    (watch.deepest, drift, state.contact_events, model, state)
+}
+
+#[test]
+fn a_vertex_thrown_at_a_panel_is_stopped() {
+    // 10 m/s down: 2 mm in 0.2 ms, then 0.8 ms in contact with the panel.
+    let (deepest, drift, events, _, state) = throw(&[3, 4, 5], Vector3::new(0.0, 0.0, -10.0));
+    assert!(events >= 1);
+    assert!(deepest <= 1e-9 * 0.03, "penetration {deepest:e} m");
+    assert!(
+        state.position[3].z >= -1e-9 * 0.03,
+        "tip at z = {:e}",
+        state.position[3].z
+    );
+    assert!(drift < 1e-6, "momentum drift {drift:e}"); // rounding of absolute positions
+}
+
+#[test]
+fn a_moving_panel_is_stopped_by_a_vertex() {
+    let (deepest, drift, events, _, state) = throw(&[0, 1, 2], Vector3::new(0.0, 0.0, 10.0));
+    assert!(events >= 1);
+    assert!(deepest <= 1e-9 * 0.03, "penetration {deepest:e} m");
+    let tri = [0, 1, 2].map(|p| state.position[p]);
+    let n = (tri[1] - tri[0]).cross(&(tri[2] - tri[0])).normalize();
+    let d = n.dot(&(state.position[3] - tri[0]));
+    assert!(d >= -1e-9 * 0.03, "tip {d:e} m below the panel");
+    assert!(drift < 1e-6, "momentum drift {drift:e}"); // rounding of absolute positions
+}
+
+#[test]
+fn a_panel_falling_flat_touches_with_three_vertices_at_once() {
+    // Tilt the small panel level: its three corners reach the big one in the same step.
+    let (mut pattern, scene) = vertex_and_panel();
+    for p in 3..6 {
+        pattern.flat[p].z = 0.002;
+    }
+    pattern.flat[4].z = 0.0020013; // not exactly level, so it does not land exactly flat
+    pattern.flat[5].z = 0.0020027;
+    pattern.initial = pattern.flat.clone();
+    pattern.folded = pattern.flat.clone();
+    let model = Model::from_pattern(&pattern, &scene).unwrap();
+    let mut state = State::new(&model);
+    for p in 3..6 {
+        state.prev_position[p].z += 10.0 * scene.solver.dt;
+    }
+    let mut watch = Watch::new(1, 1e-9 * 0.03);
+    run(&model, &mut state, &mut watch).unwrap();
+    assert!(watch.deepest <= 1e-9 * 0.03, "penetration {:e}", watch.deepest);
+    let big = [0, 1, 2].map(|p| state.position[p]);
+    let n = (big[1] - big[0]).cross(&(big[2] - big[0])).normalize();
+    for p in 3..6 {
+        let d = n.dot(&(state.position[p] - big[0]));
+        assert!(d >= -1e-9 * 0.03, "corner {p} {d:e} m below the panel");
+    }
+    assert!(state.contact_events >= 3, "{} events", state.contact_events);
+}
+
+#[test]
+fn a_vertex_crossing_two_stacked_panels_in_one_step_stays_above_both() {
+    // Two parallel panels 1 µm apart; a tip at 10 m/s crosses both within one step.
+    let (mut pattern, mut scene) = vertex_and_panel();
+    let a = 0.03;
+    pattern.flat.extend([
+        Vector3::new(0.0, 0.0, 1e-6),
+        Vector3::new(a, 0.0, 1e-6),
+        Vector3::new(0.5 * a, 0.8 * a, 1e-6),
+    ]);
+    pattern.flat[3].z = 3e-6;
+    pattern.panels.push([6, 7, 8]);
+    pattern.initial = pattern.flat.clone();
+    pattern.folded = pattern.flat.clone();
+    scene.solver.dt = 5e-7; // 5 µm per step: from 3 µm above, through both panels at once
+    scene.solver.sample_interval = 5e-7;
+    scene.solver.t_end = 1e-5;
+    let model = Model::from_pattern(&pattern, &scene).unwrap();
+    let mut state = State::new(&model);
+    for p in 3..6 {
+        state.prev_position[p].z += 10.0 * scene.solver.dt;
+    }
+    let mut watch = Watch::new(1, 1e-9 * a);
+    run(&model, &mut state, &mut watch).unwrap();
+    assert!(watch.deepest <= 1e-9 * a, "penetration {:e}", watch.deepest);
+    let top = [6, 7, 8].map(|p| state.position[p]);
+    let n = (top[1] - top[0]).cross(&(top[2] - top[0])).normalize();
+    assert!(
+        n.dot(&(state.position[3] - top[0])) >= -1e-9 * a,
+        "tip went through the upper panel"
+    );
+}
+
+/// Unfolds the 3-loop pattern in the paper's regime; returns the deepest penetration found by
+/// the independent check over the sampled frames and at the end, and the D3 deviation.
+fn unfold_papers_regime(neutral: f64) -> (f64, f64) {
+    let mut scene = resch_paper(3);
+    scene.contact.mode = ContactMode::Auto;
+    scene.creases.neutral_angle_deg = neutral;
+    scene.solver.t_end = 30.0;
+    let model = Model::build(&scene).unwrap();
+    let mut state = State::new(&model);
+    let side = scene.pattern.side;
+    let mut watch = Watch::new(20, 1e-9 * side);
+    run(&model, &mut state, &mut watch).unwrap();
+    let end = penetrations(&model, &state, 1e-9 * side)
+        .iter()
+        .map(|p| p.depth)
+        .fold(0.0, f64::max);
+    assert!(watch.frames >= 100, "{} frames checked", watch.frames);
+    assert!(state.contact_events > 0, "contact never acted");
+    let theta = crease_angles(&model, &state);
+    let opened = (0..model.creases())
+        .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
+        .all(|c| theta[c] > 0.5);
+    assert!(opened, "thetaN {neutral}: a Y crease did not open");
+    (watch.deepest.max(end), symmetry_deviation(&model, &theta))
+}
+
+#[test]
+fn three_loops_unfold_without_penetration_in_the_papers_regime() {
+    for neutral in [60.0, 104.05, 120.0] {
+        let (deepest, sym) = unfold_papers_regime(neutral);
+        eprintln!("3 loops, thetaN {neutral}, paper's regime: deepest {deepest:.2e} m, D3 {sym:.2e} rad");
+        assert_eq!(deepest, 0.0, "thetaN {neutral}: penetration {deepest:e} m");
+        assert!(sym < 1e-6, "thetaN {neutral}: D3 deviation {sym:e} rad");
+    }
+}
+
+/// Smallest tracked crease angle seen over a run, rad.
+struct LowestAngle(f64);
+
+impl Observer for LowestAngle {
+    fn observe(&mut self, _: &Model, state: &State, _: &EnergySample) -> Flow {
+        self.0 = state.crease_theta.iter().cloned().fold(self.0, f64::min);
+        Flow::Continue
+    }
+}
+
+#[test]
+fn hinged_panels_never_pass_through_each_other_with_physical_masses() {
+    // The ballistic 3-loop unfolding slams fins shut; without contact a Y crease passes
+    // through 0 by tens of degrees.
+    let lowest = |mode: ContactMode| {
+        let mut scene = resch(3);
+        scene.solver.t_end = 0.25;
+        scene.solver.sample_interval = 1e-4;
+        scene.contact.mode = mode;
+        let model = Model::build(&scene).unwrap();
+        let mut state = State::new(&model);
+        let mut watch = LowestAngle(f64::INFINITY);
+        run(&model, &mut state, &mut watch).unwrap();
+        watch.0
+    };
+    let without = lowest(ContactMode::Off);
+    let with = lowest(ContactMode::Auto);
+    eprintln!(
+        "lowest crease angle: {:.3}° without contact, {:.3e}° with",
+        without.to_degrees(),
+        with.to_degrees()
+    );
+    assert!(without < -10f64.to_radians(), "without contact: {without}");
+    assert!(with >= -1e-9, "with contact a crease reached {with:e} rad");
+}
+
+#[test]
+fn auto_follows_its_rule() {
+    let mut scene = simple_fold(1.0, 104.05);
+    assert!(
+        Model::build(&scene).unwrap().contact.is_none(),
+        "a simple fold opening to 104° cannot close"
+    );
+    scene.contact.mode = ContactMode::On;
+    let m = Model::build(&scene).unwrap();
+    assert!(m.contact.as_ref().is_some_and(|c| c.hinge && !c.vertex_panel));
+    let mut r = resch(2);
+    r.contact.mode = ContactMode::Off;
+    assert!(Model::build(&r).unwrap().contact.is_none());
+    r.contact.mode = ContactMode::Auto;
+    let c = Model::build(&r).unwrap().contact.unwrap();
+    assert!(c.hinge && c.vertex_panel);
+    r.contact.vertex_panel = Some(false);
+    let c = Model::build(&r).unwrap().contact.unwrap();
+    assert!(c.hinge && !c.vertex_panel);
+}
