@@ -8,6 +8,13 @@ fn balance(scene: &Scene) -> (f64, f64) {
     let mut state = State::new(&model);
     let report = run(&model, &mut state, &mut NoObserver).unwrap();
     let e = report.final_energy();
+    eprintln!(
+        "{} loops, mass scaling {}: balance error {:.3e}, released {:.3} of stored",
+        scene.pattern.loops.unwrap_or(0),
+        scene.solver.mass_scaling,
+        report.energy.balance_error(),
+        e.released / e.stored
+    );
     (report.energy.balance_error(), e.released / e.stored)
 }
 

@@ -27,6 +27,7 @@ fn unfolds_to_the_neutral_angle() {
     let report = run(&model, &mut state, &mut NoObserver).unwrap();
     assert_eq!(report.stop_reason, StopReason::Rest);
     let theta = origami_fpm::analysis::crease_angles(&model, &state)[0].to_degrees();
+    eprintln!("simple fold: final dihedral {theta:.6}° (neutral 104.05°)");
     assert!((theta - 104.05).abs() < 0.01, "final dihedral {theta}°");
     assert!(
         report.energy.balance_error() < 1e-3,
@@ -70,6 +71,10 @@ fn small_oscillation_period_matches_the_free_hinge() {
     assert!(crossings.len() >= 5, "only {} periods seen", crossings.len());
     let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     let rel = (measured - period).abs() / period;
+    eprintln!(
+        "simple fold: period {measured:.6e} s, analytic {period:.6e} s ({:.4}%)",
+        100.0 * rel
+    );
     assert!(
         rel < 0.01,
         "period {measured:.6e} s vs analytic {period:.6e} s ({:.3}%)",
@@ -94,6 +99,10 @@ fn total_energy_is_conserved_without_damping() {
         .iter()
         .map(|s| (s.total() - e0).abs())
         .fold(0.0, f64::max);
+    eprintln!(
+        "simple fold, mu = 0: energy drift {:.3e} of the start energy",
+        worst / e0
+    );
     assert!(e0 > 0.0);
     assert!(worst / e0 < 1e-3, "energy drift {:.3e} of {e0:.3e} J", worst);
     // and it really swings: the crease passes its neutral angle many times.

@@ -16,6 +16,7 @@ fn three_loop_unfolding_stays_d3_symmetric() {
     run(&model, &mut state, &mut NoObserver).unwrap();
     let theta = crease_angles(&model, &state);
     let dev = symmetry_deviation(&model, &theta);
+    eprintln!("3 loops, paper's regime: D3 deviation {dev:.3e} rad at the end");
     assert!(dev < 1e-6, "final dihedrals deviate from D3 by {dev:e} rad");
     // It did unfold: every Y crease opened well past 30°.
     let min_y = (0..model.creases())
