@@ -48,25 +48,68 @@ pub struct CandidateList {
     pub edge_candidates: Vec<EdgeCandidate>,
     /// (particles) positions at the last build, m.
     pub anchor: Vec<Vector3<f64>>,
+    /// (particles) distance moved since the last build, m: a pair farther apart at the build
+    /// than the sum of its particles' reaches cannot touch yet.
+    pub reach: Vec<f64>,
     /// Number of builds so far.
     pub builds: u64,
+    /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
+    pub vf_start: Vec<u32>,
+    /// Vertex–panel candidate ids by particle (vertex and panel corners).
+    pub vf_of: Vec<u32>,
+    /// (particles + 1) CSR offsets into `ee_of`.
+    pub ee_start: Vec<u32>,
+    /// Edge–edge candidate ids by particle (the four ends).
+    pub ee_of: Vec<u32>,
+}
+
+/// CSR index from particles to the candidates that involve them.
+fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]>) -> (Vec<u32>, Vec<u32>) {
+    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); np];
+    for (k, ps) in items.enumerate() {
+        for p in ps {
+            lists[p as usize].push(k as u32);
+        }
+    }
+    let mut start = vec![0u32];
+    let mut flat = Vec::new();
+    for l in lists {
+        flat.extend(l);
+        start.push(flat.len() as u32);
+    }
+    (start, flat)
 }
 
 impl CandidateList {
     /// Rebuilds the list if needed for the step x0 → x1 and returns the distance below which
     /// candidates must be checked this step (twice the largest displacement since the build).
     pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
-        let largest = |from: &[Vector3<f64>]| from.iter().zip(x1).map(|(a, b)| (b - a).norm()).fold(0.0, f64::max);
         let mut moved = if self.anchor.is_empty() {
             f64::INFINITY
         } else {
-            largest(&self.anchor)
+            self.update_reach(x1)
         };
         if 2.0 * moved > cm.margin {
             self.build(model, cm, x0, x1);
-            moved = largest(x0);
+            moved = self.update_reach(x1);
         }
         2.0 * moved + cm.tolerance
+    }
+
+    /// Recomputes every particle's reach for positions x1; returns the largest.
+    fn update_reach(&mut self, x1: &[Vector3<f64>]) -> f64 {
+        self.reach.resize(x1.len(), 0.0);
+        let mut largest: f64 = 0.0;
+        for ((r, a), b) in self.reach.iter_mut().zip(&self.anchor).zip(x1) {
+            *r = (b - a).norm();
+            largest = largest.max(*r);
+        }
+        largest
+    }
+
+    /// Updates the reach of particle p after a contact correction moved it to `x`.
+    pub fn moved(&mut self, p: usize, x: &Vector3<f64>) {
+        self.reach[p] = (x - self.anchor[p]).norm();
     }
 
     fn build(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
@@ -115,6 +158,23 @@ impl CandidateList {
                 .then(p.panel.cmp(&q.panel))
         });
         self.build_edges(model, cm, x0, x1);
+        let np = model.particles();
+        let panels = &model.panel_nodes;
+        (self.vf_start, self.vf_of) = by_particle(
+            np,
+            self.candidates.iter().map(|c| {
+                let t = panels[c.panel as usize];
+                [c.vertex, t[0], t[1], t[2]]
+            }),
+        );
+        let bars = &model.bar_nodes;
+        (self.ee_start, self.ee_of) = by_particle(
+            np,
+            self.edge_candidates.iter().map(|c| {
+                let [p, q] = c.edges.map(|e| bars[e as usize]);
+                [p[0], p[1], q[0], q[1]]
+            }),
+        );
         self.anchor = x0.to_vec();
         self.builds += 1;
     }

@@ -26,7 +26,7 @@ pub mod response;
 use crate::model::Model;
 use broad_phase::CandidateList;
 use nalgebra::Vector3;
-use narrow_phase::{closest_point, inside, EdgeSweep, Sweep};
+use narrow_phase::{closest_point, inside, segment_params, EdgeSweep, Sweep};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// A crossing within this barycentric distance of a panel's corner is a vertex–vertex touch,
@@ -105,6 +105,21 @@ pub struct ContactWorkspace {
     event_load: Vec<u32>,
     /// The event whose proposals are being staged.
     current: u32,
+    /// Detection passes run so far (all steps).
+    pub passes: u64,
+    /// (particles) moved by the last pass's corrections: later passes re-check only pairs
+    /// that involve one.
+    dirty: Vec<bool>,
+    /// Particles flagged in `dirty`.
+    dirty_list: Vec<u32>,
+    /// Whether this pass checks every pair (the first pass of a step).
+    all: bool,
+    /// Particles moved by the corrections of the current pass.
+    moved_now: Vec<u32>,
+    /// Candidate ids to re-check in a later pass, sorted.
+    ids: Vec<u32>,
+    /// Generation stamps per candidate id, to collect each once.
+    stamp: (u32, Vec<u32>),
     events: Vec<Event>,
 }
 
@@ -125,6 +140,7 @@ impl ContactWorkspace {
             correction: vec![Vector3::zeros(); model.particles()],
             is_touched: vec![false; model.particles()],
             count: vec![0; model.particles()],
+            dirty: vec![false; model.particles()],
             ..Default::default()
         }
     }
@@ -140,7 +156,7 @@ impl ContactWorkspace {
     /// any of its particles received): an under-relaxed Jacobi step that keeps every event's
     /// momentum balance (all its particles share one factor) and does not depend on the order
     /// of events.
-    fn commit(&mut self, x1: &mut [Vector3<f64>]) {
+    fn commit(&mut self, x1: &mut [Vector3<f64>], track_reach: bool) {
         self.event_load.clear();
         self.event_load.resize(self.current as usize, 1);
         for &(e, p, _) in &self.proposals {
@@ -151,6 +167,10 @@ impl ContactWorkspace {
             let dx = dx / self.event_load[e as usize] as f64;
             x1[p as usize] += dx;
             self.correction[p as usize] += dx;
+            if track_reach {
+                self.list.moved(p as usize, &x1[p as usize]);
+            }
+            self.moved_now.push(p);
             if !self.is_touched[p as usize] {
                 self.is_touched[p as usize] = true;
                 self.touched.push(p);
@@ -186,14 +206,18 @@ pub fn resolve(
     };
     let mut out = StepContact::default();
     for pass in 0..=cm.max_passes {
-        cw.events.clear();
+        cw.passes += 1;
+        cw.start_pass(pass == 0);
+        let mut events = std::mem::take(&mut cw.events);
+        events.clear();
         if cm.hinge {
-            detect_hinges(model, cm, x1, theta0, &mut cw.events);
+            detect_hinges(model, cm, x1, theta0, cw, &mut events);
         }
         if cm.vertex_panel {
-            detect_pairs(model, cm, x0, x1, scan, &mut cw.list, &mut cw.events);
-            detect_edges(model, cm, x0, x1, scan, &mut cw.list, &mut cw.events);
+            detect_pairs(model, cm, x0, x1, scan, cw, &mut events);
+            detect_edges(model, cm, x0, x1, scan, cw, &mut events);
         }
+        cw.events = events;
         if cw.events.is_empty() {
             break;
         }
@@ -202,7 +226,7 @@ pub fn resolve(
             out.residual = cw
                 .events
                 .iter()
-                .map(|e| depth(model, x1, &cw.list, e))
+                .map(|e| depth(model, x1, theta0, &cw.list, e))
                 .fold(0.0, f64::max);
             break;
         }
@@ -214,9 +238,58 @@ pub fn resolve(
             apply(model, cm, x0, x1, theta0, cw, k);
         }
         cw.current = cw.events.len() as u32;
-        cw.commit(x1);
+        cw.commit(x1, cm.vertex_panel);
     }
+    cw.clear_dirty();
     out
+}
+
+impl ContactWorkspace {
+    /// Whether a pair with these particles must be checked in this pass.
+    fn check(&self, particles: &[usize]) -> bool {
+        self.all || particles.iter().any(|&p| self.dirty[p])
+    }
+
+    /// Starts a detection pass: the first of a step checks every pair, later ones only the
+    /// pairs with a particle the previous pass moved.
+    fn start_pass(&mut self, first: bool) {
+        for &p in &self.dirty_list {
+            self.dirty[p as usize] = false;
+        }
+        self.dirty_list.clear();
+        self.all = first;
+        if !first {
+            for &p in &self.moved_now {
+                if !self.dirty[p as usize] {
+                    self.dirty[p as usize] = true;
+                    self.dirty_list.push(p);
+                }
+            }
+        }
+        self.moved_now.clear();
+    }
+
+    fn clear_dirty(&mut self) {
+        self.start_pass(true);
+    }
+}
+
+/// The candidates of the dirty particles, each once, sorted (a later pass re-checks only them).
+fn collect(dirty: &[u32], start: &[u32], of: &[u32], stamp: &mut (u32, Vec<u32>), ids: &mut Vec<u32>) {
+    ids.clear();
+    stamp.0 = stamp.0.wrapping_add(1);
+    if stamp.1.len() < of.len() {
+        stamp.1.resize(of.len(), 0);
+    }
+    for &p in dirty {
+        for &k in &of[start[p as usize] as usize..start[p as usize + 1] as usize] {
+            if stamp.1[k as usize] != stamp.0 {
+                stamp.1[k as usize] = stamp.0;
+                ids.push(k);
+            }
+        }
+    }
+    ids.sort_unstable();
 }
 
 /// Signed distance of the tip l of crease c from the plane of its panel (i, j, k), positive on
@@ -230,10 +303,20 @@ fn hinge_gap(model: &Model, c: usize, x: &[Vector3<f64>]) -> (f64, bool) {
     (m.dot(&r_kl) / m.norm(), m.dot(&n) > 0.0)
 }
 
-fn detect_hinges(model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], events: &mut Vec<Event>) {
+fn detect_hinges(
+    model: &Model,
+    cm: &ContactModel,
+    x1: &[Vector3<f64>],
+    theta0: &[f64],
+    cw: &ContactWorkspace,
+    events: &mut Vec<Event>,
+) {
     for (c, &t) in theta0.iter().enumerate() {
         let near_zero = t < FRAC_PI_2;
         if !near_zero && t <= TAU - FRAC_PI_2 {
+            continue;
+        }
+        if !cw.check(&model.crease_nodes[c].map(|p| p as usize)) {
             continue;
         }
         let (gap, facing) = hinge_gap(model, c, x1);
@@ -254,15 +337,62 @@ fn detect_pairs(
     x0: &[Vector3<f64>],
     x1: &[Vector3<f64>],
     scan: f64,
-    list: &mut CandidateList,
+    cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
-    for (k, cand) in list.candidates.iter_mut().enumerate() {
+    let ContactWorkspace {
+        list,
+        dirty,
+        all,
+        dirty_list,
+        ids,
+        stamp,
+        ..
+    } = cw;
+    let CandidateList {
+        candidates,
+        reach,
+        vf_start,
+        vf_of,
+        ..
+    } = list;
+    let n = if *all {
+        candidates.partition_point(|c| c.distance <= scan)
+    } else {
+        0
+    };
+    if !*all {
+        collect(dirty_list, vf_start, vf_of, stamp, ids);
+    }
+    let mut next = 0;
+    loop {
+        let k = if *all {
+            if next == n {
+                break;
+            }
+            next += 1;
+            next - 1
+        } else {
+            match ids.get(next) {
+                Some(&k) => {
+                    next += 1;
+                    k as usize
+                }
+                None => break,
+            }
+        };
+        let cand = &mut candidates[k];
         if cand.distance > scan {
-            break;
+            continue;
         }
         let v = cand.vertex as usize;
         let [a, b, c] = model.panel_nodes[cand.panel as usize].map(|p| p as usize);
+        if !(*all || dirty[v] || dirty[a] || dirty[b] || dirty[c]) {
+            continue;
+        }
+        if cand.distance > reach[v] + reach[a].max(reach[b]).max(reach[c]) + cm.tolerance {
+            continue;
+        }
         let normal = (x1[b] - x1[a]).cross(&(x1[c] - x1[a]));
         let d = normal.dot(&(x1[v] - x1[a])) / normal.norm();
         if cand.side == 0.0 {
@@ -272,6 +402,15 @@ fn detect_pairs(
             continue;
         }
         if d * cand.side >= -cm.tolerance {
+            continue;
+        }
+        // The vertex–triangle distance changes by at most the motions of the vertex and of
+        // the farthest-moving corner: if it is larger than that at the end of the step, the
+        // vertex crossed the plane beside the panel, not through it.
+        let motion = (x1[v] - x0[v]).norm() + [a, b, c].iter().map(|&q| (x1[q] - x0[q]).norm()).fold(0.0, f64::max);
+        let (_, closest) = closest_point(&x1[v], &x1[a], &x1[b], &x1[c]);
+        if (x1[v] - closest).norm() > motion + cm.tolerance {
+            cand.side = -cand.side;
             continue;
         }
         let sweep = Sweep {
@@ -310,14 +449,62 @@ fn detect_edges(
     x0: &[Vector3<f64>],
     x1: &[Vector3<f64>],
     scan: f64,
-    list: &mut CandidateList,
+    cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
-    for (k, cand) in list.edge_candidates.iter_mut().enumerate() {
+    let ContactWorkspace {
+        list,
+        dirty,
+        all,
+        dirty_list,
+        ids,
+        stamp,
+        ..
+    } = cw;
+    let CandidateList {
+        edge_candidates,
+        reach,
+        ee_start,
+        ee_of,
+        ..
+    } = list;
+    let n = if *all {
+        edge_candidates.partition_point(|c| c.distance <= scan)
+    } else {
+        0
+    };
+    if !*all {
+        collect(dirty_list, ee_start, ee_of, stamp, ids);
+    }
+    let mut next = 0;
+    loop {
+        let k = if *all {
+            if next == n {
+                break;
+            }
+            next += 1;
+            next - 1
+        } else {
+            match ids.get(next) {
+                Some(&k) => {
+                    next += 1;
+                    k as usize
+                }
+                None => break,
+            }
+        };
+        let cand = &mut edge_candidates[k];
         if cand.distance > scan {
-            break;
+            continue;
         }
         let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
+        let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| v as usize);
+        if !(*all || dirty[p0] || dirty[p1] || dirty[q0] || dirty[q1]) {
+            continue;
+        }
+        if cand.distance > reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]) + cm.tolerance {
+            continue;
+        }
         let (n, d) = edge_separation(x1, p, q);
         // Edges coplanar when the list was built (crossing lines, e.g. at coincident
         // vertices) have no side yet; the next build, made from a clear configuration, gives
@@ -326,6 +513,19 @@ fn detect_edges(
             continue;
         }
         if d * cand.side >= -cm.tolerance {
+            continue;
+        }
+        // Same bound for two segments: their distance changes by at most the largest motion
+        // of an end of each.
+        let motion = |e: [u32; 2]| {
+            e.iter()
+                .map(|&v| (x1[v as usize] - x0[v as usize]).norm())
+                .fold(0.0, f64::max)
+        };
+        let (s1, u1) = segment_params(&x1[p0], &x1[p1], &x1[q0], &x1[q1]);
+        let gap1 = ((x1[p0] + (x1[p1] - x1[p0]) * s1) - (x1[q0] + (x1[q1] - x1[q0]) * u1)).norm();
+        if gap1 > motion(p) + motion(q) + cm.tolerance {
+            cand.side = -cand.side;
             continue;
         }
         let at = |e: [u32; 2]| e.map(|v| [x0[v as usize], x1[v as usize]]);
@@ -342,9 +542,16 @@ fn detect_edges(
 }
 
 /// Penetration depth of an event at positions x, m.
-fn depth(model: &Model, x: &[Vector3<f64>], list: &CandidateList, e: &Event) -> f64 {
+fn depth(model: &Model, x: &[Vector3<f64>], theta0: &[f64], list: &CandidateList, e: &Event) -> f64 {
     match *e {
-        Event::Hinge(c) => hinge_gap(model, c as usize, x).0.abs(),
+        Event::Hinge(c) => {
+            let gap = hinge_gap(model, c as usize, x).0;
+            if theta0[c as usize] < FRAC_PI_2 {
+                (-gap).max(0.0)
+            } else {
+                gap.max(0.0)
+            }
+        }
         Event::Edge(k, _, _) => {
             let cand = &list.edge_candidates[k as usize];
             let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);

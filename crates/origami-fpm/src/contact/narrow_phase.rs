@@ -159,12 +159,15 @@ pub fn segment_params(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q
 }
 
 /// A root in [0, 1] of a function that changes sign there: safeguarded regula falsi
-/// (Illinois) to 1e-15.
+/// (Illinois) to 1e-15; 1 if it does not change sign.
 fn regula_falsi(f: impl Fn(f64) -> f64) -> f64 {
     let (mut lo, mut hi) = (0.0, 1.0);
     let (mut f_lo, mut f_hi) = (f(0.0), f(1.0));
     if f_lo == 0.0 {
         return 0.0;
+    }
+    if (f_lo > 0.0) == (f_hi > 0.0) {
+        return 1.0; // no crossing in the step: the features meet (if at all) at its end
     }
     let mut side = 0;
     for _ in 0..100 {
