@@ -274,6 +274,13 @@ impl ContactWorkspace {
     }
 }
 
+/// Candidate ids a pass checks: the first `n` (those within reach) in the first pass of a
+/// step, else the collected `ids`.
+fn to_check(all: bool, n: usize, ids: &[u32]) -> impl Iterator<Item = usize> + '_ {
+    let later = if all { &ids[..0] } else { ids };
+    (0..if all { n } else { 0 }).chain(later.iter().map(|&k| k as usize))
+}
+
 /// The candidates of the dirty particles, each once, sorted (a later pass re-checks only them).
 fn collect(dirty: &[u32], start: &[u32], of: &[u32], stamp: &mut (u32, Vec<u32>), ids: &mut Vec<u32>) {
     ids.clear();
@@ -364,23 +371,7 @@ fn detect_pairs(
     if !*all {
         collect(dirty_list, vf_start, vf_of, stamp, ids);
     }
-    let mut next = 0;
-    loop {
-        let k = if *all {
-            if next == n {
-                break;
-            }
-            next += 1;
-            next - 1
-        } else {
-            match ids.get(next) {
-                Some(&k) => {
-                    next += 1;
-                    k as usize
-                }
-                None => break,
-            }
-        };
+    for k in to_check(*all, n, ids) {
         let cand = &mut candidates[k];
         if cand.distance > scan {
             continue;
@@ -476,23 +467,7 @@ fn detect_edges(
     if !*all {
         collect(dirty_list, ee_start, ee_of, stamp, ids);
     }
-    let mut next = 0;
-    loop {
-        let k = if *all {
-            if next == n {
-                break;
-            }
-            next += 1;
-            next - 1
-        } else {
-            match ids.get(next) {
-                Some(&k) => {
-                    next += 1;
-                    k as usize
-                }
-                None => break,
-            }
-        };
+    for k in to_check(*all, n, ids) {
         let cand = &mut edge_candidates[k];
         if cand.distance > scan {
             continue;
