@@ -39,8 +39,8 @@ pub const CORNER_SLACK: f64 = 1e-9;
 ///
 /// The default is `Off` while contact is incomplete: coplanar panels that start with
 /// coincident edges (around the tucks just outside a Resch pattern) can still slide through
-/// each other, and the iterative correction needs ~20 passes per step in the ballistic
-/// regime (README, "Contact").
+/// each other, and the iterative correction converges slowly in the ballistic regime
+/// (README, "Contact").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactMode {
