@@ -275,7 +275,7 @@ impl ContactWorkspace {
 }
 
 /// Candidate ids a pass checks: the first `n` (those within reach) in the first pass of a
-/// step, else the collected `ids`.
+/// step, else the collected `ids` (all of which involve a particle the last pass moved).
 fn to_check(all: bool, n: usize, ids: &[u32]) -> impl Iterator<Item = usize> + '_ {
     let later = if all { &ids[..0] } else { ids };
     (0..if all { n } else { 0 }).chain(later.iter().map(|&k| k as usize))
@@ -349,7 +349,6 @@ fn detect_pairs(
 ) {
     let ContactWorkspace {
         list,
-        dirty,
         all,
         dirty_list,
         ids,
@@ -377,15 +376,12 @@ fn detect_pairs(
             continue;
         }
         let v = cand.vertex as usize;
-        let [a, b, c] = model.panel_nodes[cand.panel as usize].map(|p| p as usize);
-        if !(*all || dirty[v] || dirty[a] || dirty[b] || dirty[c]) {
-            continue;
-        }
+        let tri = model.panel_nodes[cand.panel as usize];
+        let [a, b, c] = tri.map(|p| p as usize);
         if cand.distance > reach[v] + reach[a].max(reach[b]).max(reach[c]) + cm.tolerance {
             continue;
         }
-        let normal = (x1[b] - x1[a]).cross(&(x1[c] - x1[a]));
-        let d = normal.dot(&(x1[v] - x1[a])) / normal.norm();
+        let d = plane_distance(x1, v, tri).1;
         if cand.side == 0.0 {
             if d.abs() > cm.tolerance {
                 cand.side = d.signum();
@@ -445,7 +441,6 @@ fn detect_edges(
 ) {
     let ContactWorkspace {
         list,
-        dirty,
         all,
         dirty_list,
         ids,
@@ -474,9 +469,6 @@ fn detect_edges(
         }
         let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
         let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| v as usize);
-        if !(*all || dirty[p0] || dirty[p1] || dirty[q0] || dirty[q1]) {
-            continue;
-        }
         if cand.distance > reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]) + cm.tolerance {
             continue;
         }
@@ -534,11 +526,8 @@ fn depth(model: &Model, x: &[Vector3<f64>], theta0: &[f64], list: &CandidateList
         }
         Event::Pair(k, _) => {
             let cand = &list.candidates[k as usize];
-            let [a, b, c] = model.panel_nodes[cand.panel as usize].map(|p| p as usize);
-            let normal = (x[b] - x[a]).cross(&(x[c] - x[a]));
-            (normal.dot(&(x[cand.vertex as usize] - x[a])) / normal.norm() * cand.side)
-                .min(0.0)
-                .abs()
+            let d = plane_distance(x, cand.vertex as usize, model.panel_nodes[cand.panel as usize]).1;
+            (d * cand.side).min(0.0).abs()
         }
     }
 }
@@ -610,7 +599,13 @@ fn apply(
 /// (normal part of eq. 8's g_n), plus a push of 2·tolerance so rounding cannot leave it
 /// inside: removing it leaves the vertex just on its own side of the plane.
 fn normal_gap(x: &[Vector3<f64>], vertex: u32, tri: [u32; 3], side: f64, tolerance: f64) -> Vector3<f64> {
+    let (n, d) = plane_distance(x, vertex as usize, tri);
+    n * (d - 2.0 * tolerance * side)
+}
+
+/// Unit normal of panel `tri` and the signed distance of `vertex` from its plane, m.
+fn plane_distance(x: &[Vector3<f64>], vertex: usize, tri: [u32; 3]) -> (Vector3<f64>, f64) {
     let [a, b, c] = tri.map(|p| x[p as usize]);
     let n = (b - a).cross(&(c - a)).normalize();
-    n * (n.dot(&(x[vertex as usize] - a)) - 2.0 * tolerance * side)
+    (n, n.dot(&(x[vertex] - a)))
 }
