@@ -17,14 +17,15 @@ pub fn resch(loops: u32) -> Scene {
         ..Scene::default()
     };
     s.solver.threads = 1;
+    s.solver.dt = 5e-6.into();
     s
 }
 
 /// The same in the paper's regime: Δt = 1e-3 s with masses scaled to make it stable.
 pub fn resch_paper(loops: u32) -> Scene {
     let mut s = resch(loops);
-    s.solver.dt = 1e-3;
-    s.solver.mass_scaling = PAPER_MASS_SCALING;
+    s.solver.dt = 1e-3.into();
+    s.solver.mass_scaling = PAPER_MASS_SCALING.into();
     s.solver.sample_interval = 0.01;
     s
 }
@@ -43,5 +44,6 @@ pub fn simple_fold(initial_deg: f64, neutral_deg: f64) -> Scene {
     };
     s.creases.neutral_angle_deg = neutral_deg;
     s.solver.threads = 1;
+    s.solver.dt = 5e-6.into();
     s
 }

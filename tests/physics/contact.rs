@@ -110,7 +110,7 @@ fn vertex_and_panel() -> (Pattern, Scene) {
     };
     let mut scene = simple_fold(90.0, 90.0);
     scene.contact.mode = ContactMode::Auto;
-    scene.solver.dt = 2e-7; // the small panel's bars allow 8e-7 s
+    scene.solver.dt = 2e-7.into(); // the small panel's bars allow 8e-7 s
     scene.solver.damping = 0.0;
     scene.solver.t_end = 1e-3;
     scene.solver.sample_interval = 2e-7;
@@ -135,7 +135,7 @@ fn throw(moving: &[usize], v: Vector3<f64>) -> (f64, f64, u64, Model, State) {
     assert!(cm.vertex_panel && !cm.hinge);
     let mut state = State::new(&model);
     for &p in moving {
-        state.prev_position[p] -= v * scene.solver.dt;
+        state.prev_position[p] -= v * model.opt.dt;
     }
     let mut watch = Watch::new(1, 1e-9 * 0.03);
     let p0 = momentum(&model, &state);
@@ -184,7 +184,7 @@ fn a_panel_falling_flat_touches_with_three_vertices_at_once() {
     let model = Model::from_pattern(&pattern, &scene).unwrap();
     let mut state = State::new(&model);
     for p in 3..6 {
-        state.prev_position[p].z += 10.0 * scene.solver.dt;
+        state.prev_position[p].z += 10.0 * model.opt.dt;
     }
     let mut watch = Watch::new(1, 1e-9 * 0.03);
     run(&model, &mut state, &mut watch).unwrap();
@@ -212,13 +212,13 @@ fn a_vertex_crossing_two_stacked_panels_in_one_step_stays_above_both() {
     pattern.panels.push([6, 7, 8]);
     pattern.initial = pattern.flat.clone();
     pattern.folded = pattern.flat.clone();
-    scene.solver.dt = 5e-7; // 5 µm per step: from 3 µm above, through both panels at once
+    scene.solver.dt = 5e-7.into(); // 5 µm per step: from 3 µm above, through both panels at once
     scene.solver.sample_interval = 5e-7;
     scene.solver.t_end = 1e-5;
     let model = Model::from_pattern(&pattern, &scene).unwrap();
     let mut state = State::new(&model);
     for p in 3..6 {
-        state.prev_position[p].z += 10.0 * scene.solver.dt;
+        state.prev_position[p].z += 10.0 * model.opt.dt;
     }
     let mut watch = Watch::new(1, 1e-9 * a);
     run(&model, &mut state, &mut watch).unwrap();

@@ -9,7 +9,7 @@ fn one_and_two_threads_agree_to_the_bit() {
     for threads in [1, 2] {
         let mut scene = resch(8);
         scene.solver.threads = threads;
-        scene.solver.t_end = 2000.0 * scene.solver.dt;
+        scene.solver.t_end = 2000.0 * scene.solver.dt.value().unwrap();
         let model = Model::build(&scene).unwrap();
         let mut state = State::new(&model);
         let report = run(&model, &mut state, &mut NoObserver).unwrap();

@@ -11,7 +11,7 @@ fn balance(scene: &Scene) -> (f64, f64) {
     eprintln!(
         "{} loops, mass scaling {}: balance error {:.3e}, released {:.3} of stored",
         scene.pattern.loops.unwrap_or(0),
-        scene.solver.mass_scaling,
+        scene.solver.mass_scaling.value().unwrap(),
         report.energy.balance_error(),
         e.released / e.stored
     );

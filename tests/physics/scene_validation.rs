@@ -76,18 +76,38 @@ fn every_example_scene_builds() {
 }
 
 #[test]
-fn a_time_step_far_above_critical_is_an_unstable_error() {
+fn a_time_step_above_critical_is_refused_unless_allowed() {
     let mut scene = crate::common::simple_fold(1.0, 104.05);
-    scene.solver.dt = 2e-4; // critical step 1.6e-5 s
+    scene.solver.dt = 2e-4.into(); // critical step 1.6e-5 s
+    match Model::build(&scene) {
+        Err(Error::InvalidField { field, reason, .. }) => {
+            assert_eq!(field, "solver.dt");
+            assert!(reason.contains("critical step 1.569e-5"), "{reason}");
+        }
+        other => panic!("expected the dt to be refused, got {other:?}"),
+    }
+}
+
+#[test]
+fn an_allowed_unstable_time_step_stops_with_a_typed_error_and_a_finite_state() {
+    let mut scene = crate::common::simple_fold(1.0, 104.05);
+    scene.solver.dt = 2e-4.into();
+    scene.solver.allow_unstable_dt = true;
     let model = Model::build(&scene).unwrap();
     let crit = origami_fpm::integrator::critical_dt(&model).value;
-    assert!((crit - 1.569e-5).abs() < 1e-7, "critical dt {crit:e}");
+    assert!((crit - 1.569e-5).abs() < 1e-8, "critical dt {crit:e}");
     let mut state = origami_fpm::State::new(&model);
-    match origami_fpm::run(&model, &mut state, &mut origami_fpm::NoObserver) {
-        Err(Error::Unstable { step, suggested_dt, .. }) => {
-            assert!(step > 0);
-            assert!((suggested_dt - 0.5 * crit).abs() < 1e-12);
-        }
-        other => panic!("expected an instability, got {other:?}"),
-    }
+    let report = origami_fpm::run(&model, &mut state, &mut origami_fpm::NoObserver).unwrap();
+    assert_eq!(report.stop_reason, origami_fpm::StopReason::Unstable);
+    let i = report.instability.clone().unwrap();
+    println!("instability: {i:?}");
+    assert!(i.step > 0 && i.element.starts_with("bar ") || i.element.starts_with("particle "));
+    assert!(
+        (i.suggested_dt - 0.5 * crit).abs() < 1e-12,
+        "suggested {:e}",
+        i.suggested_dt
+    );
+    assert!(state.position.iter().all(|x| x.iter().all(|c| c.is_finite())));
+    assert!(report.final_energy().kinetic.is_finite());
+    assert!(matches!(report.check(), Err(Error::Unstable { .. })));
 }

@@ -45,7 +45,7 @@ fn small_oscillation_period_matches_the_free_hinge() {
     let neutral = 100.0_f64;
     let mut scene = simple_fold(neutral + 0.5, neutral);
     scene.solver.damping = 0.0;
-    scene.solver.dt = 1e-6;
+    scene.solver.dt = 1e-6.into();
     scene.solver.t_end = 0.1;
     scene.solver.sample_interval = 1e-6;
     let model = Model::build(&scene).unwrap();
@@ -86,7 +86,7 @@ fn small_oscillation_period_matches_the_free_hinge() {
 fn total_energy_is_conserved_without_damping() {
     let mut scene = simple_fold(30.0, 150.0);
     scene.solver.damping = 0.0;
-    scene.solver.dt = 2e-6;
+    scene.solver.dt = 2e-6.into();
     scene.solver.t_end = 0.2;
     scene.solver.sample_interval = 1e-5;
     let model = Model::build(&scene).unwrap();

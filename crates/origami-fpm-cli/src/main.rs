@@ -129,6 +129,8 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                 write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
             }
             print_run(&json);
+            // An unstable run still wrote its last good sample; the one line says why.
+            let report = report.check().map_err(|e| e.to_string())?;
             Ok(if report.stop_reason == StopReason::Interrupted {
                 ExitCode::from(130)
             } else {
@@ -146,6 +148,9 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                     "dt_critical": dt.value,
                     "dt_critical_bars": dt.bars,
                     "dt_critical_creases": dt.creases,
+                    "dt_critical_damping": dt.damping,
+                    "mass_scaling": model.opt.mass_scaling,
+                    "bars": model.opt.bars.name(),
                     "stored_energy": model.stored_energy(),
                 });
                 println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
@@ -166,16 +171,23 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                     model.tucks()
                 );
                 println!(
-                    "dt = {:.3e} s; critical dt = {:.3e} s (bars {:.3e}, creases {:.3e}){}",
+                    "dt = {:.3e} s; critical dt = {:.3e} s (bars {:.3e}, creases {:.3e}, damping {:.3e}){}",
                     model.opt.dt,
                     dt.value,
                     dt.bars,
                     dt.creases,
+                    dt.damping,
                     if model.opt.dt > dt.value {
-                        "  WARNING: dt is above the critical step"
+                        "  WARNING: dt is above the critical step (allow_unstable_dt)"
                     } else {
                         ""
                     }
+                );
+                println!(
+                    "bars: {}; mass scaling: {:.4e}; steps to t_end: {:.3e}",
+                    model.opt.bars.name(),
+                    model.opt.mass_scaling,
+                    model.opt.t_end / model.opt.dt
                 );
                 println!("stored spring energy = {:.6e} J", model.stored_energy());
             }

@@ -209,11 +209,15 @@ fn ctrl_c_stops_cleanly_with_a_summary() {
 fn an_unstable_time_step_stops_with_one_line_not_nan() {
     let scene = tmp("unstable.toml");
     let text = std::fs::read_to_string(examples().join("simple-fold.toml")).unwrap();
-    std::fs::write(&scene, text.replace("dt = 5e-6 ", "dt = 2e-4 ")).unwrap();
+    let text = text.replace("dt = 5e-6 ", "allow_unstable_dt = true\ndt = 2e-4 ");
+    std::fs::write(&scene, text).unwrap();
     let summary = tmp("unstable.json");
+    let state = tmp("unstable-state.json");
     let out = bin()
         .args(["run", "--quiet", "--summary"])
         .arg(&summary)
+        .arg("--state")
+        .arg(&state)
         .arg(&scene)
         .output()
         .unwrap();
@@ -223,5 +227,20 @@ fn an_unstable_time_step_stops_with_one_line_not_nan() {
         line.contains("unstable at step") && line.contains("solver.dt"),
         "{line}"
     );
-    assert!(!summary.exists(), "no summary with non-finite numbers");
+    // The summary and state are those of the last good sample: finite (JSON has no NaN; a
+    // non-finite number would be written as null).
+    let text = std::fs::read_to_string(&summary).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for (key, value) in json["energy"].as_object().unwrap() {
+        assert!(value.is_number(), "energy.{key} = {value}");
+    }
+    for c in json["creases"].as_array().unwrap() {
+        assert!(c["dihedral_deg"].is_number(), "{c}");
+    }
+    assert_eq!(json["solver"]["stop_reason"], "unstable");
+    let i = &json["solver"]["instability"];
+    assert!(i["step"].as_u64().unwrap() > 0);
+    assert!(i["suggested_dt"].as_f64().unwrap() < 1e-5);
+    assert!(i["element"].as_str().unwrap().contains(' '));
+    assert!(!std::fs::read_to_string(&state).unwrap().contains("null"));
 }

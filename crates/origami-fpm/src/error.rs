@@ -34,14 +34,16 @@ pub enum Error {
     /// A generated or imported pattern is not a valid crease pattern.
     #[error("pattern: {0}")]
     InvalidPattern(String),
-    /// The run stopped because the state stopped being finite.
-    #[error("unstable at step {step} (t = {time:.6e} s): {what}; try a smaller solver.dt (below {suggested_dt:.3e} s) or more mass_scaling")]
+    /// The run was stopped before its numbers went non-finite or unphysical.
+    #[error("unstable at step {step} (t = {time:.6e} s), {element}: {what}; try solver.dt = {suggested_dt:.3e} s (or \"auto\"), more mass_scaling, or bars = \"rigid\"")]
     Unstable {
-        /// Step at which non-finite values were detected.
+        /// Step at which the instability was detected.
         step: u64,
         /// Simulated time of that step, s.
         time: f64,
-        /// The first bad element or particle.
+        /// The worst element, e.g. `bar 17`.
+        element: String,
+        /// What was detected.
         what: String,
         /// A time step that should be stable, s.
         suggested_dt: f64,

@@ -1,7 +1,10 @@
 //! The run loop: step until `t_end` or rest, sampling energies and calling an observer every
 //! `opt.sample_steps` steps (progress bars now, logging later).
 
-use crate::analysis::energy::{EnergyLedger, EnergySample};
+use crate::analysis::{
+    self,
+    energy::{EnergyLedger, EnergySample},
+};
 use crate::error::{Error, Result};
 use crate::forces::{self, Workspace};
 use crate::integrator::{critical_dt, step};
@@ -19,6 +22,9 @@ pub enum StopReason {
     TEnd,
     /// The observer asked to stop (e.g. Ctrl-C).
     Interrupted,
+    /// The solver stopped before producing non-finite or unphysical numbers
+    /// ([`RunReport::instability`] says why).
+    Unstable,
 }
 
 impl StopReason {
@@ -28,6 +34,7 @@ impl StopReason {
             StopReason::Rest => "rest",
             StopReason::TEnd => "t_end",
             StopReason::Interrupted => "interrupted",
+            StopReason::Unstable => "unstable",
         }
     }
 }
@@ -69,11 +76,58 @@ pub struct RunReport {
     pub wall_time_s: f64,
     /// Threads of the pool the run used.
     pub threads: usize,
-    /// Energy samples and the balance.
+    /// Energy samples and the balance (finite samples only).
     pub energy: EnergyLedger,
+    /// Rigid bars: what the projection cost.
+    pub rigid: Option<RigidStats>,
+    /// Largest bar strain |ℓ − ℓ0|/ℓ0 over the samples.
+    pub peak_bar_strain: f64,
+    /// Why the run was stopped as unstable, if it was.
+    pub instability: Option<Instability>,
+}
+
+/// The cost of the rigid-bar projection over a run.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct RigidStats {
+    /// Factorisations of the bar coupling matrix.
+    pub factorisations: u64,
+    /// Linear solves (Newton iterations).
+    pub solves: u64,
+    /// Stored entries of the factor.
+    pub factor_size: usize,
+}
+
+/// What made the solver stop a run (NaN/Inf, energy growth, bar strain, rigid bars that do not
+/// converge), where, and a time step that should work.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Instability {
+    /// Step at which it was detected.
+    pub step: u64,
+    /// Simulated time of that step, s.
+    pub time: f64,
+    /// The worst element, e.g. `bar 17` or `particle 3`.
+    pub element: String,
+    /// What was detected, with the numbers.
+    pub what: String,
+    /// A time step that should be stable: min(dt_safety × critical step, Δt/2), s.
+    pub suggested_dt: f64,
 }
 
 impl RunReport {
+    /// `Err(Error::Unstable)` if the run was stopped as unstable, else the report.
+    pub fn check(self) -> Result<RunReport> {
+        match self.instability {
+            Some(i) => Err(Error::Unstable {
+                step: i.step,
+                time: i.time,
+                element: i.element,
+                what: i.what,
+                suggested_dt: i.suggested_dt,
+            }),
+            None => Ok(self),
+        }
+    }
+
     /// The last energy sample.
     pub fn final_energy(&self) -> EnergySample {
         self.energy.history.last().copied().unwrap_or_default()
@@ -81,8 +135,13 @@ impl RunReport {
 }
 
 /// Runs `state` forward under `model` until rest, `t_end` or the observer stops it. Uses a
-/// pool of `model.opt.threads` threads (0 = all cores). Stops with [`Error::Unstable`]
-/// instead of returning non-finite numbers.
+/// pool of `model.opt.threads` threads (0 = all cores).
+///
+/// Never returns non-finite numbers: when a step goes non-finite, the energy accounted for
+/// grows beyond `max_energy_growth` of the energy put in, a bar strains beyond
+/// `max_bar_strain`, or rigid bars fail to converge, the run stops with
+/// [`StopReason::Unstable`], `report.instability` says why, and `state` is the last sample
+/// that passed the checks. [`RunReport::check`] turns that into [`Error::Unstable`].
 pub fn run(model: &Model, state: &mut State, observer: &mut dyn Observer) -> Result<RunReport> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(model.opt.threads)
@@ -110,15 +169,37 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
         &mut ws,
     );
     ledger.record(EnergySample::take(model, state, &ws, stored));
+    // Energy put in: the start potentials plus any start motion (x_n − x_{n−1} ≠ 0).
+    let input = {
+        let first = ledger.history[0];
+        let kinetic: f64 = (state.position.iter().zip(&state.prev_position))
+            .zip(&model.particle_mass)
+            .map(|((x, y), m)| 0.5 * m * ((x - y) / opt.dt).norm_squared())
+            .sum();
+        first.remaining + first.strain + kinetic
+    };
+    let mut good = state.clone();
+    let mut peak_strain: f64 = 0.0;
+    let mut instability = None;
     let stop_reason = loop {
         step(model, state, &mut ws);
+        if let Some(i) = step_failure(model, state, &ws) {
+            instability = Some(i);
+            break StopReason::Unstable;
+        }
         let last = state.step >= end_step;
         if state.step % opt.sample_steps != 0 && !last {
             continue;
         }
         let sample = EnergySample::take(model, state, &ws, stored);
-        check_finite(model, state, &sample)?;
+        let strain = analysis::max_bar_strain(model, &state.position);
+        if let Some(i) = sample_failure(model, state, &sample, input, strain) {
+            instability = Some(i);
+            break StopReason::Unstable;
+        }
         ledger.record(sample);
+        peak_strain = peak_strain.max(strain.1);
+        good.clone_from(state);
         peak_kinetic = peak_kinetic.max(sample.kinetic);
         if peak_kinetic > 0.0 && sample.kinetic <= opt.rest_tolerance * peak_kinetic {
             let since = *quiet_since.get_or_insert(sample.time);
@@ -135,6 +216,9 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
             break StopReason::TEnd;
         }
     };
+    if instability.is_some() {
+        state.clone_from(&good);
+    }
     Ok(RunReport {
         stop_reason,
         steps: state.step,
@@ -142,26 +226,104 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
         wall_time_s: started.elapsed().as_secs_f64(),
         threads,
         energy: ledger,
+        peak_bar_strain: peak_strain,
+        rigid: ws.rigid.as_ref().map(|r| RigidStats {
+            factorisations: r.factorisations,
+            solves: r.solves,
+            factor_size: r.factor_size(),
+        }),
+        instability,
     })
 }
 
-/// Fails with [`Error::Unstable`] naming the first non-finite particle or energy.
-fn check_finite(model: &Model, state: &State, sample: &EnergySample) -> Result<()> {
-    let bad_particle = state.position.iter().position(|x| !x.iter().all(|c| c.is_finite()));
-    let energies_ok = [sample.remaining, sample.strain, sample.kinetic, sample.damping]
-        .iter()
-        .all(|e| e.is_finite());
-    if bad_particle.is_none() && energies_ok {
-        return Ok(());
-    }
-    let what = match bad_particle {
-        Some(p) => format!("particle {p} has a non-finite position"),
-        None => "an energy term is not finite".to_string(),
-    };
-    Err(Error::Unstable {
+/// An [`Instability`] at the current step of `state`.
+fn unstable(model: &Model, state: &State, element: String, what: String) -> Instability {
+    let dt = model.opt.dt;
+    Instability {
         step: state.step,
         time: state.time,
+        element,
         what,
-        suggested_dt: 0.5 * critical_dt(model).value,
-    })
+        suggested_dt: (model.opt.dt_safety * critical_dt(model).value).min(0.5 * dt),
+    }
+}
+
+/// Checked every step: positions finite, and rigid bars converged.
+fn step_failure(model: &Model, state: &State, ws: &Workspace) -> Option<Instability> {
+    if let Some(p) = state.position.iter().position(|x| !x.iter().all(|c| c.is_finite())) {
+        return Some(unstable(
+            model,
+            state,
+            format!("particle {p}"),
+            "position is not finite".into(),
+        ));
+    }
+    match ws.projection {
+        Some(pr) if !pr.converged => Some(unstable(
+            model,
+            state,
+            format!("bar {}", pr.worst_bar),
+            format!(
+                "rigid bars did not converge in {} iterations (relative length error {:.2e} > solver.rigid_tolerance {:.1e}; \
+                 raise solver.rigid_max_iterations or lower dt)",
+                pr.iterations, pr.worst_strain, model.opt.rigid_tolerance
+            ),
+        )),
+        _ => None,
+    }
+}
+
+/// Checked at every sample: energies finite, energy not growing beyond what was put in, bar
+/// strains within bound.
+fn sample_failure(
+    model: &Model,
+    state: &State,
+    sample: &EnergySample,
+    input: f64,
+    (bar, strain): (usize, f64),
+) -> Option<Instability> {
+    let fastest = || {
+        let p = (0..model.particles())
+            .max_by(|&a, &b| {
+                let e = |p: usize| model.particle_mass[p] * state.velocity[p].norm_squared();
+                e(a).total_cmp(&e(b))
+            })
+            .unwrap_or(0);
+        format!("particle {p}")
+    };
+    let energies = [
+        sample.remaining,
+        sample.strain,
+        sample.kinetic,
+        sample.damping,
+        sample.contact,
+    ];
+    if !energies.iter().all(|e| e.is_finite()) {
+        return Some(unstable(model, state, fastest(), "an energy term is not finite".into()));
+    }
+    let accounted = sample.remaining + sample.strain + sample.kinetic + sample.damping + sample.contact;
+    let growth = accounted - input;
+    if growth > model.opt.max_energy_growth * input.max(1e-30) {
+        return Some(unstable(
+            model,
+            state,
+            fastest(),
+            format!(
+                "energy grew by {:.2e} J beyond the {:.3e} J put in (bound solver.max_energy_growth = {})",
+                growth, input, model.opt.max_energy_growth
+            ),
+        ));
+    }
+    if model.elastic_bars() && strain > model.opt.max_bar_strain {
+        return Some(unstable(
+            model,
+            state,
+            format!("bar {bar}"),
+            format!(
+                "strain {strain:.3e} exceeds solver.max_bar_strain = {}",
+                model.opt.max_bar_strain
+            ),
+        ));
+    }
+    None
 }

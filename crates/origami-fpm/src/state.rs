@@ -32,6 +32,9 @@ pub struct State {
     pub contact_work: f64,
     /// Power −Σ f_con·v of the contact forces at t_{n−1}, W.
     pub contact_power: f64,
+    /// (bars; empty for elastic bars) SHAKE multipliers λ of the last rigid-bar projection,
+    /// kg·m: the start guess of the next one.
+    pub bar_lambda: Vec<f64>,
     /// Contact events so far (penetrations found and removed).
     pub contact_events: u64,
     /// Deepest penetration left after any step so far, m.
@@ -53,6 +56,11 @@ impl State {
             damping_power: 0.0,
             contact_work: 0.0,
             contact_power: 0.0,
+            bar_lambda: if model.elastic_bars() {
+                Vec::new()
+            } else {
+                vec![0.0; model.bars()]
+            },
             contact_events: 0,
             contact_max_penetration: 0.0,
         }

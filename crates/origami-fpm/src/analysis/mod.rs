@@ -6,6 +6,7 @@ pub mod symmetry;
 use crate::forces::dihedral::{dihedral, unwrap_near};
 use crate::model::Model;
 use crate::state::State;
+use nalgebra::Vector3;
 
 /// (creases) dihedral at the state's current positions, on the branch tracked by the run,
 /// internal convention, rad.
@@ -25,4 +26,17 @@ pub fn crease_angles(model: &Model, state: &State) -> Vec<f64> {
             unwrap_near(raw, near)
         })
         .collect()
+}
+
+/// The bar with the largest strain |ℓ − ℓ0|/ℓ0 at positions `x`, and that strain.
+pub fn max_bar_strain(model: &Model, x: &[Vector3<f64>]) -> (usize, f64) {
+    let mut worst = (0, 0.0);
+    for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+        let rest = model.bar_rest_length[b];
+        let strain = ((x[p as usize] - x[q as usize]).norm() - rest).abs() / rest;
+        if strain > worst.1 {
+            worst = (b, strain);
+        }
+    }
+    worst
 }

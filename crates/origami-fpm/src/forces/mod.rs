@@ -31,6 +31,10 @@ pub struct Workspace {
     pub parallel: bool,
     /// Contact solver scratch, when the model has contact.
     pub contact: Option<crate::contact::ContactWorkspace>,
+    /// Rigid bars: how the projection of the last step ended.
+    pub projection: Option<crate::integrator::rigid_bars::Projection>,
+    /// Rigid bars: the projection's factorisation and scratch.
+    pub rigid: Option<crate::integrator::rigid_bars::RigidBars>,
 }
 
 impl Workspace {
@@ -48,12 +52,15 @@ impl Workspace {
                 .contact
                 .as_ref()
                 .map(|_| crate::contact::ContactWorkspace::new(model)),
+            projection: None,
+            rigid: (!model.elastic_bars()).then(|| crate::integrator::rigid_bars::RigidBars::new(model)),
         }
     }
 }
 
 /// Evaluates every element at `position`: fills `ws.slot_force`, the element energies, and
 /// advances the tracked crease angles `crease_theta` and their directions `crease_dir`.
+/// Rigid bars carry no force (their slots stay zero and are gathered by nobody).
 pub fn evaluate(
     model: &Model,
     position: &[Vector3<f64>],
@@ -68,10 +75,12 @@ pub fn evaluate(
         let tracked = crease::Tracked { theta, dir };
         crease::forces(model, position, c * CHUNK, slots, energy, tracked)
     };
+    let nb_eval = if model.elastic_bars() { nb } else { 0 };
+    let (bar_slots, bar_energy) = (&mut bar_slots[..2 * nb_eval], &mut ws.bar_energy[..nb_eval]);
     if ws.parallel {
         bar_slots
             .par_chunks_mut(2 * CHUNK)
-            .zip(ws.bar_energy.par_chunks_mut(CHUNK))
+            .zip(bar_energy.par_chunks_mut(CHUNK))
             .enumerate()
             .for_each(bar_work);
         crease_slots
@@ -84,7 +93,7 @@ pub fn evaluate(
     } else {
         bar_slots
             .chunks_mut(2 * CHUNK)
-            .zip(ws.bar_energy.chunks_mut(CHUNK))
+            .zip(bar_energy.chunks_mut(CHUNK))
             .enumerate()
             .for_each(bar_work);
         crease_slots

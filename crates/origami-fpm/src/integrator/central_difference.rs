@@ -4,8 +4,9 @@
 //! x⁺ = 2Δt²/(2 + μΔt)·f/m + 4/(2 + μΔt)·x − (2 − μΔt)/(2 + μΔt)·x⁻.
 //! (Eq. 2 lists f_dmp inside the bracket as well; with the damping already in the
 //! coefficients it must not be added again.) Stable for ω_max·Δt ≤ 2 and μ·Δt < 2.
-//! Contact (§3.3) corrects the predicted x⁺; a correction δx of particle q is the effect of a
-//! contact force f_con = m_q·δx/c1 in the same formula.
+//! Rigid bars ([`super::rigid_bars`]) project the predicted x⁺ onto the bar lengths; contact (§3.3)
+//! then corrects it; a correction δx of particle q is the effect of a contact force
+//! f_con = m_q·δx/c1 in the same formula.
 
 use crate::contact;
 use crate::forces::{self, Workspace, CHUNK};
@@ -33,7 +34,7 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     let c2 = 4.0 / (2.0 + mu * dt);
     let c3 = (2.0 - mu * dt) / (2.0 + mu * dt);
     let inv_2dt = 0.5 / dt;
-    let final_prediction = model.contact.is_none();
+    let final_prediction = model.contact.is_none() && model.elastic_bars();
     let slot_force = &ws.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
@@ -69,20 +70,37 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         chunks.zip(ws.chunk_power.iter_mut()).enumerate().for_each(predict);
     }
 
-    // 3. Contact: remove penetrations from the prediction, then take velocities and the
-    //    power of the contact forces f_con = m·δx/c1.
+    // 3. Rigid bars: back onto their lengths.
+    if !model.elastic_bars() {
+        if let Some(rigid) = ws.rigid.as_mut() {
+            ws.projection = Some(rigid.project(model, &state.position, &mut ws.next_position, &mut state.bar_lambda));
+        }
+    }
+
+    // 4. Contact: remove penetrations from the prediction (skipped for a non-finite one,
+    //    which the run loop reports as an instability).
+    let finite = || ws.next_position.iter().all(|x| x.iter().all(|c| c.is_finite()));
+    let contact = match (&model.contact, ws.contact.as_mut()) {
+        (Some(cm), Some(cw)) if finite() => {
+            let sc = contact::resolve(
+                model,
+                cm,
+                &state.position,
+                &mut ws.next_position,
+                &state.crease_theta,
+                cw,
+            );
+            state.contact_events += sc.events as u64;
+            state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
+            Some(&*cw)
+        }
+        _ => None,
+    };
+
+    // 5. Velocities of the corrected prediction, and the power of the contact forces
+    //    f_con = m·δx/c1.
     let mut contact_power = 0.0;
-    if let (Some(cm), Some(cw)) = (&model.contact, ws.contact.as_mut()) {
-        let sc = contact::resolve(
-            model,
-            cm,
-            &state.position,
-            &mut ws.next_position,
-            &state.crease_theta,
-            cw,
-        );
-        state.contact_events += sc.events as u64;
-        state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
+    if !final_prediction {
         let next = &ws.next_position;
         for (c, (vel, power)) in state
             .velocity
@@ -98,6 +116,8 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
             }
             *power = p_sum;
         }
+    }
+    if let Some(cw) = contact {
         for &p in &cw.touched {
             let p = p as usize;
             let force = cw.correction[p] * (model.particle_mass[p] / c1);
@@ -105,11 +125,11 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         }
     }
 
-    // 4. Rotate the position buffers: x_{n−1} ← x_n, x_n ← x_{n+1}.
+    // 6. Rotate the position buffers: x_{n−1} ← x_n, x_n ← x_{n+1}.
     std::mem::swap(&mut state.prev_position, &mut state.position);
     std::mem::swap(&mut state.position, &mut ws.next_position);
 
-    // 5. Damping and contact work by the trapezoidal rule (sums in a fixed order).
+    // 7. Damping and contact work by the trapezoidal rule (sums in a fixed order).
     let power: f64 = ws.chunk_power.iter().sum();
     if state.step > 0 {
         state.damping_work += 0.5 * (state.damping_power + power) * dt;

@@ -1,14 +1,15 @@
 //! Estimate of the critical time step of the central difference, ω_max·Δt ≤ 2.
 
+use crate::forces::dihedral::dihedral_and_gradient;
 use crate::model::Model;
 
 /// Stability bounds of one model, s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CriticalDt {
-    /// Bars: Gershgorin bound ω² ≤ max_p 2·Σ_bars(p) (EA/ℓ0)/m_p (each row of M⁻¹K holds a
+    /// Bars (infinite for rigid bars): Gershgorin bound ω² ≤ max_p 2·Σ_bars(p) (EA/ℓ0)/m_p (each row of M⁻¹K holds a
     /// particle's bar stiffnesses once on the diagonal and once off it): conservative.
     pub bars: f64,
-    /// Creases: ω² = k·ℓ·(1/I_i + 1/I_l), with I = m·d² the wing tip's inertia about the hinge.
+    /// Creases: Gershgorin bound of the springs' stiffness over the masses (see the code).
     pub creases: f64,
     /// Damping: μ·Δt < 2 (infinite without damping).
     pub damping: f64,
@@ -29,18 +30,27 @@ pub fn critical_dt(model: &Model) -> CriticalDt {
         .zip(&model.particle_mass)
         .map(|(k, m)| 2.0 * k / m)
         .fold(0.0, f64::max);
-    let x = &model.particle_flat;
-    let mut omega2_creases: f64 = 0.0;
+    // Creases: Gershgorin bound of M⁻¹·Σ_c k·ℓ·g·gᵀ (g = ∂θ/∂x at the start configuration,
+    // where the distances to the hinges are those of every rigid folding): row p holds
+    // k·ℓ·|g_p|·Σ_q |g_q|. Scaled by 1 + |θ0 − θN|: the spring's geometric stiffness
+    // k·ℓ·(θ − θN)·∂²θ/∂x² is of the same order times the angle still to unfold.
+    let x = &model.particle_initial;
+    let mut crease_row = vec![0.0; model.particles()];
     for (c, n) in model.crease_nodes.iter().enumerate() {
-        let (j, k) = (x[n[1] as usize], x[n[2] as usize]);
-        let axis = (k - j).normalize();
-        let inertia = |p: u32| {
-            let r = x[p as usize] - j;
-            model.particle_mass[p as usize] * (r - axis * r.dot(&axis)).norm_squared()
-        };
+        let [i, j, k, l] = n.map(|p| p as usize);
+        let (_, g) = dihedral_and_gradient(&x[i], &x[j], &x[k], &x[l]);
         let kl = model.crease_stiffness[c] * model.crease_length[c];
-        omega2_creases = omega2_creases.max(kl * (1.0 / inertia(n[0]) + 1.0 / inertia(n[3])));
+        let spread = 1.0 + (model.crease_initial[c] - model.crease_neutral[c]).abs();
+        let sum: f64 = g.iter().map(|v| v.norm()).sum();
+        for (s, &p) in n.iter().enumerate() {
+            crease_row[p as usize] += kl * spread * g[s].norm() * sum;
+        }
     }
+    let omega2_creases = crease_row
+        .iter()
+        .zip(&model.particle_mass)
+        .map(|(k, m)| k / m)
+        .fold(0.0, f64::max);
     let bound = |w2: f64| {
         if w2 > 0.0 {
             2.0 / w2.sqrt()
@@ -48,7 +58,11 @@ pub fn critical_dt(model: &Model) -> CriticalDt {
             f64::INFINITY
         }
     };
-    let bars = bound(omega2_bars);
+    let bars = if model.elastic_bars() {
+        bound(omega2_bars)
+    } else {
+        f64::INFINITY
+    };
     let creases = bound(omega2_creases);
     let damping = if model.opt.damping > 0.0 {
         2.0 / model.opt.damping

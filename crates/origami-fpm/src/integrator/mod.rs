@@ -1,8 +1,10 @@
-//! Time integration: the damped explicit central difference of eq. (2), and the estimate of
-//! its critical time step.
+//! Time integration: the damped explicit central difference of eq. (2), the projection that
+//! keeps rigid bars at their length, and the estimate of the critical time step.
 
 pub mod central_difference;
 pub mod critical_dt;
+pub mod envelope;
+pub mod rigid_bars;
 
 pub use central_difference::step;
 pub use critical_dt::{critical_dt, CriticalDt};

@@ -137,17 +137,118 @@ impl Default for Creases {
     }
 }
 
-/// `[solver]`.
+/// A number, or `"auto"` to let the solver pick it from the model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum OrAuto {
+    /// Picked when the model is built (rule documented at the field).
+    Auto,
+    /// This value, SI units.
+    Value(f64),
+}
+
+impl From<f64> for OrAuto {
+    fn from(v: f64) -> Self {
+        OrAuto::Value(v)
+    }
+}
+
+impl OrAuto {
+    /// The number, if one was given.
+    pub fn value(self) -> Option<f64> {
+        match self {
+            OrAuto::Auto => None,
+            OrAuto::Value(v) => Some(v),
+        }
+    }
+}
+
+impl Serialize for OrAuto {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            OrAuto::Auto => s.serialize_str("auto"),
+            OrAuto::Value(v) => s.serialize_f64(*v),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for OrAuto {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = OrAuto;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or \"auto\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> std::result::Result<OrAuto, E> {
+                Ok(OrAuto::Value(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<OrAuto, E> {
+                Ok(OrAuto::Value(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<OrAuto, E> {
+                Ok(OrAuto::Value(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<OrAuto, E> {
+                if v == "auto" {
+                    Ok(OrAuto::Auto)
+                } else {
+                    Err(E::custom(format!("expected a number or \"auto\", found \"{v}\"")))
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// How bars resist stretching.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BarMode {
+    /// Linear elastic bars (app. A): exact for the model, but their axial stiffness sets the
+    /// critical time step (~1e-5 s with physical masses).
+    #[default]
+    Elastic,
+    /// Inextensible bars: lengths enforced after every step by iterated projection (SHAKE), so
+    /// only the creases and the damping limit Δt. Drops the in-plane strain of the sheet.
+    Rigid,
+}
+
+impl BarMode {
+    /// Name used in summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            BarMode::Elastic => "elastic",
+            BarMode::Rigid => "rigid",
+        }
+    }
+}
+
+/// `[solver]`: time integration, the speed–accuracy knobs, stop rules and safety bounds.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Solver {
-    /// Time step Δt, s.
-    pub dt: f64,
+    /// Time step Δt, s, or `"auto"` (default) = `dt_safety` × the critical step of the model.
+    pub dt: OrAuto,
+    /// Fraction of the critical step that `dt = "auto"` and `mass_scaling = "auto"` aim at.
+    pub dt_safety: f64,
+    /// Accept a `dt` above the critical step (the run then usually stops as unstable).
+    pub allow_unstable_dt: bool,
     /// Damping factor μ of f = −μ·m·v, 1/s.
     pub damping: f64,
     /// Factor on every particle mass (and so on the damping force): 1 = physical inertia;
-    /// larger values make a larger Δt stable (dynamic-relaxation mass scaling).
-    pub mass_scaling: f64,
+    /// larger values make a larger Δt stable (dynamic-relaxation mass scaling). `"auto"`:
+    /// the smallest factor ≥ 1 that makes the given `dt` equal to `dt_safety` × the critical
+    /// step. It changes the dynamics (paper-notes.md, "inertia regime").
+    pub mass_scaling: OrAuto,
+    /// `"elastic"` (default) or `"rigid"` bars.
+    pub bars: BarMode,
+    /// Factor on every bar's E·A (elastic bars): below 1 raises the critical step as
+    /// 1/√factor at the price of larger in-plane strain.
+    pub bar_stiffness_scale: f64,
+    /// Rigid bars: largest relative length error |ℓ − ℓ0|/ℓ0 the projection leaves.
+    pub rigid_tolerance: f64,
+    /// Rigid bars: most projection sweeps per step; not converging stops the run as unstable.
+    pub rigid_max_iterations: u32,
     /// Simulated time at which the run stops if it has not come to rest, s.
     pub t_end: f64,
     /// Worker threads; 0 = all cores.
@@ -156,21 +257,35 @@ pub struct Solver {
     pub rest_tolerance: f64,
     /// ... for `rest_window` simulated seconds (longer than half the slowest fold period).
     pub rest_window: f64,
-    /// Simulated time between energy samples, rest checks and observer calls, s.
+    /// Simulated time between energy samples, stability checks, rest checks and observer
+    /// calls (the output rate), s.
     pub sample_interval: f64,
+    /// Instability bound: a bar strain |ℓ − ℓ0|/ℓ0 above this stops the run.
+    pub max_bar_strain: f64,
+    /// Instability bound: the energy accounted for (springs + strain + kinetic + dissipated)
+    /// exceeding the energy put in by more than this fraction stops the run.
+    pub max_energy_growth: f64,
 }
 
 impl Default for Solver {
     fn default() -> Self {
         Solver {
-            dt: 5e-6,
+            dt: OrAuto::Auto,
+            dt_safety: 0.5,
+            allow_unstable_dt: false,
             damping: 1.6,
-            mass_scaling: 1.0,
+            mass_scaling: OrAuto::Value(1.0),
+            bars: BarMode::Elastic,
+            bar_stiffness_scale: 1.0,
+            rigid_tolerance: 1e-10,
+            rigid_max_iterations: 1000,
             t_end: 10.0,
             threads: 0,
             rest_tolerance: 1e-10,
             rest_window: 2.0,
             sample_interval: 0.01,
+            max_bar_strain: 0.05,
+            max_energy_growth: 0.05,
         }
     }
 }
@@ -276,12 +391,45 @@ impl Scene {
                 "must be at most 1024 (0 = all cores)",
             ));
         }
-        positive("solver.dt", s.dt)?;
+        if let Some(dt) = s.dt.value() {
+            positive("solver.dt", dt)?;
+        }
+        match s.mass_scaling {
+            OrAuto::Value(m) => positive("solver.mass_scaling", m)?,
+            OrAuto::Auto if s.dt == OrAuto::Auto => {
+                return Err(Error::field(
+                    "solver.mass_scaling",
+                    "\"auto\"",
+                    "picks masses for a given time step; set solver.dt to a number",
+                ))
+            }
+            OrAuto::Auto => {}
+        }
+        range("solver.dt_safety", s.dt_safety, 0.0, 1.0, "must be in (0, 1]")?;
+        positive("solver.bar_stiffness_scale", s.bar_stiffness_scale)?;
+        if s.bars == BarMode::Rigid && s.bar_stiffness_scale != 1.0 {
+            return Err(Error::field(
+                "solver.bar_stiffness_scale",
+                s.bar_stiffness_scale,
+                "does not apply to bars = \"rigid\"; remove it",
+            ));
+        }
+        range(
+            "solver.rigid_tolerance",
+            s.rigid_tolerance,
+            0.0,
+            1e-3,
+            "must be in (0, 1e-3] (relative bar-length error)",
+        )?;
+        if s.rigid_max_iterations == 0 {
+            return Err(Error::field("solver.rigid_max_iterations", 0, "must be at least 1"));
+        }
         positive("solver.t_end", s.t_end)?;
-        positive("solver.mass_scaling", s.mass_scaling)?;
         positive("solver.rest_tolerance", s.rest_tolerance)?;
         positive("solver.rest_window", s.rest_window)?;
         positive("solver.sample_interval", s.sample_interval)?;
+        positive("solver.max_bar_strain", s.max_bar_strain)?;
+        positive("solver.max_energy_growth", s.max_energy_growth)?;
         if !(s.damping.is_finite() && s.damping >= 0.0) {
             return Err(Error::field(
                 "solver.damping",
@@ -292,15 +440,17 @@ impl Scene {
         if let Some(m) = self.contact.margin {
             positive("contact.margin", m)?;
         }
-        if s.damping * s.dt >= 2.0 {
-            return Err(Error::field(
-                "solver.damping",
-                s.damping,
-                format!(
-                    "mu*dt = {:.3} must stay below 2 for the central difference; lower damping or dt",
-                    s.damping * s.dt
-                ),
-            ));
+        if let Some(dt) = s.dt.value() {
+            if s.damping * dt >= 2.0 {
+                return Err(Error::field(
+                    "solver.damping",
+                    s.damping,
+                    format!(
+                        "mu*dt = {:.3} must stay below 2 for the central difference; lower damping or dt",
+                        s.damping * dt
+                    ),
+                ));
+            }
         }
         Ok(())
     }

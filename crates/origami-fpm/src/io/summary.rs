@@ -19,7 +19,8 @@ pub fn model_sizes(model: &Model) -> Value {
     })
 }
 
-/// The full summary of a finished run.
+/// The full summary of a finished run (for an unstable run: of its last good sample, plus
+/// `solver.instability`).
 pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {
     let e = report.final_energy();
     let theta = crease_angles(model, state);
@@ -35,19 +36,29 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {
             })
         })
         .collect();
+    let mut solver = json!({
+        "dt": model.opt.dt,
+        "dt_critical": critical_dt(model).value,
+        "steps": report.steps,
+        "sim_time": report.sim_time,
+        "wall_time_s": report.wall_time_s,
+        "threads": report.threads,
+        "stop_reason": report.stop_reason.name(),
+        "mass_scaling": model.opt.mass_scaling,
+        "bars": model.opt.bars.name(),
+        "bar_stiffness_scale": model.opt.bar_stiffness_scale,
+        "damping": model.opt.damping,
+        "peak_bar_strain": report.peak_bar_strain,
+    });
+    if let Some(r) = &report.rigid {
+        solver["rigid"] = json!(r);
+    }
+    if let Some(i) = &report.instability {
+        solver["instability"] = json!(i);
+    }
     json!({
         "model": model_sizes(model),
-        "solver": {
-            "dt": model.opt.dt,
-            "dt_critical": critical_dt(model).value,
-            "steps": report.steps,
-            "sim_time": report.sim_time,
-            "wall_time_s": report.wall_time_s,
-            "threads": report.threads,
-            "stop_reason": report.stop_reason.name(),
-            "mass_scaling": model.opt.mass_scaling,
-            "damping": model.opt.damping,
-        },
+        "solver": solver,
         "energy": {
             "stored": e.stored,
             "released": e.released,

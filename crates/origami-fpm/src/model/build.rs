@@ -5,7 +5,8 @@ use super::{Model, Options};
 use crate::contact::{ContactMode, ContactModel};
 use crate::error::{Error, Result};
 use crate::forces::dihedral::dihedral;
-use crate::io::scene::{PatternKind, Scene};
+use crate::integrator::critical_dt;
+use crate::io::scene::{BarMode, OrAuto, PatternKind, Scene, Solver};
 use crate::pattern::{self, edge_key, Assignment, CreaseKind, Pattern};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
@@ -42,6 +43,8 @@ impl Model {
         let mut edges: BTreeMap<(u32, u32), Vec<(usize, u32)>> = BTreeMap::new();
         let mut panel_area = Vec::with_capacity(pattern.panels.len());
         let mut particle_mass = vec![0.0; np];
+        // "auto" mass scaling starts from physical masses and is applied in `pick_time_step`.
+        let mass_scaling = scene.solver.mass_scaling.value().unwrap_or(1.0);
         for (pi, tri) in pattern.panels.iter().enumerate() {
             if tri.iter().any(|&v| v as usize >= np) {
                 return Err(Error::InvalidPattern(format!(
@@ -57,7 +60,7 @@ impl Model {
             }
             panel_area.push(area);
             for k in 0..3 {
-                particle_mass[tri[k] as usize] += mat.areal_density * area / 3.0 * scene.solver.mass_scaling;
+                particle_mass[tri[k] as usize] += mat.areal_density * area / 3.0 * mass_scaling;
                 let (u, v, w) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
                 edges.entry(edge_key(u, v)).or_default().push((pi, w));
             }
@@ -72,12 +75,21 @@ impl Model {
         let mut crease_nodes = Vec::new();
         let mut crease_info = Vec::new();
         let mut crease_panels: Vec<[u32; 2]> = Vec::new();
+        let elastic = scene.solver.bars == BarMode::Elastic;
         for (&(a, b), sides) in &edges {
             let len = (flat[a as usize] - flat[b as usize]).norm();
+            // Rigid bars keep the start lengths: the start state must satisfy the constraints,
+            // and the Y-crease opening of the folded Resch state is not an isometry (it
+            // strains bars by ~1e-7; `Model::start_strain` reports it).
+            let len = if elastic {
+                len
+            } else {
+                (pattern.initial[a as usize] - pattern.initial[b as usize]).norm()
+            };
             let tributary: f64 = sides.iter().map(|&(pi, _)| panel_area[pi] / (3.0 * len)).sum();
             bar_nodes.push([a, b]);
             bar_rest_length.push(len);
-            bar_ea.push(mat.youngs_modulus * mat.thickness * tributary);
+            bar_ea.push(mat.youngs_modulus * mat.thickness * tributary * scene.solver.bar_stiffness_scale);
             match sides.len() {
                 1 => {}
                 2 => {
@@ -164,10 +176,10 @@ impl Model {
             })
             .collect::<Result<Vec<_>>>()?;
 
-        // Gather index: every particle's force slots, in slot order.
+        // Gather index: every particle's force slots, in slot order (rigid bars have none).
         let nb = bar_nodes.len();
         let mut per_particle: Vec<Vec<u32>> = vec![Vec::new(); np];
-        for (b, n) in bar_nodes.iter().enumerate() {
+        for (b, n) in bar_nodes.iter().enumerate().filter(|_| elastic) {
             per_particle[n[0] as usize].push(2 * b as u32);
             per_particle[n[1] as usize].push(2 * b as u32 + 1);
         }
@@ -186,14 +198,21 @@ impl Model {
 
         let s = &scene.solver;
         let opt = Options {
-            dt: s.dt,
+            dt: s.dt.value().unwrap_or(f64::NAN),
             damping: s.damping,
-            mass_scaling: s.mass_scaling,
+            mass_scaling,
+            bar_stiffness_scale: s.bar_stiffness_scale,
+            bars: s.bars,
+            rigid_tolerance: s.rigid_tolerance,
+            rigid_max_iterations: s.rigid_max_iterations,
+            dt_safety: s.dt_safety,
             t_end: s.t_end,
             rest_tolerance: s.rest_tolerance,
             rest_window: s.rest_window,
-            sample_steps: ((s.sample_interval / s.dt).round() as u64).max(1),
+            sample_steps: 1,
             threads: s.threads,
+            max_bar_strain: s.max_bar_strain,
+            max_energy_growth: s.max_energy_growth,
         };
         let mut model = Model {
             particle_mass,
@@ -225,8 +244,59 @@ impl Model {
             opt,
         };
         model.contact = contact_model(&model, scene, pattern, crease_panels);
+        pick_time_step(&mut model, &scene.solver)?;
         Ok(model)
     }
+}
+
+/// Resolves `mass_scaling = "auto"` and `dt = "auto"`, and refuses a Δt above the critical
+/// step unless the scene allows it.
+///
+/// Both bars and creases have ω ∝ 1/√m, so scaling every mass by s raises their critical step
+/// by √s; `"auto"` takes the smallest s ≥ 1 that puts the given Δt at `dt_safety` of it.
+fn pick_time_step(model: &mut Model, s: &Solver) -> Result<()> {
+    if s.mass_scaling == OrAuto::Auto {
+        let dt = model.opt.dt;
+        let c = critical_dt(model);
+        let undamped = c.bars.min(c.creases);
+        let factor = if undamped.is_finite() {
+            (dt / (s.dt_safety * undamped)).powi(2).max(1.0)
+        } else {
+            1.0
+        };
+        for m in &mut model.particle_mass {
+            *m *= factor;
+        }
+        model.opt.mass_scaling = factor;
+    }
+    let c = critical_dt(model);
+    let dt = match s.dt {
+        OrAuto::Auto if c.value.is_finite() => s.dt_safety * c.value,
+        OrAuto::Auto => {
+            return Err(Error::field(
+                "solver.dt",
+                "\"auto\"",
+                "nothing in this model limits the time step; give solver.dt in seconds",
+            ))
+        }
+        OrAuto::Value(dt) => {
+            if dt > c.value && !s.allow_unstable_dt {
+                return Err(Error::field(
+                    "solver.dt",
+                    dt,
+                    format!(
+                        "is above the critical step {:.3e} s of this model (bars {:.3e}, creases {:.3e}, damping {:.3e}); \
+                         use dt = \"auto\", a smaller dt, mass_scaling, bars = \"rigid\", or allow_unstable_dt = true",
+                        c.value, c.bars, c.creases, c.damping
+                    ),
+                ));
+            }
+            dt
+        }
+    };
+    model.opt.dt = dt;
+    model.opt.sample_steps = ((s.sample_interval / dt).round() as u64).max(1);
+    Ok(())
 }
 
 /// The contact layers the scene needs (see [`crate::contact::ContactModel`]).

@@ -5,10 +5,11 @@
 mod build;
 
 use crate::contact::ContactModel;
+use crate::io::scene::BarMode;
 use crate::pattern::{Assignment, CreaseKind};
 use nalgebra::Vector3;
 
-/// Solver options copied from the scene's `[solver]` table (SI units).
+/// Solver options from the scene's `[solver]` table with every `"auto"` resolved (SI units).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     /// Time step Δt, s.
@@ -17,16 +18,30 @@ pub struct Options {
     pub damping: f64,
     /// Factor applied to every particle mass (already included in `particle_mass`).
     pub mass_scaling: f64,
+    /// Factor applied to every bar's E·A (already included in `bar_ea`).
+    pub bar_stiffness_scale: f64,
+    /// Elastic bars, or rigid bars enforced by projection.
+    pub bars: BarMode,
+    /// Rigid bars: relative length tolerance of the projection.
+    pub rigid_tolerance: f64,
+    /// Rigid bars: most projection sweeps per step.
+    pub rigid_max_iterations: u32,
+    /// Fraction of the critical step used by `"auto"` choices and suggested after a failure.
+    pub dt_safety: f64,
     /// Stop time, s.
     pub t_end: f64,
     /// Rest when kinetic energy ≤ `rest_tolerance` × peak ...
     pub rest_tolerance: f64,
     /// ... for this long, s.
     pub rest_window: f64,
-    /// Steps between energy samples, rest checks and observer calls.
+    /// Steps between energy samples, stability checks, rest checks and observer calls.
     pub sample_steps: u64,
     /// Worker threads (0 = all cores).
     pub threads: usize,
+    /// Instability bound on any bar's strain |ℓ − ℓ0|/ℓ0.
+    pub max_bar_strain: f64,
+    /// Instability bound on the energy accounted for beyond the energy put in, as a fraction.
+    pub max_energy_growth: f64,
 }
 
 /// The bar-and-particle model (paper §3.1). Array fields are indexed by element id.
@@ -110,6 +125,10 @@ impl Model {
     /// Number of tucks.
     pub fn tucks(&self) -> usize {
         self.tuck_ring.len()
+    }
+    /// Whether bar forces are computed (elastic bars); rigid bars are constraints instead.
+    pub fn elastic_bars(&self) -> bool {
+        self.opt.bars == BarMode::Elastic
     }
     /// Number of per-element force slots (2 per bar + 4 per crease).
     pub fn slots(&self) -> usize {

@@ -1,0 +1,211 @@
+//! Rigid bars: after each step the predicted positions are projected back onto every bar's
+//! rest length (SHAKE, Ryckaert, Ciccotti & Berendsen 1977), so the bars' axial stiffness no
+//! longer limits Δt; only the creases and the damping do.
+//!
+//! With C_b(x) = (|x_p − x_q|² − ℓ0²)/(2ℓ0) and G = ∇C at the start of the step x⁰, the
+//! corrected positions are x = x̃ + M⁻¹·Gᵀ·λ, the constraint forces of massless rigid links
+//! (momentum is kept; directions from x⁰ make the scheme symplectic, so energy does not
+//! drift), with λ (bars) solving C(x) = 0. The multipliers are found by Newton iterations
+//! λ ← λ − B⁻¹·C(x) with the bar–bar coupling matrix B = ∇C(x)·M⁻¹·Gᵀ, factorised
+//! ([`super::envelope`]) and kept over iterations and steps as long as it still contracts the
+//! error fast (quasi-Newton), refreshed when it does not. Gauss–Seidel sweeps, the usual alternative,
+//! need hundreds of sweeps per step here: the folded Resch state has coincident vertices
+//! (nearly dependent bars) and the sheet's long-wavelength errors decay slowly.
+//!
+//! The iteration starts from the previous step's λ (kept in the state): in the mass-scaled
+//! regime the constraint forces change little per step and one or two solves suffice.
+
+use super::envelope::Envelope;
+use crate::model::Model;
+use nalgebra::Vector3;
+
+/// Iterations with one factorisation before it is refreshed at the current configuration
+/// (earlier if the last step needed more than half as many).
+const REFRESH_AFTER: u32 = 6;
+
+/// How the projection of one step ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Projection {
+    /// Quasi-Newton iterations (linear solves) this step.
+    pub iterations: u32,
+    /// Whether every bar ended within `opt.rigid_tolerance`.
+    pub converged: bool,
+    /// The bar with the largest relative length error at the last check.
+    pub worst_bar: u32,
+    /// Its relative length error |C_b|/ℓ0.
+    pub worst_strain: f64,
+}
+
+/// Scratch and the factorisation of the rigid-bar projection, owned by the stepper.
+#[derive(Clone, Debug)]
+pub struct RigidBars {
+    /// (particles + 1) CSR offsets into `particle_bars`.
+    particle_start: Vec<u32>,
+    /// Bars at each particle with the sign of ∂C_b/∂x_p (+1 for node 0, −1 for node 1).
+    particle_bars: Vec<(u32, f64)>,
+    /// Ordering and factor of A.
+    envelope: Envelope,
+    /// Whether `envelope` holds a factor.
+    factored: bool,
+    /// Iterations the last step needed: many mean the factor is stale.
+    last_iterations: u32,
+    /// (bars) ∇_p C_b = (x⁰_p − x⁰_q)/ℓ0 at the start of the step: the force directions.
+    grad0: Vec<Vector3<f64>>,
+    /// (bars) ∇_p C_b = (x_p − x_q)/ℓ0 at the current iterate.
+    grad: Vec<Vector3<f64>>,
+    /// (bars) residual C_b, then the solve's result.
+    rhs: Vec<f64>,
+    /// (bars) scratch of the solve.
+    work: Vec<f64>,
+    /// Factorisations so far (all steps).
+    pub factorisations: u64,
+    /// Linear solves so far (all steps).
+    pub solves: u64,
+}
+
+impl RigidBars {
+    /// The coupling pattern of `model`'s bars (bars sharing a particle) and its ordering.
+    pub fn new(model: &Model) -> RigidBars {
+        let np = model.particles();
+        let mut per: Vec<Vec<(u32, f64)>> = vec![Vec::new(); np];
+        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+            per[p as usize].push((b as u32, 1.0));
+            per[q as usize].push((b as u32, -1.0));
+        }
+        let mut particle_start = vec![0u32];
+        let mut particle_bars = Vec::new();
+        for list in &per {
+            particle_bars.extend_from_slice(list);
+            particle_start.push(particle_bars.len() as u32);
+        }
+        let mut adj: Vec<Vec<u32>> = vec![Vec::new(); model.bars()];
+        for list in &per {
+            for &(b, _) in list {
+                adj[b as usize].extend(list.iter().map(|&(c, _)| c).filter(|&c| c != b));
+            }
+        }
+        let mut adj_start = vec![0u32];
+        let mut flat = Vec::new();
+        for mut list in adj {
+            list.sort_unstable();
+            list.dedup();
+            flat.extend_from_slice(&list);
+            adj_start.push(flat.len() as u32);
+        }
+        RigidBars {
+            particle_start,
+            particle_bars,
+            envelope: Envelope::new(&adj_start, &flat),
+            factored: false,
+            last_iterations: 0,
+            grad0: vec![Vector3::zeros(); model.bars()],
+            grad: vec![Vector3::zeros(); model.bars()],
+            rhs: vec![0.0; model.bars()],
+            work: Vec::with_capacity(model.bars()),
+            factorisations: 0,
+            solves: 0,
+        }
+    }
+
+    /// Stored entries of the factor (its cost), for reports.
+    pub fn factor_size(&self) -> usize {
+        self.envelope.envelope_size() + self.envelope.len()
+    }
+
+    /// Assembles B = ∇C(x)·M⁻¹·Gᵀ from `grad` and `grad0` and factorises it.
+    fn refactor(&mut self, model: &Model) {
+        let env = &mut self.envelope;
+        env.clear();
+        for p in 0..model.particles() {
+            let w = 1.0 / model.particle_mass[p];
+            let bars = &self.particle_bars[self.particle_start[p] as usize..self.particle_start[p + 1] as usize];
+            for (a, &(b, sb)) in bars.iter().enumerate() {
+                let (gb, hb) = (self.grad[b as usize], self.grad0[b as usize]);
+                env.add(b, b, w * gb.dot(&hb));
+                for &(c, sc) in &bars[a + 1..] {
+                    let s = w * sb * sc;
+                    env.add(b, c, s * gb.dot(&self.grad0[c as usize]));
+                    env.add(c, b, s * self.grad[c as usize].dot(&hb));
+                }
+            }
+        }
+        env.factor(1e-12);
+        self.factored = true;
+        self.factorisations += 1;
+    }
+
+    /// Projects `x1` (the prediction at step n+1) onto the bar lengths along the directions
+    /// at `x0` (step n), starting from the multipliers `lambda` (bars, kg·m) of the last step,
+    /// and updates them.
+    pub fn project(
+        &mut self,
+        model: &Model,
+        x0: &[Vector3<f64>],
+        x1: &mut [Vector3<f64>],
+        lambda: &mut [f64],
+    ) -> Projection {
+        let tol = model.opt.rigid_tolerance;
+        let w = |p: u32| 1.0 / model.particle_mass[p as usize];
+        // Warm start: last step's constraint forces, x = x̃ + M⁻¹·Gᵀ·λ.
+        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+            self.grad0[b] = (x0[p as usize] - x0[q as usize]) / model.bar_rest_length[b];
+            let f = self.grad0[b] * lambda[b];
+            x1[p as usize] += f * w(p);
+            x1[q as usize] -= f * w(q);
+        }
+        let mut out = Projection {
+            iterations: 0,
+            converged: false,
+            worst_bar: 0,
+            worst_strain: 0.0,
+        };
+        // A factor that needed many iterations last step is refreshed before this one.
+        let mut stale = self.last_iterations > REFRESH_AFTER / 2;
+        let mut since_refresh = 0;
+        let mut previous = f64::INFINITY;
+        loop {
+            out.worst_strain = 0.0;
+            for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+                let rest = model.bar_rest_length[b];
+                let d = x1[p as usize] - x1[q as usize];
+                let c = (d.norm_squared() - rest * rest) / (2.0 * rest);
+                self.grad[b] = d / rest;
+                self.rhs[b] = c;
+                let strain = c.abs() / rest;
+                if strain > out.worst_strain || strain.is_nan() {
+                    out.worst_strain = if strain.is_finite() { strain } else { f64::INFINITY };
+                    out.worst_bar = b as u32;
+                }
+            }
+            if out.worst_strain <= tol {
+                out.converged = true;
+                self.last_iterations = out.iterations;
+                return out;
+            }
+            if out.iterations >= model.opt.rigid_max_iterations || !out.worst_strain.is_finite() {
+                self.last_iterations = out.iterations;
+                return out;
+            }
+            // Refresh a factor that no longer contracts the error fast (quasi-Newton → Newton).
+            stale |= !self.factored || since_refresh >= REFRESH_AFTER || out.worst_strain > 0.25 * previous;
+            if stale {
+                self.refactor(model);
+                since_refresh = 0;
+                stale = false;
+            }
+            previous = out.worst_strain;
+            self.envelope.solve(&mut self.rhs, &mut self.work);
+            // x ← x − M⁻¹·Gᵀ·δ, δ = B⁻¹·C(x).
+            for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+                let d = self.rhs[b];
+                let f = self.grad0[b] * d;
+                x1[p as usize] -= f * w(p);
+                x1[q as usize] += f * w(q);
+                lambda[b] -= d;
+            }
+            out.iterations += 1;
+            since_refresh += 1;
+            self.solves += 1;
+        }
+    }
+}
