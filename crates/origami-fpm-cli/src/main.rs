@@ -2,7 +2,17 @@
 //!
 //! Every failure ends the process with a non-zero status and one line on stderr.
 
+/// `println!` that ignores a closed stdout (`origami-fpm run ... | head` must not panic).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
+mod plot;
 mod progress;
+mod tradeoff;
 
 use clap::{Parser, Subcommand};
 use origami_fpm::integrator::critical_dt;
@@ -50,6 +60,19 @@ enum Command {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+    },
+    /// The speed-accuracy study: the paper's Resch scene across the solver's knobs, each
+    /// compared with a converged reference; writes tradeoff.{md,csv,svg}.
+    Tradeoff {
+        /// Pattern sizes (loops), e.g. `--loops 3 --loops 8`.
+        #[arg(long, default_values_t = [3u32, 8])]
+        loops: Vec<u32>,
+        /// Output folder.
+        #[arg(long, default_value = "docs")]
+        out: PathBuf,
+        /// No progress lines.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Generate a crease pattern.
     Pattern {
@@ -153,7 +176,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                     "bars": model.opt.bars.name(),
                     "stored_energy": model.stored_energy(),
                 });
-                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+                say!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
             } else {
                 let kind = match scene.pattern.kind {
                     PatternKind::Resch => {
@@ -161,8 +184,8 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                     }
                     PatternKind::SimpleFold => "simple fold".to_string(),
                 };
-                println!("scene ok: {kind}");
-                println!(
+                say!("scene ok: {kind}");
+                say!(
                     "model: {} particles, {} bars, {} creases, {} panels, {} tucks",
                     model.particles(),
                     model.bars(),
@@ -170,7 +193,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                     model.panels(),
                     model.tucks()
                 );
-                println!(
+                say!(
                     "dt = {:.3e} s; critical dt = {:.3e} s (bars {:.3e}, creases {:.3e}, damping {:.3e}){}",
                     model.opt.dt,
                     dt.value,
@@ -183,14 +206,18 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                         ""
                     }
                 );
-                println!(
+                say!(
                     "bars: {}; mass scaling: {:.4e}; steps to t_end: {:.3e}",
                     model.opt.bars.name(),
                     model.opt.mass_scaling,
                     model.opt.t_end / model.opt.dt
                 );
-                println!("stored spring energy = {:.6e} J", model.stored_energy());
+                say!("stored spring energy = {:.6e} J", model.stored_energy());
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Tradeoff { loops, out, quiet } => {
+            tradeoff::study(&loops, &out, quiet)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Pattern {
@@ -201,7 +228,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             scene.pattern.side = side;
             let model = Model::build(&scene).map_err(|e| e.to_string())?;
             write_atomic(&out, svg::crease_pattern_svg(&model).as_bytes()).map_err(|e| e.to_string())?;
-            println!(
+            say!(
                 "wrote {} ({} tucks, {} creases)",
                 out.display(),
                 model.tucks(),
@@ -216,7 +243,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
 fn print_run(json: &serde_json::Value) {
     let s = &json["solver"];
     let e = &json["energy"];
-    println!(
+    say!(
         "stopped: {} after {} steps, t = {:.4} s simulated, {:.2} s wall, {} thread(s)",
         s["stop_reason"].as_str().unwrap_or("?"),
         s["steps"],
@@ -224,7 +251,7 @@ fn print_run(json: &serde_json::Value) {
         s["wall_time_s"].as_f64().unwrap_or(0.0),
         s["threads"]
     );
-    println!(
+    say!(
         "energy [J]: stored {:.4e}, released {:.4e}, remaining {:.4e}, kinetic {:.3e}, damping {:.4e}; balance error {:.3e}",
         e["stored"].as_f64().unwrap_or(0.0),
         e["released"].as_f64().unwrap_or(0.0),
@@ -234,7 +261,7 @@ fn print_run(json: &serde_json::Value) {
         e["balance_error"].as_f64().unwrap_or(0.0)
     );
     let c = &json["contact"];
-    println!(
+    say!(
         "contact: mode {}, layers {}, {} events, max penetration {:.3e} m",
         c["mode"].as_str().unwrap_or("?"),
         c["layers"],
@@ -251,6 +278,6 @@ fn print_run(json: &serde_json::Value) {
         *entry = (entry.0.min(d), entry.1.max(d));
     }
     for (kind, (lo, hi)) in by_kind {
-        println!("final dihedral of {kind} creases: {lo:.3}° .. {hi:.3}°");
+        say!("final dihedral of {kind} creases: {lo:.3}° .. {hi:.3}°");
     }
 }

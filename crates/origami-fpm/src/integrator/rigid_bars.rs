@@ -21,7 +21,10 @@ use nalgebra::Vector3;
 
 /// Iterations with one factorisation before it is refreshed at the current configuration
 /// (earlier if the last step needed more than half as many).
-const REFRESH_AFTER: u32 = 6;
+const REFRESH_AFTER: u32 = 20;
+
+/// Most halvings of a Newton step that does not reduce the error.
+const MAX_HALVINGS: u32 = 8;
 
 /// How the projection of one step ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,6 +58,8 @@ pub struct RigidBars {
     grad: Vec<Vector3<f64>>,
     /// (bars) residual C_b, then the solve's result.
     rhs: Vec<f64>,
+    /// (bars) the Newton step δ being applied.
+    delta: Vec<f64>,
     /// (bars) scratch of the solve.
     work: Vec<f64>,
     /// Factorisations so far (all steps).
@@ -101,6 +106,7 @@ impl RigidBars {
             grad0: vec![Vector3::zeros(); model.bars()],
             grad: vec![Vector3::zeros(); model.bars()],
             rhs: vec![0.0; model.bars()],
+            delta: vec![0.0; model.bars()],
             work: Vec::with_capacity(model.bars()),
             factorisations: 0,
             solves: 0,
@@ -163,20 +169,8 @@ impl RigidBars {
         let mut stale = self.last_iterations > REFRESH_AFTER / 2;
         let mut since_refresh = 0;
         let mut previous = f64::INFINITY;
+        (out.worst_strain, out.worst_bar) = self.residual(model, x1);
         loop {
-            out.worst_strain = 0.0;
-            for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
-                let rest = model.bar_rest_length[b];
-                let d = x1[p as usize] - x1[q as usize];
-                let c = (d.norm_squared() - rest * rest) / (2.0 * rest);
-                self.grad[b] = d / rest;
-                self.rhs[b] = c;
-                let strain = c.abs() / rest;
-                if strain > out.worst_strain || strain.is_nan() {
-                    out.worst_strain = if strain.is_finite() { strain } else { f64::INFINITY };
-                    out.worst_bar = b as u32;
-                }
-            }
             if out.worst_strain <= tol {
                 out.converged = true;
                 self.last_iterations = out.iterations;
@@ -187,7 +181,7 @@ impl RigidBars {
                 return out;
             }
             // Refresh a factor that no longer contracts the error fast (quasi-Newton → Newton).
-            stale |= !self.factored || since_refresh >= REFRESH_AFTER || out.worst_strain > 0.25 * previous;
+            stale |= !self.factored || since_refresh >= REFRESH_AFTER || out.worst_strain > 0.7 * previous;
             if stale {
                 self.refactor(model);
                 since_refresh = 0;
@@ -195,17 +189,54 @@ impl RigidBars {
             }
             previous = out.worst_strain;
             self.envelope.solve(&mut self.rhs, &mut self.work);
-            // x ← x − M⁻¹·Gᵀ·δ, δ = B⁻¹·C(x).
-            for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
-                let d = self.rhs[b];
-                let f = self.grad0[b] * d;
-                x1[p as usize] -= f * w(p);
-                x1[q as usize] += f * w(q);
-                lambda[b] -= d;
+            std::mem::swap(&mut self.rhs, &mut self.delta);
+            // x ← x − s·M⁻¹·Gᵀ·δ, δ = B⁻¹·C(x), halving s until the error drops (far from
+            // the solution a full Newton step can overshoot).
+            let mut scale = 1.0;
+            for attempt in 0..=MAX_HALVINGS {
+                self.displace(model, x1, scale);
+                let (worst, bar) = self.residual(model, x1);
+                if worst < out.worst_strain || attempt == MAX_HALVINGS {
+                    (out.worst_strain, out.worst_bar) = (worst, bar);
+                    break;
+                }
+                self.displace(model, x1, -scale);
+                scale *= 0.5;
+                stale = true;
+            }
+            for (l, d) in lambda.iter_mut().zip(&self.delta) {
+                *l -= scale * d;
             }
             out.iterations += 1;
             since_refresh += 1;
             self.solves += 1;
         }
+    }
+
+    /// x ← x − s·M⁻¹·Gᵀ·δ with δ = `self.delta`.
+    fn displace(&self, model: &Model, x1: &mut [Vector3<f64>], scale: f64) {
+        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+            let f = self.grad0[b] * (scale * self.delta[b]);
+            x1[p as usize] -= f / model.particle_mass[p as usize];
+            x1[q as usize] += f / model.particle_mass[q as usize];
+        }
+    }
+
+    /// Fills `rhs` with C(x) and `grad` with ∇C(x); returns the largest relative length error
+    /// (infinite if any is not finite) and its bar.
+    fn residual(&mut self, model: &Model, x1: &[Vector3<f64>]) -> (f64, u32) {
+        let mut worst = (0.0, 0);
+        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+            let rest = model.bar_rest_length[b];
+            let d = x1[p as usize] - x1[q as usize];
+            let c = (d.norm_squared() - rest * rest) / (2.0 * rest);
+            self.grad[b] = d / rest;
+            self.rhs[b] = c;
+            let strain = c.abs() / rest;
+            if strain > worst.0 || strain.is_nan() {
+                worst = (if strain.is_finite() { strain } else { f64::INFINITY }, b as u32);
+            }
+        }
+        worst
     }
 }

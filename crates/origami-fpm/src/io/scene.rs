@@ -284,7 +284,7 @@ impl Default for Solver {
             rest_tolerance: 1e-10,
             rest_window: 2.0,
             sample_interval: 0.01,
-            max_bar_strain: 0.05,
+            max_bar_strain: 0.1,
             max_energy_growth: 0.05,
         }
     }

@@ -1,0 +1,151 @@
+//! The speed–accuracy knobs: what each one does to the critical step, and what rigid bars cost
+//! in accuracy against elastic bars in each inertia regime.
+
+use crate::common::{resch, resch_paper, simple_fold};
+use origami_fpm::integrator::critical_dt;
+use origami_fpm::io::scene::{BarMode, OrAuto};
+use origami_fpm::{run, Model, NoObserver, State, StopReason};
+
+#[test]
+fn dt_auto_is_the_safety_fraction_of_the_critical_step() {
+    for bars in [BarMode::Elastic, BarMode::Rigid] {
+        let mut s = resch(3);
+        s.solver.dt = OrAuto::Auto;
+        s.solver.bars = bars;
+        let model = Model::build(&s).unwrap();
+        let c = critical_dt(&model);
+        println!("{bars:?}: dt auto = {:.4e} s, critical {:.4e} s", model.opt.dt, c.value);
+        assert_eq!(model.opt.dt, 0.5 * c.value);
+        match bars {
+            BarMode::Elastic => assert_eq!(c.value, c.bars),
+            BarMode::Rigid => {
+                assert!(c.bars.is_infinite());
+                assert_eq!(c.value, c.creases);
+                assert!(c.creases > 100.0 * 1.146e-5, "rigid bars lift the bar limit");
+            }
+        }
+    }
+}
+
+#[test]
+fn mass_scaling_auto_makes_the_given_dt_the_safety_fraction() {
+    let mut s = resch(3);
+    s.solver.dt = 1e-3.into();
+    s.solver.mass_scaling = OrAuto::Auto;
+    let model = Model::build(&s).unwrap();
+    let physical = critical_dt(&Model::build(&resch(3)).unwrap());
+    let factor = model.opt.mass_scaling;
+    let expected = (1e-3 / (0.5 * physical.bars.min(physical.creases))).powi(2);
+    println!("mass scaling auto for dt = 1 ms: x{factor:.4e} (the paper's regime uses x4e4)");
+    assert!((factor / expected - 1.0).abs() < 1e-12);
+    // Masses scale the critical step by √factor: dt is now half of it.
+    let c = critical_dt(&model);
+    assert!((c.bars.min(c.creases) / 2e-3 - 1.0).abs() < 1e-9, "{c:?}");
+    let physical_mass: f64 = Model::build(&resch(3)).unwrap().particle_mass.iter().sum();
+    let scaled_mass: f64 = model.particle_mass.iter().sum();
+    assert!((scaled_mass / physical_mass / factor - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn bar_stiffness_scale_raises_the_bar_step_as_one_over_its_root() {
+    let base = critical_dt(&Model::build(&simple_fold(1.0, 104.05)).unwrap());
+    let mut s = simple_fold(1.0, 104.05);
+    s.solver.bar_stiffness_scale = 0.01;
+    s.solver.dt = OrAuto::Auto;
+    let soft = critical_dt(&Model::build(&s).unwrap());
+    assert!(
+        (soft.bars / base.bars - 10.0).abs() < 1e-9,
+        "{} vs {}",
+        soft.bars,
+        base.bars
+    );
+    assert_eq!(soft.creases, base.creases);
+}
+
+/// The largest |Δθ| of the Y creases between two final states, degrees.
+fn y_difference(a: &(Model, State), b: &(Model, State)) -> f64 {
+    let ta = origami_fpm::analysis::crease_angles(&a.0, &a.1);
+    let tb = origami_fpm::analysis::crease_angles(&b.0, &b.1);
+    (0..a.0.creases())
+        .filter(|&c| a.0.crease_kind[c] == origami_fpm::pattern::CreaseKind::Y)
+        .map(|c| (ta[c] - tb[c]).abs().to_degrees())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn rigid_bars_at_20_ms_reach_the_elastic_shape_in_the_paper_regime() {
+    let mut finals = Vec::new();
+    for (bars, dt) in [(BarMode::Elastic, 1e-3), (BarMode::Rigid, 2e-2)] {
+        let mut s = resch_paper(3);
+        s.solver.bars = bars;
+        s.solver.dt = dt.into();
+        s.solver.t_end = 60.0;
+        let model = Model::build(&s).unwrap();
+        let mut state = State::new(&model);
+        let report = run(&model, &mut state, &mut NoObserver).unwrap();
+        let balance = report.energy.balance_error();
+        println!(
+            "{bars:?} dt {dt:e}: {} steps, {:.3} s wall, balance {balance:.2e}, peak strain {:.2e}",
+            report.steps, report.wall_time_s, report.peak_bar_strain
+        );
+        assert!(balance < 1e-3, "balance {balance:e}");
+        if bars == BarMode::Rigid {
+            assert!(report.peak_bar_strain <= model.opt.rigid_tolerance * 1.000001);
+        }
+        finals.push((model, state));
+    }
+    let diff = y_difference(&finals[0], &finals[1]);
+    println!("paper regime: rigid at 20 ms vs elastic at 1 ms, Y creases differ by {diff:.4}°");
+    assert!(diff < 0.5, "{diff}°");
+}
+
+#[test]
+fn rigid_bars_with_physical_masses_run_at_40_times_the_elastic_step() {
+    let mut s = resch(3);
+    s.solver.bars = BarMode::Rigid;
+    s.solver.dt = 2e-4.into();
+    s.solver.t_end = 30.0;
+    let model = Model::build(&s).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    let balance = report.energy.balance_error();
+    println!(
+        "physical, rigid, dt 2e-4: {:?} after {} steps, balance {balance:.2e}",
+        report.stop_reason, report.steps
+    );
+    assert_eq!(report.stop_reason, StopReason::Rest);
+    assert!(balance < 0.01, "balance {balance:e}");
+    // At 1 ms the ballistic unfolding (about 15 ms long) turns bars by a quarter turn per
+    // step and passes near-flat vertices where the bar constraints are singular: the
+    // projection has no solution, and the run stops with the typed error.
+    s.solver.dt = 1e-3.into();
+    let model = Model::build(&s).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    let i = report.instability.expect("1 ms is too coarse with physical masses");
+    println!("physical, rigid, dt 1e-3: {} {}", i.element, i.what);
+    assert!(state.position.iter().all(|x| x.iter().all(|c| c.is_finite())));
+}
+
+#[test]
+fn rigid_bars_are_bitwise_identical_on_one_and_two_threads() {
+    let mut finals = Vec::new();
+    for threads in [1, 2] {
+        let mut s = resch_paper(8);
+        s.solver.bars = BarMode::Rigid;
+        s.solver.dt = 2e-2.into();
+        s.solver.threads = threads;
+        s.solver.t_end = 4.0;
+        let model = Model::build(&s).unwrap();
+        let mut state = State::new(&model);
+        run(&model, &mut state, &mut NoObserver).unwrap();
+        finals.push(state);
+    }
+    assert!(finals[0].position != State::new(&Model::build(&resch_paper(8)).unwrap()).position);
+    for (x, y) in finals[0].position.iter().zip(&finals[1].position) {
+        for d in 0..3 {
+            assert_eq!(x[d].to_bits(), y[d].to_bits());
+        }
+    }
+    assert_eq!(finals[0].bar_lambda, finals[1].bar_lambda);
+}
