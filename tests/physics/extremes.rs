@@ -120,9 +120,12 @@ fn damping_from_zero_to_the_central_difference_limit() {
     assert!(Model::build(&s).is_err(), "mu*dt > 2 is refused");
 }
 
+/// A change to a scene.
+type Change = Box<dyn Fn(&mut Scene)>;
+
 #[test]
 fn crease_stiffness_neutral_angle_modulus_and_size() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut Scene)>)> = vec![
+    let cases: Vec<(&str, Change)> = vec![
         (
             "crease stiffness 1e-5 N*m/m/rad",
             Box::new(|s| s.material.crease_stiffness = 1e-5),
