@@ -1,26 +1,49 @@
 # The project's commands, in one place. CI runs `make test` (.ci/run).
 CARGO ?= cargo
+PYTHON ?= python3
 SHELL := /bin/bash
+# The virtual environment the Python module is installed into (by pip, from pyproject.toml).
+VENV ?= .venv
 
-.PHONY: demo test bench
+.PHONY: demo test bench python-env tradeoff
 
-# Build everything (optimized) and run an example unfolding: the paper's 3-loop Fig. 6 run.
+# Set everything up (optimized build, the Python module in .venv) and run an example
+# unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python.
 demo:
 	$(CARGO) build --release --workspace
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet ".[plot,progress]"
 	mkdir -p out
 	./target/release/origami-fpm check examples/resch-3-paper.toml
 	./target/release/origami-fpm run examples/resch-3-paper.toml --summary out/resch-3-paper.json
 	./target/release/origami-fpm pattern resch --loops 3 --svg out/resch-3-pattern.svg
+	$(VENV)/bin/python examples/python/unfold.py out
 
-# Every test: formatting, lints as errors, docs as errors, and the Rust suites, optimized.
+# A fresh virtual environment with the module and its test extras, installed by pip.
+python-env:
+	rm -rf $(VENV)-test
+	$(PYTHON) -m venv $(VENV)-test
+	$(VENV)-test/bin/pip install --quiet ".[test]"
+
+# Every test: formatting, lints as errors, docs as errors, the Rust suites (optimized), then the
+# Python suite in a fresh virtual environment.
 test:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
 	set -o pipefail; $(CARGO) test --release --workspace 2>&1 | tee .test.log
-	@awk '/^test result:/ {p += $$4; f += $$6} END {printf "tests: %d passed, %d failed\n", p, f}' .test.log
+	$(MAKE) --no-print-directory python-env
+	set -o pipefail; $(VENV)-test/bin/python -m pytest -q -p no:cacheprovider python/tests 2>&1 | tee -a .test.log
+	@awk '/^test result:/ {p += $$4; f += $$6} \
+	      /[0-9]+ passed/ && !/^test result:/ {for (i = 1; i < NF; i++) {if ($$(i+1) ~ /^passed/) p += $$i; if ($$(i+1) ~ /^failed/) f += $$i}} \
+	      END {printf "tests: %d passed, %d failed\n", p, f}' .test.log
 	@rm -f .test.log
 
-# Criterion benchmarks of one time step (1-, 3-, 8-loop Resch).
+# Criterion benchmarks of one time step.
 bench:
 	$(CARGO) bench --bench step
+
+# The speed-accuracy study: docs/tradeoff.{md,csv,svg}.
+tradeoff:
+	$(CARGO) build --release -p origami-fpm-cli
+	./target/release/origami-fpm tradeoff --loops 3 --loops 8 --out docs

@@ -1,0 +1,406 @@
+//! `origami_fpm._core`: the thin binding layer between Python and the Rust core. Scenes cross
+//! the boundary as JSON text (validated here by the core's own rules), results come back as
+//! NumPy arrays that own the Rust buffers (no copies). Runs release the GIL; the calling thread
+//! waits for them while it polls for signals (Ctrl-C) and calls the progress callback, so a
+//! KeyboardInterrupt arrives within 20 ms plus the time to the next sample.
+//!
+//! Everything user-facing (the `Scene` class, `run`, `sweep`, plots) is Python in `python/`.
+
+use numpy::{IntoPyArray, PyArrayMethods};
+use origami_fpm::analysis::crease_angles;
+use origami_fpm::analysis::energy::EnergySample;
+use origami_fpm::integrator::critical_dt;
+use origami_fpm::io::summary;
+use origami_fpm::{Error, Flow, Model, Observer, RunReport, Scene, State};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::time::Duration;
+
+/// How often the waiting thread polls for signals and reports progress.
+const POLL: Duration = Duration::from_millis(20);
+
+/// Builds an exception of `origami_fpm.errors.<class>` with keyword attributes.
+fn py_error(py: Python<'_>, class: &str, message: String, extra: &[(&str, Py<PyAny>)]) -> PyErr {
+    let make = || -> PyResult<PyErr> {
+        let cls = py.import("origami_fpm.errors")?.getattr(class)?;
+        let kwargs = PyDict::new(py);
+        for (k, v) in extra {
+            kwargs.set_item(k, v)?;
+        }
+        Ok(PyErr::from_value(cls.call((message.clone(),), Some(&kwargs))?))
+    };
+    make().unwrap_or_else(|e| e)
+}
+
+/// The dotted field a core error names, if any.
+fn field_of(e: &Error) -> Option<String> {
+    match e {
+        Error::InvalidField { field, .. } => Some(field.clone()),
+        Error::SceneSyntax { message, .. } => message.split('`').nth(1).map(str::to_string),
+        _ => None,
+    }
+}
+
+/// The Python exception for a core error.
+fn to_py(py: Python<'_>, e: Error) -> PyErr {
+    let message = e.to_string();
+    match &e {
+        Error::InvalidField { .. } | Error::SceneSyntax { .. } | Error::InvalidPattern(_) => {
+            let field = field_of(&e).into_pyobject(py).map(|f| f.into_any().unbind());
+            py_error(
+                py,
+                "SceneError",
+                message,
+                &[("field", field.unwrap_or_else(|_| py.None()))],
+            )
+        }
+        Error::Unstable {
+            step,
+            time,
+            element,
+            suggested_dt,
+            ..
+        } => {
+            let kv = |v: Bound<'_, PyAny>| v.unbind();
+            let extra = [
+                ("step", step.into_pyobject(py).map(|v| kv(v.into_any()))),
+                ("time", time.into_pyobject(py).map(|v| kv(v.into_any()))),
+                ("element", element.into_pyobject(py).map(|v| kv(v.into_any()))),
+                ("suggested_dt", suggested_dt.into_pyobject(py).map(|v| kv(v.into_any()))),
+            ];
+            let extra: Vec<(&str, Py<PyAny>)> = extra
+                .into_iter()
+                .map(|(k, v)| (k, v.unwrap_or_else(|_| py.None())))
+                .collect();
+            py_error(py, "UnstableError", message, &extra)
+        }
+        Error::Io { .. } => pyo3::exceptions::PyOSError::new_err(message),
+        _ => py_error(py, "OrigamiError", message, &[]),
+    }
+}
+
+/// Parses and validates scene JSON; a bad value names its dotted path.
+fn scene_from_json(py: Python<'_>, json: &str) -> PyResult<Scene> {
+    let de = &mut serde_json::Deserializer::from_str(json);
+    let scene: Scene = serde_path_to_error::deserialize(de).map_err(|e| {
+        let field = e.path().to_string();
+        let message = format!("scene field `{field}`: {}", e.inner());
+        let field = field.into_pyobject(py).map(|f| f.into_any().unbind());
+        py_error(
+            py,
+            "SceneError",
+            message,
+            &[("field", field.unwrap_or_else(|_| py.None()))],
+        )
+    })?;
+    scene.validate().map_err(|e| to_py(py, e))?;
+    Ok(scene)
+}
+
+fn scene_json(scene: &Scene) -> PyResult<String> {
+    serde_json::to_string(scene).map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+}
+
+/// The default scene as JSON: every table and key a scene has.
+#[pyfunction]
+fn default_scene() -> PyResult<String> {
+    scene_json(&Scene::default())
+}
+
+/// Validates scene JSON and returns it normalised (every key present).
+#[pyfunction]
+fn normalize_scene(py: Python<'_>, json: &str) -> PyResult<String> {
+    scene_json(&scene_from_json(py, json)?)
+}
+
+/// Reads a scene TOML file, validates it, returns it as normalised JSON.
+#[pyfunction]
+fn load_scene(py: Python<'_>, path: &str) -> PyResult<String> {
+    let scene = Scene::load(Path::new(path)).map_err(|e| to_py(py, e))?;
+    scene_json(&scene)
+}
+
+/// Model sizes, time step and critical step of a scene (like `origami-fpm check --json`).
+#[pyfunction]
+fn check(py: Python<'_>, json: &str) -> PyResult<String> {
+    let scene = scene_from_json(py, json)?;
+    let model = Model::build(&scene).map_err(|e| to_py(py, e))?;
+    let c = critical_dt(&model);
+    let out = serde_json::json!({
+        "model": summary::model_sizes(&model),
+        "dt": model.opt.dt,
+        "dt_critical": c.value,
+        "dt_critical_bars": c.bars,
+        "dt_critical_creases": c.creases,
+        "dt_critical_damping": c.damping,
+        "mass_scaling": model.opt.mass_scaling,
+        "bars": model.opt.bars.name(),
+        "stored_energy": model.stored_energy(),
+    });
+    Ok(out.to_string())
+}
+
+/// Records frames (positions and dihedrals) every `every` seconds of simulated time, and
+/// stops when asked to from the waiting thread.
+struct Recorder<'a> {
+    every: f64,
+    next: f64,
+    time: Vec<f64>,
+    positions: Vec<f64>,
+    dihedral_deg: Vec<f64>,
+    stop: &'a AtomicBool,
+    now: &'a AtomicU64,
+}
+
+impl Recorder<'_> {
+    fn record(&mut self, model: &Model, state: &State) {
+        self.time.push(state.time);
+        for p in &state.position {
+            self.positions.extend_from_slice(&[p.x, p.y, p.z]);
+        }
+        self.dihedral_deg
+            .extend(crease_angles(model, state).iter().map(|t| t.to_degrees()));
+    }
+}
+
+impl Observer for Recorder<'_> {
+    fn observe(&mut self, model: &Model, state: &State, _: &EnergySample) -> Flow {
+        if state.time >= self.next - 1e-9 * model.opt.dt {
+            self.record(model, state);
+            while self.next <= state.time + 1e-9 * model.opt.dt {
+                self.next += self.every;
+            }
+        }
+        self.now.store(state.time.to_bits(), Ordering::Relaxed);
+        if self.stop.load(Ordering::Relaxed) {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    }
+}
+
+/// Runs `work` on a scoped thread while this thread (GIL released) polls for signals every
+/// 20 ms and calls `tick` (with the GIL); a raised exception sets `stop` and is returned
+/// after `work` has ended.
+fn supervised<T: Send>(
+    py: Python<'_>,
+    stop: &AtomicBool,
+    work: impl FnOnce() -> T + Send,
+    tick: impl Fn(Python<'_>) -> PyResult<()> + Send + Sync,
+) -> (T, Option<PyErr>) {
+    py.detach(|| {
+        std::thread::scope(|s| {
+            let handle = s.spawn(work);
+            let mut raised: Option<PyErr> = None;
+            while !handle.is_finished() {
+                std::thread::sleep(POLL);
+                if raised.is_none() {
+                    let r = Python::attach(|py| py.check_signals().and_then(|_| tick(py)));
+                    if let Err(e) = r {
+                        stop.store(true, Ordering::Relaxed);
+                        raised = Some(e);
+                    }
+                }
+            }
+            let out = match handle.join() {
+                Ok(v) => v,
+                Err(panic) => std::panic::resume_unwind(panic),
+            };
+            (out, raised)
+        })
+    })
+}
+
+/// Runs a scene; returns a dict of NumPy arrays and the summary JSON (see `origami_fpm.run`).
+#[pyfunction]
+#[pyo3(signature = (json, frame_interval=None, progress=None))]
+fn run<'py>(
+    py: Python<'py>,
+    json: &str,
+    frame_interval: Option<f64>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let scene = scene_from_json(py, json)?;
+    let model = Model::build(&scene).map_err(|e| to_py(py, e))?;
+    let every = frame_interval.unwrap_or((model.opt.t_end / 200.0).max(scene.solver.sample_interval));
+    if !(every.is_finite() && every > 0.0) {
+        let field = "frame_interval".into_pyobject(py)?.into_any().unbind();
+        return Err(py_error(
+            py,
+            "SceneError",
+            format!("frame_interval = {every}: must be a number > 0 (s)"),
+            &[("field", field)],
+        ));
+    }
+    let stop = AtomicBool::new(false);
+    let now = AtomicU64::new(0f64.to_bits());
+    let mut state = State::new(&model);
+    let mut rec = Recorder {
+        every,
+        next: 0.0,
+        time: Vec::new(),
+        positions: Vec::new(),
+        dihedral_deg: Vec::new(),
+        stop: &stop,
+        now: &now,
+    };
+    rec.record(&model, &state);
+    rec.next = every;
+    let t_end = model.opt.t_end;
+    let (outcome, raised) = supervised(
+        py,
+        &stop,
+        || {
+            let report = origami_fpm::run(&model, &mut state, &mut rec);
+            if let Ok(r) = &report {
+                if rec.time.last() != Some(&state.time) {
+                    rec.record(&model, &state);
+                }
+                let _ = r;
+            }
+            report
+        },
+        |py| match &progress {
+            Some(cb) => cb
+                .call1(py, (f64::from_bits(now.load(Ordering::Relaxed)), t_end))
+                .map(|_| ()),
+            None => Ok(()),
+        },
+    );
+    if let Some(e) = raised {
+        return Err(e);
+    }
+    let report = outcome.map_err(|e| to_py(py, e))?;
+    result_dict(py, &model, &state, &report, rec)
+}
+
+/// The arrays of a finished run.
+fn result_dict<'py>(
+    py: Python<'py>,
+    model: &Model,
+    state: &State,
+    report: &RunReport,
+    rec: Recorder<'_>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let frames = rec.time.len();
+    let (np, nc) = (model.particles(), model.creases());
+    d.set_item("time", rec.time.into_pyarray(py))?;
+    d.set_item("positions", rec.positions.into_pyarray(py).reshape([frames, np, 3])?)?;
+    d.set_item("dihedral_deg", rec.dihedral_deg.into_pyarray(py).reshape([frames, nc])?)?;
+    let h = &report.energy.history;
+    let energy = PyDict::new(py);
+    let column = |f: fn(&EnergySample) -> f64| h.iter().map(f).collect::<Vec<f64>>();
+    energy.set_item("time", column(|s| s.time).into_pyarray(py))?;
+    energy.set_item("stored", column(|s| s.stored).into_pyarray(py))?;
+    energy.set_item("released", column(|s| s.released).into_pyarray(py))?;
+    energy.set_item("remaining", column(|s| s.remaining).into_pyarray(py))?;
+    energy.set_item("strain", column(|s| s.strain).into_pyarray(py))?;
+    energy.set_item("kinetic", column(|s| s.kinetic).into_pyarray(py))?;
+    energy.set_item("damping", column(|s| s.damping).into_pyarray(py))?;
+    energy.set_item("contact", column(|s| s.contact).into_pyarray(py))?;
+    d.set_item("energy", energy)?;
+    let kinds: Vec<&str> = model.crease_kind.iter().map(|k| k.name()).collect();
+    d.set_item("crease_kind", kinds)?;
+    let opt = |v: &[Option<u32>]| v.iter().map(|t| t.map_or(-1, |t| t as i64)).collect::<Vec<i64>>();
+    d.set_item("crease_tuck", opt(&model.crease_tuck).into_pyarray(py))?;
+    d.set_item("crease_group", opt(&model.crease_group).into_pyarray(py))?;
+    let ring: Vec<Option<u32>> = model
+        .crease_tuck
+        .iter()
+        .map(|t| t.map(|t| model.tuck_ring[t as usize]))
+        .collect();
+    d.set_item("crease_ring", opt(&ring).into_pyarray(py))?;
+    let nodes: Vec<i64> = model.crease_nodes.iter().flatten().map(|&p| p as i64).collect();
+    d.set_item("crease_nodes", nodes.into_pyarray(py).reshape([nc, 4])?)?;
+    let panels: Vec<i64> = model.panel_nodes.iter().flatten().map(|&p| p as i64).collect();
+    d.set_item("panels", panels.into_pyarray(py).reshape([model.panels(), 3])?)?;
+    let flat: Vec<f64> = model.particle_flat.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+    d.set_item("flat_positions", flat.into_pyarray(py).reshape([np, 3])?)?;
+    d.set_item("summary", summary::summary(model, state, report).to_string())?;
+    Ok(d)
+}
+
+/// Runs scenes in parallel on this machine (one thread each, GIL released); returns each
+/// case's summary JSON, or `{"error": message}` for a case that could not run.
+#[pyfunction]
+#[pyo3(signature = (jsons, threads=0, progress=None))]
+fn sweep(py: Python<'_>, jsons: Vec<String>, threads: usize, progress: Option<Py<PyAny>>) -> PyResult<Vec<String>> {
+    let mut scenes = Vec::with_capacity(jsons.len());
+    for j in &jsons {
+        let mut s = scene_from_json(py, j)?;
+        s.solver.threads = 1;
+        scenes.push(s);
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    let stop = AtomicBool::new(false);
+    let done = AtomicUsize::new(0);
+    let total = scenes.len();
+    let (rows, raised) = supervised(
+        py,
+        &stop,
+        || {
+            pool.install(|| {
+                scenes
+                    .par_iter()
+                    .map(|scene| {
+                        let row = run_case(scene, &stop);
+                        done.fetch_add(1, Ordering::Relaxed);
+                        row
+                    })
+                    .collect::<Vec<String>>()
+            })
+        },
+        |py| match &progress {
+            Some(cb) => cb.call1(py, (done.load(Ordering::Relaxed), total)).map(|_| ()),
+            None => Ok(()),
+        },
+    );
+    if let Some(e) = raised {
+        return Err(e);
+    }
+    Ok(rows)
+}
+
+/// One sweep case: its summary JSON, or `{"error": ...}`.
+fn run_case(scene: &Scene, stop: &AtomicBool) -> String {
+    struct Watch<'a>(&'a AtomicBool);
+    impl Observer for Watch<'_> {
+        fn observe(&mut self, _: &Model, _: &State, _: &EnergySample) -> Flow {
+            if self.0.load(Ordering::Relaxed) {
+                Flow::Stop
+            } else {
+                Flow::Continue
+            }
+        }
+    }
+    let out = Model::build(scene).and_then(|model| {
+        let mut state = State::new(&model);
+        let report = origami_fpm::run(&model, &mut state, &mut Watch(stop))?;
+        Ok(summary::summary(&model, &state, &report))
+    });
+    match out {
+        Ok(v) => v.to_string(),
+        Err(e) => serde_json::json!({"error": e.to_string(), "field": field_of(&e)}).to_string(),
+    }
+}
+
+/// The extension module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(default_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(normalize_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(load_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

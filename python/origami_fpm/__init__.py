@@ -1,0 +1,34 @@
+"""origami_fpm: free, energy-driven unfolding of origami tessellations (bar-and-particle finite
+particle method), driven from Python. The solver is the Rust core; this package adds scenes,
+runs, sweeps (on this machine or a Dask cluster) and plots.
+
+>>> import origami_fpm as of
+>>> result = of.run(of.Scene.resch(loops=1, **{"solver.dt": 1e-3, "solver.mass_scaling": 4e4}))
+>>> result.positions.shape  # (frames, particles, 3)
+
+Angles: the paper's unsigned dihedral in degrees (0 = pressed together, 180 = flat sheet).
+Units: SI.
+"""
+
+from __future__ import annotations
+
+from . import _core
+from .errors import OrigamiError, SceneError, UnstableError
+from .runner import Result, run
+from .scene import Scene
+from .sweep import expand, figures, sweep
+
+__version__: str = _core.__version__
+
+__all__ = [
+    "OrigamiError",
+    "Result",
+    "Scene",
+    "SceneError",
+    "UnstableError",
+    "expand",
+    "figures",
+    "run",
+    "sweep",
+    "__version__",
+]

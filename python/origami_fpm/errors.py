@@ -1,0 +1,45 @@
+"""The exceptions of origami_fpm: one base class, and one class per kind of failure."""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+
+class OrigamiError(Exception):
+    """Base class of every error origami_fpm raises on purpose."""
+
+
+class SceneError(OrigamiError, ValueError):
+    """A scene value is unknown, of the wrong type, or out of its physical range.
+
+    ``field`` is the dotted name of the offending key (e.g. ``"solver.damping"``).
+    """
+
+    def __init__(self, message: str, *, field: Optional[str] = None) -> None:
+        super().__init__(message)
+        self.field = field
+
+
+class UnstableError(OrigamiError, RuntimeError):
+    """The solver stopped a run before its numbers went non-finite or unphysical.
+
+    ``step``, ``time`` (s), ``element`` (e.g. ``"bar 17"``) and ``suggested_dt`` (s) say where
+    and what to try; ``result`` holds the run up to its last good sample, when there is one.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        step: Optional[int] = None,
+        time: Optional[float] = None,
+        element: Optional[str] = None,
+        suggested_dt: Optional[float] = None,
+        result: Any = None,
+    ) -> None:
+        super().__init__(message)
+        self.step = step
+        self.time = time
+        self.element = element
+        self.suggested_dt = suggested_dt
+        self.result = result

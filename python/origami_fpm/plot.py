@@ -1,0 +1,143 @@
+"""Figures of a run with matplotlib (``pip install 'origami-fpm[plot]'``): the 3D shape at any
+frame, energy histories (paper Fig. 4 style), dihedral histories (Fig. 5 style) and the crease
+pattern. Every function returns a :class:`matplotlib.figure.Figure` made without pyplot, so it
+renders to a file with no display: ``fig.savefig("shape.png")``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+from .runner import Result
+
+KIND_COLOURS = {"y": "#d62728", "axis": "#1f77b4", "tuck_edge": "#2ca02c", "fold": "#9467bd"}
+
+
+def _figure(**kw: Any) -> Any:
+    from matplotlib.figure import Figure
+
+    return Figure(**kw)
+
+
+def _panel_kinds(result: Result) -> Tuple[np.ndarray, np.ndarray]:
+    """(panels,) whether each panel belongs to a tuck, and (panels,) its tuck id or -1."""
+    index: Dict[Tuple[int, ...], int] = {tuple(sorted(p)): n for n, p in enumerate(result.panels.tolist())}
+    tuck = np.full(len(index), -1, dtype=np.int64)
+    for c, (i, j, k, l) in enumerate(result.crease_nodes.tolist()):
+        if result.crease_kind[c] != "y":
+            continue
+        for tri in ((i, j, k), (l, k, j)):
+            n = index.get(tuple(sorted(tri)))
+            if n is not None:
+                tuck[n] = result.crease_tuck[c]
+    return tuck >= 0, tuck
+
+
+def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Optional[str] = None) -> Any:
+    """The folded shape at ``frame``: panels coloured by ``"kind"`` (top triangles / tuck
+    panels) or by ``"tuck"`` (one colour per tuck, top triangles grey)."""
+    from matplotlib import colormaps
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    x = result.positions[frame] * 1e3
+    in_tuck, tuck = _panel_kinds(result)
+    if color_by == "kind":
+        colours: List[Any] = ["#f2c14e" if t else "#4a90d9" for t in in_tuck]
+    elif color_by == "tuck":
+        cmap = colormaps["tab20"]
+        colours = [cmap(int(t) % 20) if t >= 0 else "#cccccc" for t in tuck]
+    else:
+        raise ValueError(f"color_by must be 'kind' or 'tuck', not {color_by!r}")
+    fig = _figure(figsize=(7, 6))
+    ax = fig.add_subplot(projection="3d")
+    polys = Poly3DCollection(x[result.panels], facecolors=colours, edgecolors="k", linewidths=0.2, alpha=0.95)
+    ax.add_collection3d(polys)
+    lo, hi = x.min(axis=0), x.max(axis=0)
+    centre, half = (lo + hi) / 2, max((hi - lo).max() / 2, 1e-9)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_zlabel("z [mm]")
+    t = result.time[frame]
+    ax.set_title(title or f"t = {t:.3g} s")
+    return fig
+
+
+def energy(result: Result, title: Optional[str] = None) -> Any:
+    """Energy histories (J): released, remaining, kinetic, damping, strain, contact, and the
+    balance ΔW_strain + W_kin + W_damp + W_con against W_rel (paper Fig. 4)."""
+    e = result.energy
+    fig = _figure(figsize=(7, 4.5))
+    ax = fig.add_subplot()
+    t = e["time"]
+    strain0 = e["strain"][0]
+    ax.plot(t, e["released"], label="released W_rel", lw=2)
+    ax.plot(t, e["remaining"], label="remaining")
+    ax.plot(t, e["kinetic"], label="kinetic")
+    ax.plot(t, e["damping"], label="damping work")
+    if np.any(e["contact"] != 0):
+        ax.plot(t, e["contact"], label="contact work")
+    ax.plot(t, e["strain"] - strain0, label="strain gained")
+    balance = e["strain"] - strain0 + e["kinetic"] + e["damping"] + e["contact"]
+    ax.plot(t, balance, "k--", lw=1, label="strain + kinetic + damping + contact")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("energy [J]")
+    ax.set_title(title or f"energy balance error {result.balance_error:.2e}")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def dihedrals(result: Result, kind: str = "y", title: Optional[str] = None) -> Any:
+    """Dihedral histories (degrees) of every crease of ``kind``, coloured by ring (Fig. 5)."""
+    from matplotlib import colormaps
+
+    sel = [c for c, k in enumerate(result.crease_kind) if k == kind]
+    if not sel:
+        raise ValueError(f"no creases of kind {kind!r}; kinds here: {sorted(set(result.crease_kind))}")
+    rings = result.crease_ring[sel]
+    cmap = colormaps["viridis"]
+    top = max(int(rings.max()), 1)
+    fig = _figure(figsize=(7, 4.5))
+    ax = fig.add_subplot()
+    seen = set()
+    for c, r in zip(sel, rings):
+        label = f"ring {r}" if r >= 0 and r not in seen else None
+        seen.add(r)
+        ax.plot(result.time, result.dihedral_deg[:, c], color=cmap(max(r, 0) / top), lw=0.8, label=label)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(f"{kind} dihedral [deg]")
+    ax.set_title(title or f"{kind} creases")
+    if seen - {-1}:
+        ax.legend(fontsize=8)
+    return fig
+
+
+def crease_pattern(result: Result, title: Optional[str] = None) -> Any:
+    """The flat crease pattern: creases coloured by kind, the boundary in black."""
+    from matplotlib.collections import LineCollection
+
+    x = result.flat_positions[:, :2] * 1e3
+    fig = _figure(figsize=(6, 6))
+    ax = fig.add_subplot()
+    edges: Dict[Tuple[int, int], int] = {}
+    for p in result.panels.tolist():
+        for a, b in ((p[0], p[1]), (p[1], p[2]), (p[2], p[0])):
+            key = (min(a, b), max(a, b))
+            edges[key] = edges.get(key, 0) + 1
+    boundary = [x[[a, b]] for (a, b), n in edges.items() if n == 1]
+    ax.add_collection(LineCollection(boundary, colors="k", linewidths=1.2))
+    for kind, colour in KIND_COLOURS.items():
+        segs = [x[[j, k]] for c, (_, j, k, _) in enumerate(result.crease_nodes.tolist()) if result.crease_kind[c] == kind]
+        if segs:
+            ax.add_collection(LineCollection(segs, colors=colour, linewidths=0.8, label=kind))
+    ax.autoscale()
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.legend(fontsize=8, loc="upper right")
+    ax.set_title(title or "crease pattern")
+    return fig

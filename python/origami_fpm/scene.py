@@ -1,0 +1,133 @@
+"""Scenes: what to simulate and how, as validated nested tables (the TOML scene file's tables).
+
+Angles are the paper's unsigned dihedral in degrees (0 = pressed together, 180 = flat sheet);
+everything else is SI. Every Scene is validated by the Rust core when it is made, so a bad
+value raises :class:`~origami_fpm.errors.SceneError` naming its dotted field.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import os
+from typing import Any, Dict, Mapping, Optional
+
+from . import _core
+from .errors import SceneError
+
+_TABLES = ("pattern", "material", "creases", "solver", "contact")
+
+
+def _default() -> Dict[str, Any]:
+    return json.loads(_core.default_scene())
+
+
+class Scene:
+    """A validated scene. Build with :meth:`resch`, :meth:`simple_fold` or :meth:`load`;
+    derive variants with :meth:`with_`."""
+
+    __slots__ = ("_data",)
+
+    def __init__(self, data: Mapping[str, Any]) -> None:
+        self._data: Dict[str, Any] = json.loads(_core.normalize_scene(json.dumps(data)))
+
+    # -- construction -------------------------------------------------------------------
+    @classmethod
+    def resch(cls, loops: int = 3, side: float = 0.03, **overrides: Any) -> "Scene":
+        """The triangular Resch pattern with ``loops`` loops of top-triangle side ``side`` (m),
+        the paper's Ice paper and defaults; ``overrides`` as in :meth:`with_`."""
+        data = _default()
+        data["pattern"].update(kind="resch", loops=loops, side=side)
+        return cls._build(data, overrides)
+
+    @classmethod
+    def simple_fold(
+        cls, initial_dihedral_deg: float = 1.0, neutral_angle_deg: float = 104.05, side: float = 0.03, **overrides: Any
+    ) -> "Scene":
+        """Two equilateral triangles and one crease, opened from ``initial_dihedral_deg`` towards
+        ``neutral_angle_deg`` (paper's dihedral, degrees)."""
+        data = _default()
+        data["pattern"].update(kind="simple_fold", loops=None, side=side, initial_dihedral_deg=initial_dihedral_deg)
+        data["creases"]["neutral_angle_deg"] = neutral_angle_deg
+        return cls._build(data, overrides)
+
+    @classmethod
+    def load(cls, path: "os.PathLike[str] | str") -> "Scene":
+        """Reads a scene TOML file (the CLI's format)."""
+        scene = cls.__new__(cls)
+        scene._data = json.loads(_core.load_scene(os.fspath(path)))
+        return scene
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "Scene":
+        """A scene from nested tables (missing keys take their defaults)."""
+        return cls(data)
+
+    @classmethod
+    def _build(cls, data: Dict[str, Any], overrides: Mapping[str, Any]) -> "Scene":
+        _apply(data, overrides)
+        return cls(data)
+
+    # -- use ------------------------------------------------------------------------------
+    def with_(self, **overrides: Any) -> "Scene":
+        """A copy with overrides: dotted keys (``**{"solver.damping": 0.8}``) or whole tables
+        (``solver={"damping": 0.8}``)."""
+        data = copy.deepcopy(self._data)
+        _apply(data, overrides)
+        return Scene(data)
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The scene's nested tables (a copy)."""
+        return copy.deepcopy(self._data)
+
+    def to_json(self) -> str:
+        """The scene as JSON text (what the Rust core reads)."""
+        return json.dumps(self._data)
+
+    def get(self, dotted: str) -> Any:
+        """One value by dotted name, e.g. ``scene.get("solver.dt")``."""
+        table, _, key = dotted.partition(".")
+        try:
+            return self._data[table][key]
+        except KeyError:
+            raise SceneError(f"scene has no field `{dotted}`", field=dotted) from None
+
+    def check(self) -> Dict[str, Any]:
+        """Model sizes, the time step and the critical step (like ``origami-fpm check``)."""
+        return json.loads(_core.check(self.to_json()))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scene) and self._data == other._data
+
+    def __repr__(self) -> str:
+        p = self._data["pattern"]
+        what = f"resch, {p['loops']} loops" if p["kind"] == "resch" else p["kind"]
+        return f"Scene({what}, side {p['side']} m)"
+
+
+def _apply(data: Dict[str, Any], overrides: Mapping[str, Any]) -> None:
+    """Applies dotted or table overrides in place; unknown tables and keys raise SceneError."""
+    for key, value in overrides.items():
+        if "." in key:
+            table, _, field = key.partition(".")
+            if table not in _TABLES:
+                raise SceneError(f"scene has no table `{table}` (in `{key}`)", field=key)
+            data.setdefault(table, {})[field] = value
+        elif key in _TABLES:
+            if not isinstance(value, Mapping):
+                raise SceneError(f"`{key}` must be a table (dict) of fields", field=key)
+            data.setdefault(key, {}).update(value)
+        else:
+            raise SceneError(
+                f"unknown override `{key}`: use a dotted field such as `solver.damping`, or a table name",
+                field=key,
+            )
+
+
+def as_scene(scene: "Scene | Mapping[str, Any] | str | os.PathLike[str]", source: Optional[str] = None) -> Scene:
+    """A Scene from a Scene, nested tables, or a scene file path."""
+    if isinstance(scene, Scene):
+        return scene
+    if isinstance(scene, Mapping):
+        return Scene(scene)
+    return Scene.load(scene)

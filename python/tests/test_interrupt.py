@@ -1,0 +1,58 @@
+"""Ctrl-C (SIGINT) during a long run raises KeyboardInterrupt in well under a second and
+leaves no half-written output."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+LONG_RUN = textwrap.dedent(
+    """
+    import sys, time
+    import origami_fpm as of
+    scene = of.Scene.resch(loops=4, **{"solver.dt": 5e-6, "solver.t_end": 1e4, "solver.threads": 1})
+    print("started", flush=True)
+    try:
+        of.run(scene, progress=False)
+    except KeyboardInterrupt:
+        print("interrupted", time.monotonic(), flush=True)
+        sys.exit(7)
+    """
+)
+
+
+def _start(args):
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+
+def test_sigint_raises_keyboard_interrupt_within_a_second():
+    proc = _start([sys.executable, "-c", LONG_RUN])
+    assert proc.stdout.readline().strip() == "started"
+    time.sleep(1.0)  # well inside the run (it would take hours)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 7, (out, err)
+    caught = float(out.split()[1])
+    assert caught - sent < 1.0, f"KeyboardInterrupt after {caught - sent:.3f} s"
+
+
+def test_sigint_during_python_m_run_leaves_no_partial_output(tmp_path):
+    scene = tmp_path / "long.toml"
+    scene.write_text('[pattern]\nkind = "resch"\nloops = 4\nside = 0.03\n[solver]\ndt = 5e-6\nt_end = 1e4\nthreads = 1\n')
+    summary = tmp_path / "summary.json"
+    proc = _start([sys.executable, "-m", "origami_fpm", "run", "--quiet", "--summary", str(summary), str(scene)])
+    time.sleep(2.0)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=30)
+    assert time.monotonic() - sent < 5.0
+    assert proc.returncode == 130, (out, err)
+    assert "interrupted" in err
+    assert not summary.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".tmp-")]
