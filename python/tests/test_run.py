@@ -81,3 +81,25 @@ def test_an_unstable_run_raises_with_the_last_good_result():
         assert err.result.stop_reason == "unstable"
     else:
         raise AssertionError("expected UnstableError")
+
+
+def test_run_releases_the_gil():
+    import threading
+
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(1)
+            stop.wait(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    scene = of.Scene.resch(loops=3, **{"solver.dt": 5e-6, "solver.t_end": 0.05, "solver.threads": 1})
+    r = of.run(scene, progress=False)
+    stop.set()
+    t.join()
+    wall = r.summary["solver"]["wall_time_s"]
+    # A thread that needs the GIL every millisecond kept running during the run.
+    assert wall > 0.02 and len(ticks) > 0.3 * wall / 0.001, (len(ticks), wall)
