@@ -133,6 +133,9 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                 scene.solver.threads = t;
             }
             let model = Model::build(&scene).map_err(|e| e.to_string())?;
+            for w in &model.warnings {
+                eprintln!("warning: {w}");
+            }
             let mut state = State::new(&model);
             let interrupted = Arc::new(AtomicBool::new(false));
             let flag = interrupted.clone();
@@ -163,6 +166,9 @@ fn execute(command: Command) -> Result<ExitCode, String> {
         Command::Check { scene, json } => {
             let scene = Scene::load(&scene).map_err(|e| e.to_string())?;
             let model = Model::build(&scene).map_err(|e| e.to_string())?;
+            for w in &model.warnings {
+                eprintln!("warning: {w}");
+            }
             let dt = critical_dt(&model);
             if json {
                 let out = serde_json::json!({

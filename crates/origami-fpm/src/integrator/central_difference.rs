@@ -34,7 +34,7 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     let c2 = 4.0 / (2.0 + mu * dt);
     let c3 = (2.0 - mu * dt) / (2.0 + mu * dt);
     let inv_2dt = 0.5 / dt;
-    let final_prediction = model.contact.is_none() && model.elastic_bars();
+    let final_prediction = model.contact.is_none() && model.elastic_bars() && model.constraints.is_none();
     let slot_force = &ws.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
@@ -70,7 +70,12 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         chunks.zip(ws.chunk_power.iter_mut()).enumerate().for_each(predict);
     }
 
-    // 3. Rigid bars: back onto their lengths.
+    // 3. Locks and supports (before rigid bars, which keep tied particles together).
+    if let Some(c) = &model.constraints {
+        super::constraints::apply(model, c, &mut ws.next_position);
+    }
+
+    // 3b. Rigid bars: back onto their lengths.
     if !model.elastic_bars() {
         if let Some(rigid) = ws.rigid.as_mut() {
             ws.projection = Some(rigid.project(model, &state.position, &mut ws.next_position, &mut state.bar_lambda));

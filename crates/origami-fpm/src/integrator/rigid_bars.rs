@@ -62,6 +62,12 @@ pub struct RigidBars {
     delta: Vec<f64>,
     /// (bars) scratch of the solve.
     work: Vec<f64>,
+    /// (bars × 2) bar ends, each tied particle replaced by its group's first particle.
+    node: Vec<[u32; 2]>,
+    /// (particles) inverse mass of each particle's group (0 for fixed particles), 1/kg.
+    inv_mass: Vec<f64>,
+    /// (member, first) of every tied particle that is not its group's first.
+    followers: Vec<(u32, u32)>,
     /// Factorisations so far (all steps).
     pub factorisations: u64,
     /// Linear solves so far (all steps).
@@ -70,10 +76,30 @@ pub struct RigidBars {
 
 impl RigidBars {
     /// The coupling pattern of `model`'s bars (bars sharing a particle) and its ordering.
+    /// Tied particles (locks) act as one particle of their summed mass, fixed ones as
+    /// infinitely heavy.
     pub fn new(model: &Model) -> RigidBars {
         let np = model.particles();
+        let mut first: Vec<u32> = (0..np as u32).collect();
+        let mut inv_mass: Vec<f64> = model.particle_mass.iter().map(|m| 1.0 / m).collect();
+        let mut followers = Vec::new();
+        if let Some(c) = &model.constraints {
+            for g in c.tie_start.windows(2) {
+                let group = &c.tied[g[0] as usize..g[1] as usize];
+                let mass: f64 = group.iter().map(|&p| model.particle_mass[p as usize]).sum();
+                inv_mass[group[0] as usize] = 1.0 / mass;
+                for &p in &group[1..] {
+                    first[p as usize] = group[0];
+                    followers.push((p, group[0]));
+                }
+            }
+            for &p in &c.fixed {
+                inv_mass[first[p as usize] as usize] = 0.0;
+            }
+        }
+        let node: Vec<[u32; 2]> = model.bar_nodes.iter().map(|n| n.map(|p| first[p as usize])).collect();
         let mut per: Vec<Vec<(u32, f64)>> = vec![Vec::new(); np];
-        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+        for (b, &[p, q]) in node.iter().enumerate() {
             per[p as usize].push((b as u32, 1.0));
             per[q as usize].push((b as u32, -1.0));
         }
@@ -108,6 +134,9 @@ impl RigidBars {
             rhs: vec![0.0; model.bars()],
             delta: vec![0.0; model.bars()],
             work: Vec::with_capacity(model.bars()),
+            node,
+            inv_mass,
+            followers,
             factorisations: 0,
             solves: 0,
         }
@@ -123,7 +152,7 @@ impl RigidBars {
         let env = &mut self.envelope;
         env.clear();
         for p in 0..model.particles() {
-            let w = 1.0 / model.particle_mass[p];
+            let w = self.inv_mass[p];
             let bars = &self.particle_bars[self.particle_start[p] as usize..self.particle_start[p + 1] as usize];
             for (a, &(b, sb)) in bars.iter().enumerate() {
                 let (gb, hb) = (self.grad[b as usize], self.grad0[b as usize]);
@@ -151,9 +180,10 @@ impl RigidBars {
         lambda: &mut [f64],
     ) -> Projection {
         let tol = model.opt.rigid_tolerance;
-        let w = |p: u32| 1.0 / model.particle_mass[p as usize];
+        let inv_mass = std::mem::take(&mut self.inv_mass);
+        let w = |p: u32| inv_mass[p as usize];
         // Warm start: last step's constraint forces, x = x̃ + M⁻¹·Gᵀ·λ.
-        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+        for (b, &[p, q]) in self.node.iter().enumerate() {
             self.grad0[b] = (x0[p as usize] - x0[q as usize]) / model.bar_rest_length[b];
             let f = self.grad0[b] * lambda[b];
             x1[p as usize] += f * w(p);
@@ -169,15 +199,16 @@ impl RigidBars {
         let mut stale = self.last_iterations > REFRESH_AFTER / 2;
         let mut since_refresh = 0;
         let mut previous = f64::INFINITY;
+        self.inv_mass = inv_mass;
         (out.worst_strain, out.worst_bar) = self.residual(model, x1);
         loop {
-            if out.worst_strain <= tol {
-                out.converged = true;
+            let done = out.worst_strain <= tol;
+            if done || out.iterations >= model.opt.rigid_max_iterations || !out.worst_strain.is_finite() {
+                out.converged = done;
                 self.last_iterations = out.iterations;
-                return out;
-            }
-            if out.iterations >= model.opt.rigid_max_iterations || !out.worst_strain.is_finite() {
-                self.last_iterations = out.iterations;
+                for &(p, first) in &self.followers {
+                    x1[p as usize] = x1[first as usize];
+                }
                 return out;
             }
             // Refresh a factor that no longer contracts the error fast (quasi-Newton → Newton).
@@ -194,13 +225,13 @@ impl RigidBars {
             // the solution a full Newton step can overshoot).
             let mut scale = 1.0;
             for attempt in 0..=MAX_HALVINGS {
-                self.displace(model, x1, scale);
+                self.displace(x1, scale);
                 let (worst, bar) = self.residual(model, x1);
                 if worst < out.worst_strain || attempt == MAX_HALVINGS {
                     (out.worst_strain, out.worst_bar) = (worst, bar);
                     break;
                 }
-                self.displace(model, x1, -scale);
+                self.displace(x1, -scale);
                 scale *= 0.5;
                 stale = true;
             }
@@ -214,11 +245,11 @@ impl RigidBars {
     }
 
     /// x ← x − s·M⁻¹·Gᵀ·δ with δ = `self.delta`.
-    fn displace(&self, model: &Model, x1: &mut [Vector3<f64>], scale: f64) {
-        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+    fn displace(&self, x1: &mut [Vector3<f64>], scale: f64) {
+        for (b, &[p, q]) in self.node.iter().enumerate() {
             let f = self.grad0[b] * (scale * self.delta[b]);
-            x1[p as usize] -= f / model.particle_mass[p as usize];
-            x1[q as usize] += f / model.particle_mass[q as usize];
+            x1[p as usize] -= f * self.inv_mass[p as usize];
+            x1[q as usize] += f * self.inv_mass[q as usize];
         }
     }
 
@@ -226,7 +257,7 @@ impl RigidBars {
     /// (infinite if any is not finite) and its bar.
     fn residual(&mut self, model: &Model, x1: &[Vector3<f64>]) -> (f64, u32) {
         let mut worst = (0.0, 0);
-        for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+        for (b, &[p, q]) in self.node.iter().enumerate() {
             let rest = model.bar_rest_length[b];
             let d = x1[p as usize] - x1[q as usize];
             let c = (d.norm_squared() - rest * rest) / (2.0 * rest);

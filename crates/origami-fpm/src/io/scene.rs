@@ -4,6 +4,7 @@
 //! 180 = flat sheet). Every other value is SI.
 
 use crate::contact::ContactMode;
+use crate::model::selection::TuckSelection;
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -26,6 +27,39 @@ pub struct Scene {
     /// Contact between panels.
     #[serde(default)]
     pub contact: Contact,
+    /// `[[crease_group]]`: neutral angle, stiffness or a lock for the Y creases of selected
+    /// tucks (Resch patterns), applied in order (a later group overrides an earlier one).
+    #[serde(default)]
+    pub crease_group: Vec<CreaseGroup>,
+    /// `[[support]]`: particles held fixed at their start position.
+    #[serde(default)]
+    pub support: Vec<Support>,
+}
+
+/// `[[crease_group]]`: the three Y creases of each selected tuck form a group (paper §5.3).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CreaseGroup {
+    /// Which tucks (see [`crate::model::selection`]).
+    pub select: TuckSelection,
+    /// Neutral angle of their Y creases, degrees (paper's dihedral).
+    #[serde(default)]
+    pub neutral_angle_deg: Option<f64>,
+    /// Rotational stiffness of their Y creases, N·m/m/rad.
+    #[serde(default)]
+    pub stiffness: Option<f64>,
+    /// Lock their Y creases fully folded for the whole run (the paper's clips): the tucks
+    /// are not opened, and each crease's two wing tips move as one particle.
+    #[serde(default)]
+    pub lock: bool,
+}
+
+/// `[[support]]`: fixed particles.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    /// Particle ids held at their start positions.
+    pub particles: Vec<u32>,
 }
 
 /// `[contact]`: which contact layers run.
@@ -439,6 +473,26 @@ impl Scene {
         }
         if let Some(m) = self.contact.margin {
             positive("contact.margin", m)?;
+        }
+        for (g, group) in self.crease_group.iter().enumerate() {
+            if p.kind != PatternKind::Resch {
+                return Err(Error::field(
+                    &format!("crease_group[{g}]"),
+                    "…",
+                    "crease groups select tucks: they need pattern.kind = \"resch\"",
+                ));
+            }
+            angle(&format!("crease_group[{g}].neutral_angle_deg"), group.neutral_angle_deg)?;
+            if let Some(k) = group.stiffness {
+                positive(&format!("crease_group[{g}].stiffness"), k)?;
+            }
+            if group.neutral_angle_deg.is_none() && group.stiffness.is_none() && !group.lock {
+                return Err(Error::field(
+                    &format!("crease_group[{g}]"),
+                    "…",
+                    "changes nothing: give neutral_angle_deg, stiffness or lock = true",
+                ));
+            }
         }
         if let Some(dt) = s.dt.value() {
             if s.damping * dt >= 2.0 {

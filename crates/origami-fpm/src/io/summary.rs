@@ -70,6 +70,7 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {
             "balance_error": report.energy.balance_error(),
         },
         "contact": contact_summary(model, state),
+        "warnings": model.warnings,
         "creases": creases,
     })
 }

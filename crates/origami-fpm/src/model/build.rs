@@ -1,7 +1,7 @@
 //! Scene → pattern → model: bars on every panel edge, a rotational spring on every edge two
 //! panels share, lumped masses, and the per-particle gather index.
 
-use super::{Model, Options};
+use super::{selection, Constraints, Model, Options};
 use crate::contact::{ContactMode, ContactModel};
 use crate::error::{Error, Result};
 use crate::forces::dihedral::dihedral;
@@ -19,7 +19,20 @@ impl Model {
         let p = &scene.pattern;
         let pattern = match p.kind {
             PatternKind::Resch => {
-                pattern::resch::build(p.loops.unwrap_or(1), p.side, scene.opening_deg().to_radians())?
+                let (loops, opening) = (p.loops.unwrap_or(1), scene.opening_deg().to_radians());
+                let pattern = pattern::resch::build(loops, p.side, opening, &[])?;
+                // Locked tucks stay exactly folded: build again without their opening.
+                let mut closed = Vec::new();
+                for (g, group) in scene.crease_group.iter().enumerate().filter(|(_, g)| g.lock) {
+                    for t in selection::select(&pattern, &group.select, &format!("crease_group[{g}].select"))? {
+                        closed.push(pattern.tucks[t as usize].lattice);
+                    }
+                }
+                if closed.is_empty() {
+                    pattern
+                } else {
+                    pattern::resch::build(loops, p.side, opening, &closed)?
+                }
             }
             PatternKind::SimpleFold => {
                 pattern::simple_fold::build(p.side, p.initial_dihedral_deg.unwrap_or(180.0).to_radians())
@@ -152,6 +165,39 @@ impl Model {
             crease_initial.push(theta_of(&pattern.initial, n));
         }
 
+        // Crease groups: the Y creases of the selected tucks, in order.
+        let mut locked_crease = vec![false; nc];
+        let mut locked_tucks = Vec::new();
+        for (g, group) in scene.crease_group.iter().enumerate() {
+            let tucks = selection::select(pattern, &group.select, &format!("crease_group[{g}].select"))?;
+            if group.lock {
+                locked_tucks.extend_from_slice(&tucks);
+            }
+            for c in 0..nc {
+                let info = &crease_info[c];
+                if info.kind != CreaseKind::Y || !info.tuck.is_some_and(|t| tucks.contains(&t)) {
+                    continue;
+                }
+                if let Some(deg) = group.neutral_angle_deg {
+                    crease_neutral[c] = deg.to_radians();
+                }
+                if let Some(k) = group.stiffness {
+                    crease_stiffness[c] = k;
+                }
+                if group.lock {
+                    locked_crease[c] = true;
+                }
+            }
+        }
+        let mut warnings = Vec::new();
+        let constraints = constraints(pattern, scene, &crease_nodes, &locked_crease, &locked_tucks, &mut warnings)?;
+        // A locked crease's spring is held by the lock: it stores and releases nothing.
+        for (k, &locked) in crease_stiffness.iter_mut().zip(&locked_crease) {
+            if locked {
+                *k = 0.0;
+            }
+        }
+
         // Creases are keyed by their hinge; symmetries map hinges to hinges.
         let hinge_index: BTreeMap<(u32, u32), u32> = crease_nodes
             .iter()
@@ -241,12 +287,104 @@ impl Model {
             particle_slot_start,
             particle_slots,
             contact: None,
+            constraints,
+            warnings,
             opt,
         };
         model.contact = contact_model(&model, scene, pattern, crease_panels);
         pick_time_step(&mut model, &scene.solver)?;
         Ok(model)
     }
+}
+
+/// The locks (wing tips tied into groups that move as one) and supports of a scene, and the
+/// warnings of the Magliozzi rule.
+fn constraints(
+    pattern: &Pattern,
+    scene: &Scene,
+    crease_nodes: &[[u32; 4]],
+    locked_crease: &[bool],
+    locked_tucks: &[u32],
+    warnings: &mut Vec<String>,
+) -> Result<Option<Constraints>> {
+    let np = pattern.flat.len();
+    let mut fixed = Vec::new();
+    for (s, support) in scene.support.iter().enumerate() {
+        for &p in &support.particles {
+            if p as usize >= np {
+                return Err(Error::field(
+                    &format!("support[{s}].particles"),
+                    p,
+                    format!("names no particle: this pattern has particles 0..{}", np - 1),
+                ));
+            }
+            fixed.push(p);
+        }
+    }
+    fixed.sort_unstable();
+    fixed.dedup();
+    // Union-find over the wing-tip pairs of locked creases.
+    let mut parent: Vec<u32> = (0..np as u32).collect();
+    fn root(parent: &mut [u32], mut p: u32) -> u32 {
+        while parent[p as usize] != p {
+            parent[p as usize] = parent[parent[p as usize] as usize];
+            p = parent[p as usize];
+        }
+        p
+    }
+    let side = scene.pattern.side;
+    for (c, n) in crease_nodes.iter().enumerate().filter(|(c, _)| locked_crease[*c]) {
+        let (i, l) = (n[0], n[3]);
+        let gap = (pattern.initial[i as usize] - pattern.initial[l as usize]).norm();
+        if gap > 1e-9 * side {
+            return Err(Error::InvalidPattern(format!(
+                "crease {c} is locked but its wing tips are {gap:.3e} m apart: only fully folded Y creases can be locked"
+            )));
+        }
+        let (a, b) = (root(&mut parent, i), root(&mut parent, l));
+        if a != b {
+            parent[a.max(b) as usize] = a.min(b);
+        }
+    }
+    let mut groups: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
+    for p in 0..np as u32 {
+        let r = root(&mut parent, p);
+        if r != p || groups.contains_key(&r) {
+            groups.entry(r).or_insert_with(|| vec![r]).push(p);
+        }
+    }
+    let mut tie_start = vec![0u32];
+    let mut tied = Vec::new();
+    for (_, mut g) in groups {
+        g.sort_unstable();
+        g.dedup();
+        tied.extend_from_slice(&g);
+        tie_start.push(tied.len() as u32);
+    }
+    if !locked_tucks.is_empty() {
+        let closure = selection::lock_closure(pattern, locked_tucks);
+        let extra: Vec<usize> = (0..closure.len())
+            .filter(|&t| closure[t] && !locked_tucks.contains(&(t as u32)))
+            .collect();
+        if closure.iter().all(|&x| x) {
+            warnings.push(format!(
+                "the locks constrain every tuck (rule of Magliozzi et al.: a tuck with three locked neighbours is locked): the pattern cannot unfold; tucks also constrained: {extra:?}"
+            ));
+        } else if !extra.is_empty() {
+            warnings.push(format!(
+                "by the rule of Magliozzi et al. the locks also constrain tucks {extra:?} (three locked neighbours each)"
+            ));
+        }
+    }
+    if tied.is_empty() && fixed.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(Constraints {
+        tie_start,
+        tied,
+        locked_crease: locked_crease.to_vec(),
+        fixed,
+    }))
 }
 
 /// Resolves `mass_scaling = "auto"` and `dt = "auto"`, and refuses a Δt above the critical

@@ -3,6 +3,7 @@
 //! by a run (the changing part is [`crate::state::State`]).
 
 mod build;
+pub mod selection;
 
 use crate::contact::ContactModel;
 use crate::io::scene::BarMode;
@@ -42,6 +43,19 @@ pub struct Options {
     pub max_bar_strain: f64,
     /// Instability bound on the energy accounted for beyond the energy put in, as a fraction.
     pub max_energy_growth: f64,
+}
+
+/// Kinematic constraints applied to every step's prediction.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Constraints {
+    /// (groups + 1) CSR offsets into `tied`.
+    pub tie_start: Vec<u32>,
+    /// Particles that move as one (the wing tips of locked creases), group by group.
+    pub tied: Vec<u32>,
+    /// (creases) whether each crease is locked.
+    pub locked_crease: Vec<bool>,
+    /// Particles held at their start position.
+    pub fixed: Vec<u32>,
 }
 
 /// The bar-and-particle model (paper §3.1). Array fields are indexed by element id.
@@ -100,6 +114,12 @@ pub struct Model {
 
     /// Contact layers and their topology; `None` when the scene needs no contact.
     pub contact: Option<ContactModel>,
+
+    /// Locks and supports; `None` when the scene has neither.
+    pub constraints: Option<Constraints>,
+    /// What the build noticed that the user should know (e.g. locks that constrain the whole
+    /// pattern).
+    pub warnings: Vec<String>,
 
     /// Solver options.
     pub opt: Options,

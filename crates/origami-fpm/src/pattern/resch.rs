@@ -96,7 +96,8 @@ fn mirror((x, y): Lat) -> Lat {
 }
 
 /// Builds the n-loop triangular Resch pattern with top-triangle side `side` (m), starting
-/// from the fully folded state with every Y crease opened by about `opening` (rad).
+/// from the fully folded state with every Y crease opened by about `opening` (rad), except
+/// those of the tucks (lattice coordinates) in `closed`, which stay exactly folded (locks).
 ///
 /// The opening moves each tuck's three edge midpoints outward from the tuck axis, along the
 /// bisector of the two fins they belong to, by `opening·a/(2√3)`: a fin's wing tip sits a/2
@@ -106,7 +107,7 @@ fn mirror((x, y): Lat) -> Lat {
 /// 0.05°, ≈ 0.1% at the default 0.02°) that the bars give back as vibration in the first steps; the energy ledger counts
 /// it from t = 0. (Projecting the pushed state back onto the bar lengths closes the opening
 /// again: the fully folded state is a singular point of the mechanism.)
-pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
+pub fn build(loops: u32, side: f64, opening: f64, closed: &[(i32, i32)]) -> Result<Pattern> {
     if loops == 0 {
         return Err(Error::field("pattern.loops", loops, "needs at least 1 loop"));
     }
@@ -210,6 +211,9 @@ pub fn build(loops: u32, side: f64, opening: f64) -> Result<Pattern> {
         let Some(Role::Midpoint(i, j)) = role(lat) else {
             continue;
         };
+        if closed.contains(&(i as i32, j as i32)) {
+            continue;
+        }
         let boundary = tuck_boundary(i, j);
         let k = boundary
             .iter()
