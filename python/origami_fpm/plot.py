@@ -141,3 +141,28 @@ def crease_pattern(result: Result, title: Optional[str] = None) -> Any:
     ax.legend(fontsize=8, loc="upper right")
     ax.set_title(title or "crease pattern")
     return fig
+
+
+def curvature_map(result: Result, frame: int = -1, field: str = "mean", title: Optional[str] = None) -> Any:
+    """The top surface at ``frame`` coloured by its ``"mean"`` (1/m) or ``"gaussian"`` (1/m²)
+    curvature per vertex (paper Fig. 6(g) style), seen from above."""
+    if field not in ("mean", "gaussian"):
+        raise ValueError(f"field must be 'mean' or 'gaussian', not {field!r}")
+    c = result.curvature(frame)
+    values = c[field]
+    x = c["vertices"] * 1e3
+    fig = _figure(figsize=(6.5, 5.5))
+    ax = fig.add_subplot()
+    finite = np.isfinite(values)
+    lim = np.nanmax(np.abs(values)) if finite.any() else 1.0
+    shade = ax.tripcolor(
+        x[:, 0], x[:, 1], result.top_faces, np.where(finite, values, 0.0), shading="gouraud", cmap="coolwarm", vmin=-lim, vmax=lim
+    )
+    ax.triplot(x[:, 0], x[:, 1], result.top_faces, color="k", lw=0.2)
+    unit = "1/m" if field == "mean" else "1/m²"
+    fig.colorbar(shade, ax=ax, label=f"{field} curvature [{unit}] (boundary: 0)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_title(title or f"{c['class']}: k1 = {c['k1']:.3g}, k2 = {c['k2']:.3g} 1/m")
+    return fig

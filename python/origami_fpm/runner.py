@@ -28,9 +28,13 @@ class Result:
             ``remaining``, ``strain``, ``kinetic``, ``damping``, ``contact``.
         crease_kind: (creases,) ``"y"``, ``"axis"``, ``"tuck_edge"`` or ``"fold"``.
         crease_tuck, crease_ring, crease_group: (creases,) int, -1 where they do not apply.
+        crease_locked: (creases,) bool, the creases a ``[[crease_group]]`` lock holds.
         crease_nodes: (creases, 4) particles (i, j, k, l): hinge j-k, wing tips i and l.
         panels: (panels, 3) particle indices of each triangle.
         flat_positions: (particles, 3) the flat crease pattern, m.
+        top_vertex_particles: (tucks, 3) the particles averaged into each vertex of the
+            top-surface mesh (a tuck's three edge midpoints); empty without tucks.
+        top_faces: (faces, 3) the top-surface mesh's triangles (one per inner top triangle).
         summary: the same dict as the CLI's ``--summary`` JSON.
     """
 
@@ -42,9 +46,12 @@ class Result:
     crease_tuck: np.ndarray
     crease_ring: np.ndarray
     crease_group: np.ndarray
+    crease_locked: np.ndarray
     crease_nodes: np.ndarray
     panels: np.ndarray
     flat_positions: np.ndarray
+    top_vertex_particles: np.ndarray
+    top_faces: np.ndarray
     summary: Dict[str, Any]
 
     def __init__(self, raw: Dict[str, Any], scene: Scene) -> None:
@@ -72,6 +79,22 @@ class Result:
     def stop_reason(self) -> str:
         """``"rest"``, ``"t_end"``, ``"interrupted"`` or ``"unstable"``."""
         return str(self.summary["solver"]["stop_reason"])
+
+    def top_surface(self, frame: int = -1) -> np.ndarray:
+        """(vertices, 3) the top-surface mesh's vertices (tuck axes) at ``frame``, m."""
+        return self.positions[frame][self.top_vertex_particles].mean(axis=1)
+
+    def curvature(self, frame: int = -1) -> Dict[str, Any]:
+        """Curvature of the top surface at ``frame``: ``gaussian`` (1/m²) and ``mean`` (1/m)
+        per vertex (NaN on the boundary), ``k1``, ``k2`` (1/m, quadric fit), ``radius`` (m),
+        ``class`` (dome / saddle / cylinder / flat) and ``vertices``. Signs: a dome bulging
+        up (normals up) is positive."""
+        if len(self.top_faces) == 0:
+            raise ValueError("this pattern has no top-surface mesh (it needs tucks with inner top triangles)")
+        points = np.ascontiguousarray(self.top_surface(frame))
+        out = dict(_core.mesh_curvature(points, np.ascontiguousarray(self.top_faces)))
+        out["vertices"] = points
+        return out
 
     def state_dict(self) -> Dict[str, Any]:
         """The final state as the CLI's ``--state`` JSON: positions and panels."""

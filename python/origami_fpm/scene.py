@@ -16,6 +16,8 @@ from . import _core
 from .errors import SceneError
 
 _TABLES = ("pattern", "material", "creases", "solver", "contact")
+# Arrays of tables (`[[crease_group]]`, `[[support]]`): an override replaces the whole list.
+_LISTS = ("crease_group", "support")
 
 
 def _default() -> Dict[str, Any]:
@@ -113,6 +115,10 @@ def _apply(data: Dict[str, Any], overrides: Mapping[str, Any]) -> None:
             if table not in _TABLES:
                 raise SceneError(f"scene has no table `{table}` (in `{key}`)", field=key)
             data.setdefault(table, {})[field] = value
+        elif key in _LISTS:
+            if isinstance(value, Mapping) or not isinstance(value, (list, tuple)):
+                raise SceneError(f"`{key}` must be a list of tables (dicts)", field=key)
+            data[key] = [dict(v) for v in value]
         elif key in _TABLES:
             if not isinstance(value, Mapping):
                 raise SceneError(f"`{key}` must be a table (dict) of fields", field=key)

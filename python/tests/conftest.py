@@ -13,11 +13,12 @@ import origami_fpm as of
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def paper_unit(**overrides):
-    """The paper's 1-loop unit in its regime (masses x4e4, dt = 1 ms), one thread."""
+def paper_unit(loops=1, **overrides):
+    """The paper's 1-loop unit (or `loops` loops) in its regime (masses x4e4, dt = 1 ms), one
+    thread."""
     base = {"solver.dt": 1e-3, "solver.mass_scaling": 4e4, "solver.threads": 1, "solver.t_end": 60.0}
     base.update(overrides)
-    return of.Scene.resch(loops=1, **base)
+    return of.Scene.resch(loops=loops, **base)
 
 
 @pytest.fixture

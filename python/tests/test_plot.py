@@ -18,7 +18,7 @@ def result():
     return of.run(paper_unit(), progress=False)
 
 
-@pytest.mark.parametrize("name", ["shape", "shape_by_tuck", "energy", "dihedrals", "crease_pattern"])
+@pytest.mark.parametrize("name", ["shape", "shape_by_tuck", "energy", "dihedrals", "crease_pattern", "curvature_map"])
 def test_figures_render_to_png(result, tmp_path, name):
     fig = {
         "shape": lambda: plot.shape(result),
@@ -26,6 +26,7 @@ def test_figures_render_to_png(result, tmp_path, name):
         "energy": lambda: plot.energy(result),
         "dihedrals": lambda: plot.dihedrals(result, kind="y"),
         "crease_pattern": lambda: plot.crease_pattern(result),
+        "curvature_map": lambda: plot.curvature_map(of.run(paper_unit(loops=3), progress=False)),
     }[name]()
     path = tmp_path / f"{name}.png"
     fig.savefig(path, dpi=60)

@@ -6,6 +6,7 @@ import json
 import subprocess
 
 import numpy as np
+import pytest
 
 import origami_fpm as of
 from conftest import ROOT
@@ -103,3 +104,29 @@ def test_run_releases_the_gil():
     wall = r.summary["solver"]["wall_time_s"]
     # A thread that needs the GIL every millisecond kept running during the run.
     assert wall > 0.02 and len(ticks) > 0.3 * wall / 0.001, (len(ticks), wall)
+
+
+def test_crease_groups_and_curvature_from_python():
+    scene = of.Scene.resch(
+        loops=3,
+        **{"solver.dt": 2e-2, "solver.bars": "rigid", "solver.mass_scaling": 4e4, "solver.t_end": 100.0},
+        creases={"neutral_angle_deg": 60.0},
+        crease_group=[
+            {"select": {"ring": 1}, "neutral_angle_deg": 120.0},
+            {"select": {"half_axis": "OA", "ring": 2}, "lock": True},
+        ],
+    )
+    r = of.run(scene, progress=False)
+    locked = np.flatnonzero(r.crease_locked)
+    assert len(locked) == 3 and len(set(r.crease_tuck[locked])) == 1  # the ring-2 tuck on OA
+    assert r.crease_ring[locked[0]] == 2
+    assert np.abs(r.dihedral_deg[:, locked]).max() < 1e-7
+    c = r.curvature()
+    assert c["gaussian"].shape == c["mean"].shape == (19,) and c["vertices"].shape == (19, 3)
+    assert np.isfinite(c["gaussian"]).sum() == 7  # the centre tuck and ring 1 are interior
+    assert c["class"] in ("dome", "saddle", "cylinder", "flat")
+    assert r.summary["curvature"]["class"] == c["class"]
+    assert r.summary["curvature"]["k1"] == c["k1"]
+    with pytest.raises(of.SceneError) as info:
+        scene.with_(crease_group=[{"select": {"half_axis": "OX"}, "lock": True}])
+    assert info.value.field == "crease_group[0].select.half_axis"

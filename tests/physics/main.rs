@@ -3,6 +3,8 @@
 
 mod common;
 mod contact;
+mod crease_groups;
+mod curvature;
 mod determinism;
 mod dihedral_gradient;
 mod energy_balance;

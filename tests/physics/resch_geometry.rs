@@ -32,7 +32,7 @@ fn counts_match_the_spec() {
 #[test]
 fn folded_state_is_isometric_with_the_spec_dihedrals() {
     for n in 1..=8 {
-        let p = gen::build(n, 0.03, 0.0).unwrap();
+        let p = gen::build(n, 0.03, 0.0, &[]).unwrap();
         let m = Model::from_pattern(&p, &resch(n)).unwrap();
         assert_eq!(m.tucks() as u64, gen::tuck_count(n));
         for (b, e) in m.bar_nodes.iter().enumerate() {

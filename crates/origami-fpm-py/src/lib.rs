@@ -315,13 +315,68 @@ fn result_dict<'py>(
         .map(|t| t.map(|t| model.tuck_ring[t as usize]))
         .collect();
     d.set_item("crease_ring", opt(&ring).into_pyarray(py))?;
+    let locked: Vec<bool> = match &model.constraints {
+        Some(c) => c.locked_crease.clone(),
+        None => vec![false; nc],
+    };
+    d.set_item("crease_locked", locked.into_pyarray(py))?;
     let nodes: Vec<i64> = model.crease_nodes.iter().flatten().map(|&p| p as i64).collect();
     d.set_item("crease_nodes", nodes.into_pyarray(py).reshape([nc, 4])?)?;
     let panels: Vec<i64> = model.panel_nodes.iter().flatten().map(|&p| p as i64).collect();
     d.set_item("panels", panels.into_pyarray(py).reshape([model.panels(), 3])?)?;
     let flat: Vec<f64> = model.particle_flat.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
     d.set_item("flat_positions", flat.into_pyarray(py).reshape([np, 3])?)?;
+    let mesh = origami_fpm::analysis::curvature::TopMesh::of(model);
+    let nv = mesh.vertex_particles.len();
+    let vp: Vec<i64> = mesh.vertex_particles.iter().flatten().map(|&p| p as i64).collect();
+    let per = vp.len().checked_div(nv).unwrap_or(3);
+    d.set_item("top_vertex_particles", vp.into_pyarray(py).reshape([nv, per])?)?;
+    let faces: Vec<i64> = mesh.faces.iter().flatten().map(|&p| p as i64).collect();
+    d.set_item("top_faces", faces.into_pyarray(py).reshape([mesh.faces.len(), 3])?)?;
     d.set_item("summary", summary::summary(model, state, report).to_string())?;
+    Ok(d)
+}
+
+/// Curvatures of a triangle mesh: points (V × 3, m) and faces (F × 3); returns Gaussian (1/m²)
+/// and mean (1/m) curvature per vertex (NaN on the boundary), k1, k2 (1/m), the radius (m)
+/// and the class.
+#[pyfunction]
+fn mesh_curvature<'py>(
+    py: Python<'py>,
+    points: numpy::PyReadonlyArray2<'py, f64>,
+    faces: numpy::PyReadonlyArray2<'py, i64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = points.as_array();
+    let f = faces.as_array();
+    if p.ncols() != 3 || f.ncols() != 3 {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "points and faces must have 3 columns",
+        ));
+    }
+    let nv = p.nrows();
+    let x: Vec<nalgebra::Vector3<f64>> = p
+        .rows()
+        .into_iter()
+        .map(|r| nalgebra::Vector3::new(r[0], r[1], r[2]))
+        .collect();
+    let mut tri = Vec::with_capacity(f.nrows());
+    for r in f.rows() {
+        if r.iter().any(|&i| i < 0 || i as usize >= nv) {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "face {:?} names a vertex outside 0..{nv}",
+                r.to_vec()
+            )));
+        }
+        tri.push([r[0] as u32, r[1] as u32, r[2] as u32]);
+    }
+    let c = origami_fpm::analysis::curvature::curvature(&x, &tri);
+    let d = PyDict::new(py);
+    d.set_item("gaussian", c.gaussian.clone().into_pyarray(py))?;
+    d.set_item("mean", c.mean.clone().into_pyarray(py))?;
+    d.set_item("k1", c.k1)?;
+    d.set_item("k2", c.k2)?;
+    d.set_item("radius", c.radius)?;
+    d.set_item("class", c.class)?;
     Ok(d)
 }
 
@@ -401,6 +456,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(mesh_curvature, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

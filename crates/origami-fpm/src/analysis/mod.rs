@@ -1,5 +1,6 @@
-//! What a run's state means: energy bookkeeping and symmetry measures.
+//! What a run's state means: energy bookkeeping, symmetry measures and surface curvature.
 
+pub mod curvature;
 pub mod energy;
 pub mod symmetry;
 
@@ -39,4 +40,14 @@ pub fn max_bar_strain(model: &Model, x: &[Vector3<f64>]) -> (usize, f64) {
         }
     }
     worst
+}
+
+/// Curvature of the top surface at the state's positions ([`curvature`]); `None` for patterns
+/// without a top-surface mesh (no tucks, or no face with three tucks).
+pub fn surface_curvature(model: &Model, state: &State) -> Option<curvature::Curvature> {
+    let mesh = curvature::TopMesh::of(model);
+    if mesh.faces.is_empty() {
+        return None;
+    }
+    Some(curvature::curvature(&mesh.positions(&state.position), &mesh.faces))
 }

@@ -4,8 +4,8 @@
 //! 180 = flat sheet). Every other value is SI.
 
 use crate::contact::ContactMode;
-use crate::model::selection::TuckSelection;
 use crate::error::{Error, Result};
+use crate::model::selection::TuckSelection;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -482,6 +482,7 @@ impl Scene {
                     "crease groups select tucks: they need pattern.kind = \"resch\"",
                 ));
             }
+            crate::model::selection::check(&group.select, &format!("crease_group[{g}].select"))?;
             angle(&format!("crease_group[{g}].neutral_angle_deg"), group.neutral_angle_deg)?;
             if let Some(k) = group.stiffness {
                 positive(&format!("crease_group[{g}].stiffness"), k)?;

@@ -71,8 +71,26 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {
         },
         "contact": contact_summary(model, state),
         "warnings": model.warnings,
+        "curvature": curvature_summary(model, state),
         "creases": creases,
     })
+}
+
+/// `curvature.{gaussian_mean, mean_mean, k1, k2, class, radius}` of the top surface (1/m², 1/m,
+/// m), or null for patterns without one. Non-finite figures (too few vertices) are null.
+pub fn curvature_summary(model: &Model, state: &State) -> Value {
+    let finite = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+    match crate::analysis::surface_curvature(model, state) {
+        None => Value::Null,
+        Some(c) => json!({
+            "gaussian_mean": finite(c.gaussian_mean()),
+            "mean_mean": finite(c.mean_mean()),
+            "k1": finite(c.k1),
+            "k2": finite(c.k2),
+            "radius": c.radius,
+            "class": c.class,
+        }),
+    }
 }
 
 /// `contact.{mode,layers,events,max_penetration}`.

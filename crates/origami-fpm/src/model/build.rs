@@ -190,7 +190,14 @@ impl Model {
             }
         }
         let mut warnings = Vec::new();
-        let constraints = constraints(pattern, scene, &crease_nodes, &locked_crease, &locked_tucks, &mut warnings)?;
+        let constraints = constraints(
+            pattern,
+            scene,
+            &crease_nodes,
+            &locked_crease,
+            &locked_tucks,
+            &mut warnings,
+        )?;
         // A locked crease's spring is held by the lock: it stores and releases nothing.
         for (k, &locked) in crease_stiffness.iter_mut().zip(&locked_crease) {
             if locked {

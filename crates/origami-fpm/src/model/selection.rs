@@ -75,9 +75,32 @@ fn rays(name: &str, field: &str, axis: bool) -> Result<Vec<f64>> {
         } else {
             "a half-axis \"OA\" … \"OF\""
         };
-        return Err(Error::field(field, format!("\"{name}\""), format!("must be {expected}")));
+        return Err(Error::field(
+            field,
+            format!("\"{name}\""),
+            format!("must be {expected}"),
+        ));
     }
     Ok(letters.iter().filter_map(|&l| ray_angle(l)).collect())
+}
+
+/// Checks the names and the non-emptiness of a selection without a pattern (scene
+/// validation); `field` labels errors.
+pub fn check(sel: &TuckSelection, field: &str) -> Result<()> {
+    if !sel.all && sel.tucks.is_none() && sel.ring.is_none() && sel.half_axis.is_none() && sel.axis.is_none() {
+        return Err(Error::field(
+            field,
+            "{}",
+            "selects nothing: give all, tucks, ring, half_axis or axis",
+        ));
+    }
+    for name in sel.half_axis.iter().flat_map(|h| h.to_vec()) {
+        rays(&name, &format!("{field}.half_axis"), false)?;
+    }
+    for name in sel.axis.iter().flat_map(|a| a.to_vec()) {
+        rays(&name, &format!("{field}.axis"), true)?;
+    }
+    Ok(())
 }
 
 /// The ids of the tucks `sel` picks out of `pattern`, sorted; `field` labels errors.

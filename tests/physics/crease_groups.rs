@@ -1,0 +1,195 @@
+//! Crease groups: tuck selection, neutral angles per group, locks and supports.
+
+use crate::common::resch_paper;
+use origami_fpm::analysis::energy::EnergySample;
+use origami_fpm::io::scene::{CreaseGroup, Scene, Support};
+use origami_fpm::model::selection::{select, OneOrMany, TuckSelection};
+use origami_fpm::pattern::{resch, CreaseKind};
+use origami_fpm::{run, Flow, Model, NoObserver, Observer, State};
+
+fn by(f: impl Fn(&mut TuckSelection)) -> TuckSelection {
+    let mut s = TuckSelection::default();
+    f(&mut s);
+    s
+}
+
+#[test]
+fn axis_selections_equal_the_lattice_lines_for_4_6_and_8_loops() {
+    for loops in [4u32, 6, 8] {
+        let p = resch::build(loops, 0.03, 0.0, &[]).unwrap();
+        // Independently, from the lattice (resch-geometry.md): ray A = (0, j ≥ 0), B = (−k, k),
+        // C = (−k, 0), D = (0, −k), E = (k, −k), F = (k, 0).
+        let ids = |keep: &dyn Fn(i32, i32) -> bool| -> Vec<u32> {
+            (0..p.tucks.len() as u32)
+                .filter(|&t| {
+                    let (i, j) = p.tucks[t as usize].lattice;
+                    keep(i, j)
+                })
+                .collect()
+        };
+        let axis = |name: &str| select(&p, &by(|s| s.axis = Some(OneOrMany::One(name.into()))), "t").unwrap();
+        let half = |name: &str| select(&p, &by(|s| s.half_axis = Some(OneOrMany::One(name.into()))), "t").unwrap();
+        assert_eq!(axis("AD"), ids(&|i, _| i == 0));
+        assert_eq!(axis("BE"), ids(&|i, j| i + j == 0));
+        assert_eq!(axis("CF"), ids(&|_, j| j == 0));
+        assert_eq!(half("OA"), ids(&|i, j| i == 0 && j >= 0));
+        assert_eq!(half("OB"), ids(&|i, j| i + j == 0 && j >= 0));
+        assert_eq!(half("OE"), ids(&|i, j| i + j == 0 && i >= 0));
+        assert_eq!(axis("AD").len(), 2 * loops as usize - 1);
+        // The paper's Fig. 9(b): the six tucks around the centre, one on each half-axis.
+        let middle = select(
+            &p,
+            &by(|s| {
+                s.axis = Some(OneOrMany::Many(vec!["AD".into(), "BE".into(), "CF".into()]));
+                s.ring = Some(OneOrMany::One(1));
+            }),
+            "t",
+        )
+        .unwrap();
+        assert_eq!(middle, ids(&|i, j| i.abs().max(j.abs()).max((i + j).abs()) == 1));
+        assert_eq!(middle.len(), 6);
+        let explicit = select(&p, &by(|s| s.tucks = Some(middle.clone())), "t").unwrap();
+        assert_eq!(explicit, middle);
+    }
+}
+
+#[test]
+fn bad_selections_name_the_field() {
+    let p = resch::build(3, 0.03, 0.0, &[]).unwrap();
+    let err = select(
+        &p,
+        &by(|s| s.half_axis = Some(OneOrMany::One("OG".into()))),
+        "crease_group[0].select",
+    );
+    assert!(err
+        .unwrap_err()
+        .to_string()
+        .contains("crease_group[0].select.half_axis"));
+    let err = select(&p, &by(|s| s.tucks = Some(vec![19])), "crease_group[0].select").unwrap_err();
+    assert!(err.to_string().contains("tucks 0..18"), "{err}");
+    assert!(select(&p, &TuckSelection::default(), "x").is_err());
+}
+
+fn group(sel: TuckSelection, neutral: Option<f64>, lock: bool) -> CreaseGroup {
+    CreaseGroup {
+        select: sel,
+        neutral_angle_deg: neutral,
+        stiffness: None,
+        lock,
+    }
+}
+
+#[test]
+fn a_group_sets_the_neutral_angle_of_its_y_creases_only() {
+    let mut s = resch_paper(3);
+    s.creases.neutral_angle_deg = 60.0;
+    s.crease_group
+        .push(group(by(|s| s.ring = Some(OneOrMany::One(1))), Some(120.0), false));
+    let m = Model::build(&s).unwrap();
+    let mut counts = (0, 0);
+    for c in 0..m.creases() {
+        let deg = m.crease_neutral[c].to_degrees();
+        match (m.crease_kind[c], m.crease_tuck[c].map(|t| m.tuck_ring[t as usize])) {
+            (CreaseKind::Y, Some(1)) => {
+                assert!((deg - 120.0).abs() < 1e-12);
+                counts.0 += 1;
+            }
+            (CreaseKind::Y, _) => {
+                assert!((deg - 60.0).abs() < 1e-12);
+                counts.1 += 1;
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(counts, (18, 39)); // 6 ring-1 tucks × 3; 13 other tucks × 3
+}
+
+/// The largest |θ − θ0| of the locked creases over every sample.
+struct LockWatch(f64);
+
+impl Observer for LockWatch {
+    fn observe(&mut self, model: &Model, state: &State, _: &EnergySample) -> Flow {
+        let locked = &model.constraints.as_ref().unwrap().locked_crease;
+        let theta = origami_fpm::analysis::crease_angles(model, state);
+        for (c, &l) in locked.iter().enumerate() {
+            if l {
+                let d = (theta[c] - model.crease_initial[c]).abs();
+                self.0 = self.0.max(d.min(std::f64::consts::TAU - d));
+            }
+        }
+        Flow::Continue
+    }
+}
+
+#[test]
+fn locked_y_creases_stay_at_their_initial_angle_through_the_whole_run() {
+    let mut s: Scene = resch_paper(4);
+    s.creases.neutral_angle_deg = 120.0;
+    s.crease_group
+        .push(group(by(|s| s.axis = Some(OneOrMany::One("AD".into()))), None, true));
+    s.solver.t_end = 40.0;
+    let model = Model::build(&s).unwrap();
+    let c = model.constraints.as_ref().unwrap();
+    assert_eq!(c.locked_crease.iter().filter(|&&l| l).count(), 3 * 7); // 7 tucks on AD
+    assert_eq!(
+        c.tie_start.len() - 1,
+        7,
+        "each locked tuck's three midpoints move as one"
+    );
+    let mut state = State::new(&model);
+    let mut watch = LockWatch(0.0);
+    let report = run(&model, &mut state, &mut watch).unwrap();
+    println!(
+        "4 loops, AD locked: largest drift of a locked crease {:.3e} rad; balance error {:.2e}",
+        watch.0,
+        report.energy.balance_error()
+    );
+    assert!(watch.0 < 1e-9, "{:e} rad", watch.0);
+    assert!(report.energy.balance_error() < 1e-3);
+    // The unlocked tucks did unfold.
+    let theta = origami_fpm::analysis::crease_angles(&model, &state);
+    let open = (0..model.creases())
+        .filter(|&k| model.crease_kind[k] == CreaseKind::Y && !c.locked_crease[k])
+        .all(|k| theta[k].to_degrees() > 10.0);
+    assert!(open);
+}
+
+#[test]
+fn the_magliozzi_rule_warns_when_locks_constrain_more_tucks() {
+    let mut s = resch_paper(3);
+    s.crease_group
+        .push(group(by(|s| s.ring = Some(OneOrMany::One(1))), None, true));
+    let model = Model::build(&s).unwrap();
+    println!("{:?}", model.warnings);
+    assert_eq!(model.warnings.len(), 1);
+    assert!(
+        model.warnings[0].contains("[0"),
+        "the centre tuck has six locked neighbours"
+    );
+    let mut s = resch_paper(3);
+    s.crease_group
+        .push(group(by(|s| s.axis = Some(OneOrMany::One("AD".into()))), None, true));
+    assert!(
+        Model::build(&s).unwrap().warnings.is_empty(),
+        "one axis constrains nothing else"
+    );
+}
+
+#[test]
+fn supported_particles_do_not_move() {
+    let mut s = resch_paper(2);
+    s.support.push(Support {
+        particles: vec![0, 1, 2],
+    });
+    s.solver.t_end = 5.0;
+    let model = Model::build(&s).unwrap();
+    let mut state = State::new(&model);
+    run(&model, &mut state, &mut NoObserver).unwrap();
+    for p in 0..3 {
+        assert_eq!(state.position[p], model.particle_initial[p]);
+    }
+    assert!(state.position[10] != model.particle_initial[10]);
+    s.support[0].particles.push(1000);
+    let err = Model::build(&s).unwrap_err().to_string();
+    assert!(err.contains("support[0].particles"), "{err}");
+}
