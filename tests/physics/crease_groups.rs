@@ -74,8 +74,8 @@ fn group(sel: TuckSelection, neutral: Option<f64>, lock: bool) -> CreaseGroup {
     CreaseGroup {
         select: sel,
         neutral_angle_deg: neutral,
-        stiffness: None,
         lock,
+        ..CreaseGroup::default()
     }
 }
 
@@ -192,4 +192,82 @@ fn supported_particles_do_not_move() {
     s.support[0].particles.push(1000);
     let err = Model::build(&s).unwrap_err().to_string();
     assert!(err.contains("support[0].particles"), "{err}");
+}
+
+/// Final Y dihedrals (degrees) and curvature class of the 4-loop θN = 120° pattern with the
+/// AD-axis tucks locked until `release` (paper's regime, rigid bars at 20 ms).
+fn released_at(release: f64) -> (Vec<f64>, f64, String) {
+    let mut s = resch_paper(4);
+    s.creases.neutral_angle_deg = 120.0;
+    s.solver.bars = origami_fpm::io::scene::BarMode::Rigid;
+    s.solver.dt = 2e-2.into();
+    s.solver.rest_tolerance = 1e-6;
+    s.solver.rest_window = 4.0;
+    s.solver.t_end = 600.0;
+    let mut g = group(by(|s| s.axis = Some(OneOrMany::One("AD".into()))), None, true);
+    g.release_at = Some(release);
+    s.crease_group.push(g);
+    let model = Model::build(&s).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    assert_eq!(
+        report.stop_reason,
+        origami_fpm::StopReason::Rest,
+        "release at {release}"
+    );
+    assert!(report.sim_time > release);
+    let theta = origami_fpm::analysis::crease_angles(&model, &state);
+    let y: Vec<f64> = (0..model.creases())
+        .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
+        .map(|c| theta[c].to_degrees())
+        .collect();
+    let class = origami_fpm::analysis::surface_curvature(&model, &state)
+        .unwrap()
+        .class
+        .to_string();
+    (y, report.energy.balance_error(), class)
+}
+
+#[test]
+fn releasing_the_axis_locks_late_changes_the_shape_by_about_a_degree() {
+    let (early, b0, c0) = released_at(0.0);
+    let (late, b1, c1) = released_at(60.0);
+    let diff = early.iter().zip(&late).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    println!(
+        "4 loops, 120°, AD locks released at 0 s: mean Y {:.3}°, {c0}; at 60 s: mean Y {:.3}°, {c1}; largest difference {diff:.3}°",
+        mean(&early),
+        mean(&late)
+    );
+    assert!(b0 < 1e-3 && b1 < 1e-3, "balance {b0:e} {b1:e}");
+    // In the paper's (mass-scaled, quasi-static) regime the sequence changes the shape, but
+    // only by about a degree (measured 0.96°; same curvature class): the equilibrium reached
+    // is nearly path-independent there.
+    assert!(diff > 0.1 && diff < 5.0, "{diff}°");
+}
+
+#[test]
+fn a_neutral_angle_ramp_drives_the_crease_and_its_work_balances() {
+    let mut s = resch_paper(2);
+    s.creases.neutral_angle_deg = 60.0;
+    let mut g = group(by(|s| s.ring = Some(OneOrMany::One(0))), Some(120.0), false);
+    g.ramp_from_deg = Some(60.0);
+    g.ramp = Some([10.0, 20.0]);
+    s.crease_group.push(g);
+    s.solver.t_end = 80.0;
+    let model = Model::build(&s).unwrap();
+    assert_eq!(model.crease_ramps.len(), 3);
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    let e = report.final_energy();
+    println!(
+        "ramp 60° → 120° on the centre tuck: actuation work {:.4e} J, balance error {:.2e}",
+        e.actuation,
+        report.energy.balance_error()
+    );
+    assert!(e.actuation.abs() > 1e-4, "the ramp did work");
+    assert!(report.energy.balance_error() < 1e-3);
+    for r in &model.crease_ramps {
+        assert_eq!(state.crease_neutral[r.crease as usize], 120f64.to_radians());
+    }
 }

@@ -303,6 +303,7 @@ fn result_dict<'py>(
     energy.set_item("kinetic", column(|s| s.kinetic).into_pyarray(py))?;
     energy.set_item("damping", column(|s| s.damping).into_pyarray(py))?;
     energy.set_item("contact", column(|s| s.contact).into_pyarray(py))?;
+    energy.set_item("actuation", column(|s| s.actuation).into_pyarray(py))?;
     d.set_item("energy", energy)?;
     let kinds: Vec<&str> = model.crease_kind.iter().map(|k| k.name()).collect();
     d.set_item("crease_kind", kinds)?;

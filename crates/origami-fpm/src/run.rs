@@ -16,7 +16,8 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopReason {
-    /// Kinetic energy stayed below `rest_tolerance` × its peak for `rest_window` seconds.
+    /// Kinetic energy stayed below `rest_tolerance` × its peak for `rest_window` seconds
+    /// (counted after the last lock release or ramp).
     Rest,
     /// Simulated time reached `t_end`.
     TEnd,
@@ -161,9 +162,11 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
     let mut peak_kinetic: f64 = 0.0;
     let mut quiet_since: Option<f64> = None;
     // The start sample: potentials of the start configuration, at rest.
+    let neutral = state.neutral(model).to_vec();
     forces::evaluate(
         model,
         &state.position,
+        &neutral,
         &mut state.crease_theta,
         &mut state.crease_dir,
         &mut ws,
@@ -178,6 +181,7 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
             .sum();
         first.remaining + first.strain + kinetic
     };
+    let last_event = model.last_event();
     let mut good = state.clone();
     let mut peak_strain: f64 = 0.0;
     let mut instability = None;
@@ -201,7 +205,7 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
         peak_strain = peak_strain.max(strain.1);
         good.clone_from(state);
         peak_kinetic = peak_kinetic.max(sample.kinetic);
-        if peak_kinetic > 0.0 && sample.kinetic <= opt.rest_tolerance * peak_kinetic {
+        if peak_kinetic > 0.0 && sample.kinetic <= opt.rest_tolerance * peak_kinetic && sample.time > last_event {
             let since = *quiet_since.get_or_insert(sample.time);
             if sample.time - since >= opt.rest_window {
                 break StopReason::Rest;
@@ -302,15 +306,17 @@ fn sample_failure(
         return Some(unstable(model, state, fastest(), "an energy term is not finite".into()));
     }
     let accounted = sample.remaining + sample.strain + sample.kinetic + sample.damping + sample.contact;
-    let growth = accounted - input;
-    if growth > model.opt.max_energy_growth * input.max(1e-30) {
+    let growth = accounted - input - sample.actuation;
+    if growth > model.opt.max_energy_growth * (input + sample.actuation.max(0.0)).max(1e-30) {
         return Some(unstable(
             model,
             state,
             fastest(),
             format!(
                 "energy grew by {:.2e} J beyond the {:.3e} J put in (bound solver.max_energy_growth = {})",
-                growth, input, model.opt.max_energy_growth
+                growth,
+                input + sample.actuation,
+                model.opt.max_energy_growth
             ),
         ));
     }

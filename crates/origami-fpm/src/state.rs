@@ -35,6 +35,11 @@ pub struct State {
     /// (bars; empty for elastic bars) SHAKE multipliers λ of the last rigid-bar projection,
     /// kg·m: the start guess of the next one.
     pub bar_lambda: Vec<f64>,
+    /// (creases; empty without ramps) the neutral angles now, rad: the model's, moved by its
+    /// ramps ([`crate::model::Ramp`]).
+    pub crease_neutral: Vec<f64>,
+    /// Work done on the springs by the neutral-angle ramps so far, Σ ∂U/∂θN·dθN, J.
+    pub actuation_work: f64,
     /// Contact events so far (penetrations found and removed).
     pub contact_events: u64,
     /// Deepest penetration left after any step so far, m.
@@ -42,6 +47,30 @@ pub struct State {
 }
 
 impl State {
+    /// (creases) the neutral angles in force now, rad.
+    pub fn neutral<'a>(&'a self, model: &'a Model) -> &'a [f64] {
+        if self.crease_neutral.is_empty() {
+            &model.crease_neutral
+        } else {
+            &self.crease_neutral
+        }
+    }
+
+    /// Moves the ramped neutral angles to time `t` and books the work done on the springs,
+    /// U(θ, θN new) − U(θ, θN old) at the tracked θ.
+    pub fn ramp_neutral(&mut self, model: &Model, t: f64) {
+        for r in &model.crease_ramps {
+            let c = r.crease as usize;
+            let (old, new) = (self.crease_neutral[c], r.at(t));
+            if new != old {
+                let kl = model.crease_stiffness[c] * model.crease_length[c];
+                let th = self.crease_theta[c];
+                self.actuation_work += 0.5 * kl * ((th - new).powi(2) - (th - old).powi(2));
+                self.crease_neutral[c] = new;
+            }
+        }
+    }
+
     /// The start state: particles at rest at the model's start positions.
     pub fn new(model: &Model) -> State {
         State {
@@ -61,6 +90,12 @@ impl State {
             } else {
                 vec![0.0; model.bars()]
             },
+            crease_neutral: if model.crease_ramps.is_empty() {
+                Vec::new()
+            } else {
+                model.crease_neutral.clone()
+            },
+            actuation_work: 0.0,
             contact_events: 0,
             contact_max_penetration: 0.0,
         }

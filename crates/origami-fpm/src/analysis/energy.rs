@@ -4,7 +4,8 @@
 //! start; remaining = Σ U now; released = stored − remaining. Damping work is the time
 //! integral Σ_q ∫ μ·m_q·v_q² dt. The balance W_rel = ΔW_strain + W_kin + W_damp (eq. 10) holds
 //! for the discrete scheme up to O(Δt²); ΔW_strain is the strain energy gained since the start
-//! (the opening of the folded Resch state strains the bars very slightly).
+//! (the opening of the folded Resch state strains the bars very slightly). Neutral-angle ramps
+//! do work on the springs, W_act = Σ ∫ ∂U/∂θN dθN, which joins the released energy.
 
 use crate::forces::Workspace;
 use crate::model::Model;
@@ -30,6 +31,8 @@ pub struct EnergySample {
     pub damping: f64,
     /// Energy taken out by contact forces, W_con.
     pub contact: f64,
+    /// Work put into the springs by neutral-angle ramps, W_act.
+    pub actuation: f64,
 }
 
 impl EnergySample {
@@ -55,6 +58,7 @@ impl EnergySample {
             kinetic,
             damping: state.damping_work,
             contact: state.contact_work,
+            actuation: state.actuation_work,
         }
     }
 
@@ -89,9 +93,9 @@ impl EnergyLedger {
         self.history.push(s);
     }
 
-    /// W_rel − (ΔW_strain + W_kin + W_damp + W_con) of one sample, J.
+    /// W_rel + W_act − (ΔW_strain + W_kin + W_damp + W_con) of one sample, J.
     pub fn imbalance(&self, s: &EnergySample) -> f64 {
-        s.released - (s.strain - self.strain0 + s.kinetic + s.damping + s.contact)
+        s.released + s.actuation - (s.strain - self.strain0 + s.kinetic + s.damping + s.contact)
     }
 
     /// Balance error: max over time of |imbalance| / max over time of W_rel (W_rel passes

@@ -15,7 +15,8 @@ pub struct Tracked<'a> {
 }
 
 /// Forces of creases `first..first + energy.len()` into their four slots each (i, j, k, l),
-/// their spring energies, and their tracked angles.
+/// their spring energies, and their tracked angles; `neutral` (creases, rad) are the neutral
+/// angles in force.
 ///
 /// Temporary guard until panel contact exists: θ is tracked continuously (previous θ plus its
 /// change over the step), so a crease closing through 0 reads negative and its spring pushes
@@ -23,6 +24,7 @@ pub struct Tracked<'a> {
 pub fn forces(
     model: &Model,
     x: &[Vector3<f64>],
+    neutral: &[f64],
     first: usize,
     slots: &mut [Vector3<f64>],
     energy: &mut [f64],
@@ -36,7 +38,7 @@ pub fn forces(
         let t = *th + delta;
         *th = t;
         let kl = model.crease_stiffness[c] * model.crease_length[c];
-        let dev = t - model.crease_neutral[c];
+        let dev = t - neutral[c];
         let moment = kl * dev;
         for s in 0..4 {
             slots[4 * o + s] = grad[s] * (-moment);

@@ -53,17 +53,19 @@ impl Workspace {
                 .as_ref()
                 .map(|_| crate::contact::ContactWorkspace::new(model)),
             projection: None,
-            rigid: (!model.elastic_bars()).then(|| crate::integrator::rigid_bars::RigidBars::new(model)),
+            rigid: (!model.elastic_bars()).then(|| crate::integrator::rigid_bars::RigidBars::new(model, 0.0)),
         }
     }
 }
 
 /// Evaluates every element at `position`: fills `ws.slot_force`, the element energies, and
-/// advances the tracked crease angles `crease_theta` and their directions `crease_dir`.
+/// advances the tracked crease angles `crease_theta` and their directions `crease_dir`;
+/// `neutral` (creases, rad) are the neutral angles in force.
 /// Rigid bars carry no force (their slots stay zero and are gathered by nobody).
 pub fn evaluate(
     model: &Model,
     position: &[Vector3<f64>],
+    neutral: &[f64],
     crease_theta: &mut [f64],
     crease_dir: &mut [[f64; 2]],
     ws: &mut Workspace,
@@ -73,7 +75,7 @@ pub fn evaluate(
     let bar_work = |(c, (slots, energy)): (usize, BarChunk)| bar::forces(model, position, c * CHUNK, slots, energy);
     let crease_work = |(c, (((slots, energy), theta), dir)): (usize, CreaseChunk)| {
         let tracked = crease::Tracked { theta, dir };
-        crease::forces(model, position, c * CHUNK, slots, energy, tracked)
+        crease::forces(model, position, neutral, c * CHUNK, slots, energy, tracked)
     };
     let nb_eval = if model.elastic_bars() { nb } else { 0 };
     let (bar_slots, bar_energy) = (&mut bar_slots[..2 * nb_eval], &mut ws.bar_energy[..nb_eval]);

@@ -17,10 +17,19 @@ use rayon::prelude::*;
 
 /// Advances `state` by one step of Δt = `model.opt.dt`.
 pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
-    // 1. Element forces at x_n into their slots.
+    // 1. Element forces at x_n into their slots (neutral angles at t_n).
+    if !model.crease_ramps.is_empty() {
+        state.ramp_neutral(model, state.time);
+    }
+    let neutral: &[f64] = if state.crease_neutral.is_empty() {
+        &model.crease_neutral
+    } else {
+        &state.crease_neutral
+    };
     forces::evaluate(
         model,
         &state.position,
+        neutral,
         &mut state.crease_theta,
         &mut state.crease_dir,
         ws,
@@ -70,9 +79,17 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         chunks.zip(ws.chunk_power.iter_mut()).enumerate().for_each(predict);
     }
 
-    // 3. Locks and supports (before rigid bars, which keep tied particles together).
+    // 3. Locks and supports (before rigid bars, which keep tied particles together), as they
+    //    hold at t_{n+1}.
     if let Some(c) = &model.constraints {
-        super::constraints::apply(model, c, &mut ws.next_position);
+        let t1 = (state.step + 1) as f64 * dt;
+        super::constraints::apply(model, c, &mut ws.next_position, t1);
+        let released = c.released_by(t1);
+        if let Some(rigid) = ws.rigid.as_mut() {
+            if rigid.released() != released {
+                *rigid = super::rigid_bars::RigidBars::new(model, t1);
+            }
+        }
     }
 
     // 3b. Rigid bars: back onto their lengths.

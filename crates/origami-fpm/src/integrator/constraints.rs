@@ -5,9 +5,12 @@
 use crate::model::{Constraints, Model};
 use nalgebra::Vector3;
 
-/// Applies `c` to the predicted positions `x1`.
-pub fn apply(model: &Model, c: &Constraints, x1: &mut [Vector3<f64>]) {
-    for g in c.tie_start.windows(2) {
+/// Applies `c` to the predicted positions `x1` of time `t` (released ties no longer hold).
+pub fn apply(model: &Model, c: &Constraints, x1: &mut [Vector3<f64>], t: f64) {
+    for (g, &release) in c.tie_start.windows(2).zip(&c.tie_release) {
+        if release <= t {
+            continue;
+        }
         let group = &c.tied[g[0] as usize..g[1] as usize];
         let mut mass = 0.0;
         let mut sum = Vector3::zeros();

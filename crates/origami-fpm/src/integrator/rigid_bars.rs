@@ -68,6 +68,8 @@ pub struct RigidBars {
     inv_mass: Vec<f64>,
     /// (member, first) of every tied particle that is not its group's first.
     followers: Vec<(u32, u32)>,
+    /// Tie groups already released when this solver was built.
+    released: usize,
     /// Factorisations so far (all steps).
     pub factorisations: u64,
     /// Linear solves so far (all steps).
@@ -76,15 +78,17 @@ pub struct RigidBars {
 
 impl RigidBars {
     /// The coupling pattern of `model`'s bars (bars sharing a particle) and its ordering.
-    /// Tied particles (locks) act as one particle of their summed mass, fixed ones as
-    /// infinitely heavy.
-    pub fn new(model: &Model) -> RigidBars {
+    /// Tied particles (locks not yet released at time `t`) act as one particle of their
+    /// summed mass, fixed ones as infinitely heavy.
+    pub fn new(model: &Model, t: f64) -> RigidBars {
         let np = model.particles();
         let mut first: Vec<u32> = (0..np as u32).collect();
         let mut inv_mass: Vec<f64> = model.particle_mass.iter().map(|m| 1.0 / m).collect();
         let mut followers = Vec::new();
+        let mut released = 0;
         if let Some(c) = &model.constraints {
-            for g in c.tie_start.windows(2) {
+            released = c.released_by(t);
+            for (g, _) in c.tie_start.windows(2).zip(&c.tie_release).filter(|(_, &r)| r > t) {
                 let group = &c.tied[g[0] as usize..g[1] as usize];
                 let mass: f64 = group.iter().map(|&p| model.particle_mass[p as usize]).sum();
                 inv_mass[group[0] as usize] = 1.0 / mass;
@@ -137,9 +141,15 @@ impl RigidBars {
             node,
             inv_mass,
             followers,
+            released,
             factorisations: 0,
             solves: 0,
         }
+    }
+
+    /// Tie groups already released when this solver was built (a release rebuilds it).
+    pub fn released(&self) -> usize {
+        self.released
     }
 
     /// Stored entries of the factor (its cost), for reports.

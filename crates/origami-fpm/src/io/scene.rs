@@ -48,10 +48,21 @@ pub struct CreaseGroup {
     /// Rotational stiffness of their Y creases, N·m/m/rad.
     #[serde(default)]
     pub stiffness: Option<f64>,
-    /// Lock their Y creases fully folded for the whole run (the paper's clips): the tucks
-    /// are not opened, and each crease's two wing tips move as one particle.
+    /// Lock their Y creases fully folded (the paper's clips): the tucks are not opened, and
+    /// each crease's two wing tips move as one particle, until `release_at`.
     #[serde(default)]
     pub lock: bool,
+    /// Simulated time at which the lock is released, s (default: never). The springs of a
+    /// locked crease store their energy meanwhile.
+    #[serde(default)]
+    pub release_at: Option<f64>,
+    /// Ramp the neutral angle from this value (degrees) to `neutral_angle_deg` ...
+    #[serde(default)]
+    pub ramp_from_deg: Option<f64>,
+    /// ... linearly over `[t0, t1]` (s): the value is `ramp_from_deg` before t0 and
+    /// `neutral_angle_deg` after t1. The work of the ramp enters the energy balance.
+    #[serde(default)]
+    pub ramp: Option<[f64; 2]>,
 }
 
 /// `[[support]]`: fixed particles.
@@ -486,6 +497,41 @@ impl Scene {
             angle(&format!("crease_group[{g}].neutral_angle_deg"), group.neutral_angle_deg)?;
             if let Some(k) = group.stiffness {
                 positive(&format!("crease_group[{g}].stiffness"), k)?;
+            }
+            let f = |k: &str| format!("crease_group[{g}].{k}");
+            if let Some(t) = group.release_at {
+                if !group.lock {
+                    return Err(Error::field(&f("release_at"), t, "needs lock = true"));
+                }
+                if !(t.is_finite() && t >= 0.0) {
+                    return Err(Error::field(&f("release_at"), t, "must be a time >= 0 (s)"));
+                }
+            }
+            match (group.ramp_from_deg, group.ramp) {
+                (None, None) => {}
+                (Some(from), Some([t0, t1])) => {
+                    angle(&f("ramp_from_deg"), Some(from))?;
+                    if group.neutral_angle_deg.is_none() {
+                        return Err(Error::field(
+                            &f("ramp"),
+                            format!("[{t0}, {t1}]"),
+                            "needs neutral_angle_deg (the angle the ramp ends at)",
+                        ));
+                    }
+                    if !(t0.is_finite() && t1.is_finite() && 0.0 <= t0 && t0 < t1) {
+                        return Err(Error::field(
+                            &f("ramp"),
+                            format!("[{t0}, {t1}]"),
+                            "must be [t0, t1] with 0 <= t0 < t1 (s)",
+                        ));
+                    }
+                }
+                (Some(from), None) => {
+                    return Err(Error::field(&f("ramp_from_deg"), from, "needs ramp = [t0, t1]"));
+                }
+                (None, Some([t0, t1])) => {
+                    return Err(Error::field(&f("ramp"), format!("[{t0}, {t1}]"), "needs ramp_from_deg"));
+                }
             }
             if group.neutral_angle_deg.is_none() && group.stiffness.is_none() && !group.lock {
                 return Err(Error::field(

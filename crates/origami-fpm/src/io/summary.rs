@@ -67,6 +67,7 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {
             "kinetic": e.kinetic,
             "damping": e.damping,
             "contact": e.contact,
+            "actuation": e.actuation,
             "balance_error": report.energy.balance_error(),
         },
         "contact": contact_summary(model, state),

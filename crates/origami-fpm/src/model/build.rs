@@ -167,6 +167,8 @@ impl Model {
 
         // Crease groups: the Y creases of the selected tucks, in order.
         let mut locked_crease = vec![false; nc];
+        let mut release = vec![f64::INFINITY; nc];
+        let mut ramps: BTreeMap<u32, super::Ramp> = BTreeMap::new();
         let mut locked_tucks = Vec::new();
         for (g, group) in scene.crease_group.iter().enumerate() {
             let tucks = selection::select(pattern, &group.select, &format!("crease_group[{g}].select"))?;
@@ -180,30 +182,42 @@ impl Model {
                 }
                 if let Some(deg) = group.neutral_angle_deg {
                     crease_neutral[c] = deg.to_radians();
+                    ramps.remove(&(c as u32));
+                }
+                if let (Some(from), Some([t0, t1]), Some(to)) =
+                    (group.ramp_from_deg, group.ramp, group.neutral_angle_deg)
+                {
+                    let (from, to) = (from.to_radians(), to.to_radians());
+                    crease_neutral[c] = from;
+                    ramps.insert(
+                        c as u32,
+                        super::Ramp {
+                            crease: c as u32,
+                            t0,
+                            t1,
+                            from,
+                            to,
+                        },
+                    );
                 }
                 if let Some(k) = group.stiffness {
                     crease_stiffness[c] = k;
                 }
                 if group.lock {
                     locked_crease[c] = true;
+                    release[c] = group.release_at.unwrap_or(f64::INFINITY);
                 }
             }
         }
         let mut warnings = Vec::new();
-        let constraints = constraints(
-            pattern,
-            scene,
-            &crease_nodes,
-            &locked_crease,
-            &locked_tucks,
-            &mut warnings,
-        )?;
-        // A locked crease's spring is held by the lock: it stores and releases nothing.
-        for (k, &locked) in crease_stiffness.iter_mut().zip(&locked_crease) {
-            if locked {
-                *k = 0.0;
-            }
-        }
+        // A locked crease keeps its spring: it stores its energy until the lock is released
+        // (the tied wing tips hold its moment).
+        let locks = Locks {
+            crease: &locked_crease,
+            release: &release,
+            tucks: &locked_tucks,
+        };
+        let constraints = constraints(pattern, scene, &crease_nodes, &locks, &mut warnings)?;
 
         // Creases are keyed by their hinge; symmetries map hinges to hinges.
         let hinge_index: BTreeMap<(u32, u32), u32> = crease_nodes
@@ -295,6 +309,7 @@ impl Model {
             particle_slots,
             contact: None,
             constraints,
+            crease_ramps: ramps.into_values().collect(),
             warnings,
             opt,
         };
@@ -306,14 +321,21 @@ impl Model {
 
 /// The locks (wing tips tied into groups that move as one) and supports of a scene, and the
 /// warnings of the Magliozzi rule.
+/// The locks of a scene: which creases, released when, and which tucks they hold.
+struct Locks<'a> {
+    crease: &'a [bool],
+    release: &'a [f64],
+    tucks: &'a [u32],
+}
+
 fn constraints(
     pattern: &Pattern,
     scene: &Scene,
     crease_nodes: &[[u32; 4]],
-    locked_crease: &[bool],
-    locked_tucks: &[u32],
+    locks: &Locks,
     warnings: &mut Vec<String>,
 ) -> Result<Option<Constraints>> {
+    let (locked_crease, locked_tucks) = (locks.crease, locks.tucks);
     let np = pattern.flat.len();
     let mut fixed = Vec::new();
     for (s, support) in scene.support.iter().enumerate() {
@@ -360,13 +382,22 @@ fn constraints(
             groups.entry(r).or_insert_with(|| vec![r]).push(p);
         }
     }
+    // A group is released when the last of its creases is.
+    let mut group_release: BTreeMap<u32, f64> = BTreeMap::new();
+    for (c, n) in crease_nodes.iter().enumerate().filter(|(c, _)| locked_crease[*c]) {
+        let r = root(&mut parent, n[0]);
+        let e = group_release.entry(r).or_insert(0.0);
+        *e = e.max(locks.release[c]);
+    }
     let mut tie_start = vec![0u32];
     let mut tied = Vec::new();
-    for (_, mut g) in groups {
+    let mut tie_release = Vec::new();
+    for (r, mut g) in groups {
         g.sort_unstable();
         g.dedup();
         tied.extend_from_slice(&g);
         tie_start.push(tied.len() as u32);
+        tie_release.push(group_release.get(&r).copied().unwrap_or(f64::INFINITY));
     }
     if !locked_tucks.is_empty() {
         let closure = selection::lock_closure(pattern, locked_tucks);
@@ -391,6 +422,7 @@ fn constraints(
         tied,
         locked_crease: locked_crease.to_vec(),
         fixed,
+        tie_release,
     }))
 }
 

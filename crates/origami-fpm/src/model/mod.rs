@@ -56,6 +56,38 @@ pub struct Constraints {
     pub locked_crease: Vec<bool>,
     /// Particles held at their start position.
     pub fixed: Vec<u32>,
+    /// (tie groups) simulated time at which each group's lock is released, s (∞ = never).
+    pub tie_release: Vec<f64>,
+}
+
+impl Constraints {
+    /// Tie groups released by time `t`.
+    pub fn released_by(&self, t: f64) -> usize {
+        self.tie_release.iter().filter(|&&r| r <= t).count()
+    }
+}
+
+/// A crease whose neutral angle ramps linearly from `from` to `to` (rad) over [t0, t1] (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ramp {
+    /// The crease.
+    pub crease: u32,
+    /// Start of the ramp, s.
+    pub t0: f64,
+    /// End of the ramp, s.
+    pub t1: f64,
+    /// Neutral angle before t0, rad (internal convention).
+    pub from: f64,
+    /// Neutral angle after t1, rad.
+    pub to: f64,
+}
+
+impl Ramp {
+    /// The neutral angle at time t, rad.
+    pub fn at(&self, t: f64) -> f64 {
+        let s = ((t - self.t0) / (self.t1 - self.t0)).clamp(0.0, 1.0);
+        self.from + (self.to - self.from) * s
+    }
 }
 
 /// The bar-and-particle model (paper §3.1). Array fields are indexed by element id.
@@ -82,7 +114,8 @@ pub struct Model {
     pub crease_length: Vec<f64>,
     /// (creases) rotational stiffness per unit length k, N·m/m/rad.
     pub crease_stiffness: Vec<f64>,
-    /// (creases) neutral angle θN, internal convention (rad, π = flat).
+    /// (creases) neutral angle θN at t = 0, internal convention (rad, π = flat); ramps
+    /// ([`Model::crease_ramps`]) change it during a run ([`crate::State::crease_neutral`]).
     pub crease_neutral: Vec<f64>,
     /// (creases) dihedral in the start state, internal convention, rad.
     pub crease_initial: Vec<f64>,
@@ -117,6 +150,8 @@ pub struct Model {
 
     /// Locks and supports; `None` when the scene has neither.
     pub constraints: Option<Constraints>,
+    /// Neutral-angle ramps (empty: every neutral angle is constant, `crease_neutral`).
+    pub crease_ramps: Vec<Ramp>,
     /// What the build noticed that the user should know (e.g. locks that constrain the whole
     /// pattern).
     pub warnings: Vec<String>,
@@ -146,6 +181,18 @@ impl Model {
     pub fn tucks(&self) -> usize {
         self.tuck_ring.len()
     }
+    /// The time of the last scheduled change (a lock release or the end of a ramp), s; 0 if
+    /// none. A run does not stop at rest before it.
+    pub fn last_event(&self) -> f64 {
+        let releases = self
+            .constraints
+            .iter()
+            .flat_map(|c| c.tie_release.iter())
+            .filter(|r| r.is_finite());
+        let ramps = self.crease_ramps.iter().map(|r| &r.t1);
+        releases.chain(ramps).fold(0.0, |a, &b| a.max(b))
+    }
+
     /// Whether bar forces are computed (elastic bars); rigid bars are constraints instead.
     pub fn elastic_bars(&self) -> bool {
         self.opt.bars == BarMode::Elastic
