@@ -5,7 +5,7 @@ SHELL := /bin/bash
 # The virtual environment the Python module is installed into (by pip, from pyproject.toml).
 VENV ?= .venv
 
-.PHONY: demo test bench python-env tradeoff
+.PHONY: demo test bench python-env tradeoff paper-figures
 
 # Set everything up (optimized build, the Python module in .venv) and run an example
 # unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python.
@@ -47,3 +47,10 @@ bench:
 tradeoff:
 	$(CARGO) build --release -p origami-fpm-cli
 	./target/release/origami-fpm tradeoff --loops 3 --loops 8 --out docs
+
+# The paper's figures (Figs. 4-8, 10, 11, 13) as PNGs in docs/figures/paper/, and the numbers
+# docs/paper-reproduction.md quotes (docs/figures/paper/summary.md).
+paper-figures:
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet ".[plot]"
+	$(VENV)/bin/python examples/paper/figures.py docs/figures/paper
