@@ -1,5 +1,6 @@
 //! The flat crease pattern as an SVG picture: mountain creases red, valley creases blue, free
-//! edges black, tuck panels shaded by ring, tuck ids at their centres.
+//! edges black, tuck panels shaded by ring, tuck ids at their centres, and the six symmetry
+//! half-axes OA … OF that crease-group selections name ([`crate::model::selection`]).
 
 use crate::model::Model;
 use crate::pattern::Assignment;
@@ -83,9 +84,28 @@ pub fn crease_pattern_svg(model: &Model) -> String {
             b - 2.0
         );
     }
+    if let Some(&o) = model.tuck_centre.first() {
+        let (ox, oy) = px(o);
+        let reach = x.iter().map(|p| (p - x[o as usize]).norm()).fold(0.0, f64::max) * scale;
+        for (k, letter) in "ABCDEF".chars().enumerate() {
+            let a = (90.0 + 60.0 * k as f64).to_radians();
+            let (ex, ey) = (ox + reach * a.cos(), oy - reach * a.sin());
+            let (lx, ly) = (ox + (reach - 12.0) * a.cos(), oy - (reach - 12.0) * a.sin());
+            let _ = writeln!(
+                s,
+                r##"<line x1="{ox:.2}" y1="{oy:.2}" x2="{ex:.2}" y2="{ey:.2}" stroke="#2ca02c" stroke-width="1" stroke-dasharray="6 4"/><text x="{lx:.2}" y="{ly:.2}" font-size="16" font-weight="bold" font-family="sans-serif" text-anchor="middle" fill="#2ca02c">{letter}</text>"##
+            );
+        }
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.2}" y="{:.2}" font-size="16" font-weight="bold" font-family="sans-serif" fill="#2ca02c">O</text>"##,
+            ox + 4.0,
+            oy + 16.0
+        );
+    }
     let _ = writeln!(
         s,
-        r##"<text x="{margin}" y="{:.1}" font-size="13" font-family="sans-serif"><tspan fill="#d62728">mountain</tspan>  <tspan fill="#1f77b4">valley</tspan>  <tspan fill="black">free edge</tspan>  (shaded: tucks, numbered)</text>"##,
+        r##"<text x="{margin}" y="{:.1}" font-size="13" font-family="sans-serif"><tspan fill="#d62728">mountain</tspan>  <tspan fill="#1f77b4">valley</tspan>  <tspan fill="black">free edge</tspan>  (shaded: tucks, numbered)  <tspan fill="#2ca02c">half-axes OA … OF</tspan></text>"##,
         h - 10.0
     );
     s.push_str("</svg>\n");

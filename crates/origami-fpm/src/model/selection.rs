@@ -44,7 +44,8 @@ pub struct TuckSelection {
     pub ring: Option<OneOrMany<u32>>,
     /// Half-axes `"OA"` … `"OF"`.
     pub half_axis: Option<OneOrMany<String>>,
-    /// Axes (mirror lines) `"AD"`, `"BE"`, `"CF"`.
+    /// Axes (mirror lines) `"AD"`, `"BE"`, `"CF"`; a half-axis name (`"OA"`) is taken as that
+    /// half-axis.
     pub axis: Option<OneOrMany<String>>,
 }
 
@@ -64,14 +65,15 @@ fn on_ray(c: (f64, f64), angle_deg: f64, tol: f64) -> bool {
 /// The rays (degrees) a half-axis or axis name stands for; `field` labels errors.
 fn rays(name: &str, field: &str, axis: bool) -> Result<Vec<f64>> {
     let letters: Vec<char> = name.trim_start_matches('O').chars().collect();
+    let half = name.len() == 2 && name.starts_with('O') && letters.len() == 1 && ray_angle(letters[0]).is_some();
     let valid = if axis {
-        matches!(name, "AD" | "DA" | "BE" | "EB" | "CF" | "FC")
+        half || matches!(name, "AD" | "DA" | "BE" | "EB" | "CF" | "FC")
     } else {
         name.len() == 2 && name.starts_with('O') && letters.len() == 1 && ray_angle(letters[0]).is_some()
     };
     if !valid {
         let expected = if axis {
-            "an axis \"AD\", \"BE\" or \"CF\""
+            "an axis \"AD\", \"BE\" or \"CF\" (or a half-axis \"OA\" … \"OF\")"
         } else {
             "a half-axis \"OA\" … \"OF\""
         };
