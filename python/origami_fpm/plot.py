@@ -68,8 +68,8 @@ def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Option
 
 
 def energy(result: Result, title: Optional[str] = None) -> Any:
-    """Energy histories (J): released, remaining, kinetic, damping, strain, contact, and the
-    balance ΔW_strain + W_kin + W_damp + W_con against W_rel (paper Fig. 4)."""
+    """Energy histories (J): released, remaining, kinetic, damping, strain, contact, ramp work,
+    and the balance ΔW_strain + W_kin + W_damp + W_con − W_act against W_rel (paper Fig. 4)."""
     e = result.energy
     fig = _figure(figsize=(7, 4.5))
     ax = fig.add_subplot()
@@ -82,8 +82,10 @@ def energy(result: Result, title: Optional[str] = None) -> Any:
     if np.any(e["contact"] != 0):
         ax.plot(t, e["contact"], label="contact work")
     ax.plot(t, e["strain"] - strain0, label="strain gained")
-    balance = e["strain"] - strain0 + e["kinetic"] + e["damping"] + e["contact"]
-    ax.plot(t, balance, "k--", lw=1, label="strain + kinetic + damping + contact")
+    balance = e["strain"] - strain0 + e["kinetic"] + e["damping"] + e["contact"] - e["actuation"]
+    if np.any(e["actuation"] != 0):
+        ax.plot(t, e["actuation"], label="ramp work W_act")
+    ax.plot(t, balance, "k--", lw=1, label="strain + kinetic + damping + contact - ramp work")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("energy [J]")
     ax.set_title(title or f"energy balance error {result.balance_error:.2e}")

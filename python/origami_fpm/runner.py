@@ -25,9 +25,12 @@ class Result:
         dihedral_deg: (frames, creases) dihedral of every crease, the paper's unsigned
             convention in degrees (0 = pressed together, 180 = flat).
         energy: named (samples,) arrays, J: ``time`` (s), ``stored``, ``released``,
-            ``remaining``, ``strain``, ``kinetic``, ``damping``, ``contact``.
+            ``remaining``, ``strain``, ``kinetic``, ``damping``, ``contact``, ``actuation``
+            (work of neutral-angle ramps).
         crease_kind: (creases,) ``"y"``, ``"axis"``, ``"tuck_edge"`` or ``"fold"``.
-        crease_tuck, crease_ring, crease_group: (creases,) int, -1 where they do not apply.
+        crease_tuck, crease_ring: (creases,) tuck and ring of each crease, -1 where none.
+        crease_group: (creases,) the crease group of each Y crease, which is its tuck's id
+            (a tuck's three Y creases form one group), -1 for other creases.
         crease_locked: (creases,) bool, the creases a ``[[crease_group]]`` lock holds.
         crease_nodes: (creases, 4) particles (i, j, k, l): hinge j-k, wing tips i and l.
         panels: (panels, 3) particle indices of each triangle.

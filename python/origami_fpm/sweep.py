@@ -8,6 +8,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 from . import _core
 from ._progress import ProgressArg, make_bar
+from .errors import SceneError
 from .scene import Scene, as_scene
 
 Grid = Mapping[str, Sequence[Any]]
@@ -41,7 +42,7 @@ def figures(summary: Mapping[str, Any]) -> Dict[str, Any]:
         "dt": s["dt"],
         "balance_error": e["balance_error"],
     }
-    for key in ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact"):
+    for key in ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact", "actuation"):
         row[f"energy_{key}"] = e[key]
     by_kind: Dict[str, List[float]] = {}
     for c in summary["creases"]:
@@ -83,7 +84,15 @@ def sweep(
     """
     base = as_scene(scene)
     overrides = expand(cases)
-    jsons = [base.with_(**o).to_json() for o in overrides]
+    # A case whose overrides are invalid becomes an error row; the others still run.
+    jsons: List[str] = []
+    bad: Dict[int, str] = {}
+    for k, o in enumerate(overrides):
+        try:
+            jsons.append(base.with_(**o).to_json())
+        except SceneError as err:
+            bad[k] = json.dumps({"error": str(err), "field": err.field})
+            jsons.append(base.to_json())
     bar, callback = make_bar(progress, total=len(jsons), unit="case")
     try:
         if executor is None:
@@ -99,6 +108,7 @@ def sweep(
     finally:
         if bar is not None:
             bar.close()
+    summaries = [bad.get(k, s) for k, s in enumerate(summaries)]
     rows = [{**o, **figures(json.loads(s))} for o, s in zip(overrides, summaries)]
     if as_frame is None or as_frame:
         try:

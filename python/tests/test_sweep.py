@@ -70,3 +70,9 @@ def test_a_bad_case_gives_an_error_row_not_a_failed_sweep():
     rows = of.sweep(paper_unit(), [{"solver.dt": 1.0}, {}], progress=False, as_frame=False)
     assert rows[0]["stop_reason"] == "error" and rows[0]["error_field"] == "solver.dt"
     assert rows[1]["stop_reason"] in ("rest", "t_end")
+
+
+def test_an_invalid_override_gives_an_error_row_naming_the_field():
+    rows = of.sweep(paper_unit(), [{"solver.damping": -1.0}, {}], progress=False, as_frame=False)
+    assert rows[0]["stop_reason"] == "error" and rows[0]["error_field"] == "solver.damping"
+    assert rows[1]["stop_reason"] in ("rest", "t_end")

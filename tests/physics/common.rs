@@ -39,6 +39,7 @@ pub fn simple_fold(initial_deg: f64, neutral_deg: f64) -> Scene {
             side: 0.03,
             initial_dihedral_deg: Some(initial_deg),
             opening_deg: None,
+            path: None,
         },
         ..Scene::default()
     };

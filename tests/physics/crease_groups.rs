@@ -271,3 +271,36 @@ fn a_neutral_angle_ramp_drives_the_crease_and_its_work_balances() {
         assert_eq!(state.crease_neutral[r.crease as usize], 120f64.to_radians());
     }
 }
+
+#[test]
+fn rigid_bars_with_fixed_panels_and_supported_locks_stay_finite_and_fixed() {
+    let mut s = resch_paper(3);
+    s.solver.bars = origami_fpm::io::scene::BarMode::Rigid;
+    s.solver.dt = 2e-2.into();
+    s.solver.t_end = 2.0;
+    s.crease_group.push(group(by(|s| s.tucks = Some(vec![1])), None, true));
+    let probe = Model::build(&s).unwrap();
+    // Fix a whole panel (all its bars have both ends fixed) and one tied wing tip.
+    let panel = probe.panel_nodes[0].to_vec();
+    let c = probe.constraints.as_ref().unwrap();
+    let tip = c.tied[c.tie_start[0] as usize + 1];
+    s.support.push(Support {
+        particles: panel.iter().copied().chain([tip]).collect(),
+    });
+    let model = Model::build(&s).unwrap();
+    let c = model.constraints.as_ref().unwrap();
+    let group_of_tip = &c.tied[c.tie_start[0] as usize..c.tie_start[1] as usize];
+    assert!(
+        group_of_tip.iter().all(|p| c.fixed.contains(p)),
+        "the tip's whole group is held"
+    );
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    assert!(report.instability.is_none(), "{:?}", report.instability);
+    for &p in panel.iter().chain(group_of_tip) {
+        assert_eq!(
+            state.position[p as usize], model.particle_initial[p as usize],
+            "particle {p}"
+        );
+    }
+}

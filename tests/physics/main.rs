@@ -10,6 +10,7 @@ mod dihedral_gradient;
 mod energy_balance;
 mod extremes;
 mod fig5_study;
+mod fold;
 mod intersection;
 mod knobs;
 mod resch_geometry;

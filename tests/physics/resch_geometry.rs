@@ -45,7 +45,7 @@ fn folded_state_is_isometric_with_the_spec_dihedrals() {
                 CreaseKind::Y => 0.0,
                 CreaseKind::Axis => 120.0,
                 CreaseKind::TuckEdge => 90.0,
-                CreaseKind::Fold => unreachable!(),
+                CreaseKind::Fold | CreaseKind::Facet => unreachable!(),
             };
             let got = m.crease_initial[c].to_degrees();
             // A Y crease at exactly 0 may read 0 or 360 - 0 before the opening.

@@ -46,6 +46,15 @@ enum Command {
         /// Write the final state (positions, panels) as JSON here.
         #[arg(long)]
         state: Option<PathBuf>,
+        /// Write the pattern and its start and final states as FOLD 1.2 here.
+        #[arg(long)]
+        fold: Option<PathBuf>,
+        /// Write the final shape as a Wavefront OBJ mesh here.
+        #[arg(long)]
+        obj: Option<PathBuf>,
+        /// Write the final shape as a legacy VTK mesh (panel kinds, curvature) here.
+        #[arg(long)]
+        vtk: Option<PathBuf>,
         /// Worker threads (overrides solver.threads; 0 = all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -93,7 +102,10 @@ enum PatternCommand {
         side: f64,
         /// Write the crease pattern as SVG here.
         #[arg(long)]
-        svg: PathBuf,
+        svg: Option<PathBuf>,
+        /// Write the crease pattern and its fully folded state as FOLD 1.2 here.
+        #[arg(long)]
+        fold: Option<PathBuf>,
     },
 }
 
@@ -125,6 +137,9 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             scene,
             summary: summary_path,
             state: state_path,
+            fold,
+            obj,
+            vtk,
             threads,
             quiet,
         } => {
@@ -153,6 +168,28 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             if let Some(path) = state_path {
                 let text = serde_json::to_string(&summary::state_json(&model, &state)).map_err(|e| e.to_string())?;
                 write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
+            }
+            if let Some(path) = fold {
+                let end = origami_fpm::analysis::crease_angles(&model, &state);
+                let states = [
+                    ("start", &model.particle_initial[..], &model.crease_initial[..]),
+                    ("final", &state.position[..], &end[..]),
+                ];
+                let text = serde_json::to_string_pretty(&origami_fpm::io::fold::fold_json(&model, &states))
+                    .map_err(|e| e.to_string())?;
+                write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
+            }
+            if let Some(path) = obj {
+                write_atomic(&path, origami_fpm::io::mesh::obj(&model, &state.position).as_bytes())
+                    .map_err(|e| e.to_string())?;
+            }
+            if let Some(path) = vtk {
+                let title = format!("origami-fpm final state, t = {} s", state.time);
+                write_atomic(
+                    &path,
+                    origami_fpm::io::mesh::vtk(&model, &state.position, &title).as_bytes(),
+                )
+                .map_err(|e| e.to_string())?;
             }
             print_run(&json);
             // An unstable run still wrote its last good sample; the one line says why.
@@ -189,6 +226,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                         format!("resch, {} loops", scene.pattern.loops.unwrap_or(1))
                     }
                     PatternKind::SimpleFold => "simple fold".to_string(),
+                    PatternKind::Fold => format!("FOLD file {}", scene.pattern.path.as_deref().unwrap_or("?")),
                 };
                 say!("scene ok: {kind}");
                 say!(
@@ -227,19 +265,37 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Pattern {
-            kind: PatternCommand::Resch { loops, side, svg: out },
+            kind:
+                PatternCommand::Resch {
+                    loops,
+                    side,
+                    svg: out,
+                    fold,
+                },
         } => {
             let mut scene = Scene::default();
             scene.pattern.loops = Some(loops);
             scene.pattern.side = side;
             let model = Model::build(&scene).map_err(|e| e.to_string())?;
-            write_atomic(&out, svg::crease_pattern_svg(&model).as_bytes()).map_err(|e| e.to_string())?;
-            say!(
-                "wrote {} ({} tucks, {} creases)",
-                out.display(),
-                model.tucks(),
-                model.creases()
-            );
+            if out.is_none() && fold.is_none() {
+                return Err("pattern resch: give --svg OUT.svg and/or --fold OUT.fold".into());
+            }
+            if let Some(out) = &out {
+                write_atomic(out, svg::crease_pattern_svg(&model).as_bytes()).map_err(|e| e.to_string())?;
+                say!(
+                    "wrote {} ({} tucks, {} creases)",
+                    out.display(),
+                    model.tucks(),
+                    model.creases()
+                );
+            }
+            if let Some(path) = &fold {
+                let states = [("fully folded", &model.particle_initial[..], &model.crease_initial[..])];
+                let text = serde_json::to_string_pretty(&origami_fpm::io::fold::fold_json(&model, &states))
+                    .map_err(|e| e.to_string())?;
+                write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())?;
+                say!("wrote {} (FOLD 1.2)", path.display());
+            }
             Ok(ExitCode::SUCCESS)
         }
     }

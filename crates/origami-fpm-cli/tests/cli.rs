@@ -244,3 +244,71 @@ fn an_unstable_time_step_stops_with_one_line_not_nan() {
     assert!(i["element"].as_str().unwrap().contains(' '));
     assert!(!std::fs::read_to_string(&state).unwrap().contains("null"));
 }
+
+#[test]
+fn run_writes_fold_obj_and_vtk_that_read_back() {
+    let scene = tmp("meshes.toml");
+    let text = std::fs::read_to_string(examples().join("resch-3-paper.toml")).unwrap();
+    std::fs::write(&scene, text.replace("t_end = 60.0", "t_end = 0.5")).unwrap();
+    let (fold, obj, vtk) = (tmp("run.fold"), tmp("run.obj"), tmp("run.vtk"));
+    let out = bin()
+        .args(["run", "--quiet", "--fold"])
+        .arg(&fold)
+        .arg("--obj")
+        .arg(&obj)
+        .arg("--vtk")
+        .arg(&vtk)
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // FOLD: 109 vertices, 168 faces, 276 edges (228 folds, 48 boundary), two frames.
+    let f: serde_json::Value = serde_json::from_slice(&std::fs::read(&fold).unwrap()).unwrap();
+    assert_eq!(f["file_spec"], 1.2);
+    assert_eq!(f["vertices_coords"].as_array().unwrap().len(), 109);
+    assert_eq!(f["faces_vertices"].as_array().unwrap().len(), 168);
+    let letters = f["edges_assignment"].as_array().unwrap();
+    assert_eq!(letters.len(), 276);
+    assert_eq!(letters.iter().filter(|l| *l == "B").count(), 48);
+    assert_eq!(f["file_frames"].as_array().unwrap().len(), 2);
+    // A Y crease folded to 0.02° at the start is a valley of fold angle 179.98.
+    let start = f["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
+    assert!(start.iter().any(|a| (a.as_f64().unwrap() - 179.98).abs() < 1e-4));
+    // OBJ: 109 vertices, 168 faces.
+    let o = std::fs::read_to_string(&obj).unwrap();
+    assert_eq!(o.lines().filter(|l| l.starts_with("v ")).count(), 109);
+    assert_eq!(o.lines().filter(|l| l.starts_with("f ")).count(), 168);
+    let v = std::fs::read_to_string(&vtk).unwrap();
+    assert!(v.contains("POINTS 109 double") && v.contains("CELLS 168 672") && v.contains("SCALARS gaussian_curvature"));
+}
+
+#[test]
+fn pattern_resch_writes_fold_that_a_fold_scene_runs() {
+    let fold = tmp("resch2.fold");
+    let out = bin()
+        .args(["pattern", "resch", "--loops", "2", "--fold"])
+        .arg(&fold)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let scene = tmp("fold-scene.toml");
+    std::fs::write(
+        &scene,
+        format!(
+            "[pattern]\nkind = \"fold\"\npath = \"{}\"\nside = 1.0\n[solver]\ndt = 1e-3\nmass_scaling = 4e4\nt_end = 1.0\n",
+            fold.file_name().unwrap().to_string_lossy()
+        ),
+    )
+    .unwrap();
+    let summary = tmp("fold-scene.json");
+    let out = bin()
+        .args(["run", "--quiet", "--summary"])
+        .arg(&summary)
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(json["model"]["particles"], 49);
+    assert_eq!(json["model"]["creases"], 84);
+}

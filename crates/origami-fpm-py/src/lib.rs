@@ -386,11 +386,16 @@ fn mesh_curvature<'py>(
 #[pyfunction]
 #[pyo3(signature = (jsons, threads=0, progress=None))]
 fn sweep(py: Python<'_>, jsons: Vec<String>, threads: usize, progress: Option<Py<PyAny>>) -> PyResult<Vec<String>> {
+    // A case that does not parse becomes an error row; the others still run.
     let mut scenes = Vec::with_capacity(jsons.len());
     for j in &jsons {
-        let mut s = scene_from_json(py, j)?;
-        s.solver.threads = 1;
-        scenes.push(s);
+        let scene = serde_json::from_str::<Scene>(j)
+            .map_err(|e| e.to_string())
+            .and_then(|s| s.validate().map(|_| s).map_err(|e| e.to_string()));
+        scenes.push(scene.map(|mut s| {
+            s.solver.threads = 1;
+            s
+        }));
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -407,7 +412,10 @@ fn sweep(py: Python<'_>, jsons: Vec<String>, threads: usize, progress: Option<Py
                 scenes
                     .par_iter()
                     .map(|scene| {
-                        let row = run_case(scene, &stop);
+                        let row = match scene {
+                            Ok(scene) => run_case(scene, &stop),
+                            Err(e) => serde_json::json!({"error": e}).to_string(),
+                        };
                         done.fetch_add(1, Ordering::Relaxed);
                         row
                     })

@@ -182,6 +182,16 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
         first.remaining + first.strain + kinetic
     };
     let last_event = model.last_event();
+    // Lock releases and ramp ends, in time order: the rest check starts afresh after each.
+    let mut events: Vec<f64> = model
+        .constraints
+        .iter()
+        .flat_map(|c| c.tie_release.iter().copied())
+        .chain(model.crease_ramps.iter().map(|r| r.t1))
+        .filter(|t| t.is_finite())
+        .collect();
+    events.sort_by(f64::total_cmp);
+    let mut next_event = 0;
     let mut good = state.clone();
     let mut peak_strain: f64 = 0.0;
     let mut instability = None;
@@ -204,6 +214,11 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
         ledger.record(sample);
         peak_strain = peak_strain.max(strain.1);
         good.clone_from(state);
+        while next_event < events.len() && sample.time >= events[next_event] {
+            next_event += 1;
+            peak_kinetic = 0.0;
+            quiet_since = None;
+        }
         peak_kinetic = peak_kinetic.max(sample.kinetic);
         if peak_kinetic > 0.0 && sample.kinetic <= opt.rest_tolerance * peak_kinetic && sample.time > last_event {
             let since = *quiet_since.get_or_insert(sample.time);

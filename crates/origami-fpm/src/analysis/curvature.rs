@@ -215,9 +215,11 @@ pub fn curvature(x: &[Vector3<f64>], faces: &[[u32; 3]]) -> Curvature {
             continue;
         }
         gaussian[i] = (TAU - angle_sum[i]) / area[i];
-        let hn = laplace[i] / area[i]; // = 2H·n (points to the concave side)
+        // The cotangent Laplacian over the area is the mean-curvature normal 2H·n (Meyer et
+        // al.); its normal part, so that tangential noise of irregular meshes drops out.
+        let hn = laplace[i] / area[i];
         let n = normal[i].normalize();
-        mean[i] = 0.5 * hn.norm() * hn.dot(&n).signum();
+        mean[i] = 0.5 * hn.dot(&n);
     }
     let (k1, k2, radius) = quadric_principal(x, &used);
     let class = classify(k1, k2, radius);

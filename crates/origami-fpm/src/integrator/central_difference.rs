@@ -87,7 +87,9 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         let released = c.released_by(t1);
         if let Some(rigid) = ws.rigid.as_mut() {
             if rigid.released() != released {
+                // New particles: the old multipliers no longer fit the new groups.
                 *rigid = super::rigid_bars::RigidBars::new(model, t1);
+                state.bar_lambda.iter_mut().for_each(|l| *l = 0.0);
             }
         }
     }
@@ -118,6 +120,10 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         }
         _ => None,
     };
+    // Contact moved particles with their own masses: hold the supports and ties again.
+    if let (Some(c), Some(_)) = (&model.constraints, contact) {
+        super::constraints::apply(model, c, &mut ws.next_position, (state.step + 1) as f64 * dt);
+    }
 
     // 5. Velocities of the corrected prediction, and the power of the contact forces
     //    f_con = m·δx/c1.

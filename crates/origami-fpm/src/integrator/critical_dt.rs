@@ -33,14 +33,23 @@ pub fn critical_dt(model: &Model) -> CriticalDt {
     // Creases: Gershgorin bound of M⁻¹·Σ_c k·ℓ·g·gᵀ (g = ∂θ/∂x at the start configuration,
     // where the distances to the hinges are those of every rigid folding): row p holds
     // k·ℓ·|g_p|·Σ_q |g_q|. Scaled by 1 + |θ0 − θN|: the spring's geometric stiffness
-    // k·ℓ·(θ − θN)·∂²θ/∂x² is of the same order times the angle still to unfold.
+    // k·ℓ·(θ − θN)·∂²θ/∂x² is of the same order times the angle still to unfold (to a ramp's
+    // target, if that is farther).
     let x = &model.particle_initial;
     let mut crease_row = vec![0.0; model.particles()];
     for (c, n) in model.crease_nodes.iter().enumerate() {
         let [i, j, k, l] = n.map(|p| p as usize);
         let (_, g) = dihedral_and_gradient(&x[i], &x[j], &x[k], &x[l]);
         let kl = model.crease_stiffness[c] * model.crease_length[c];
-        let spread = 1.0 + (model.crease_initial[c] - model.crease_neutral[c]).abs();
+        let target = model
+            .crease_ramps
+            .iter()
+            .find(|r| r.crease as usize == c)
+            .map_or(model.crease_neutral[c], |r| r.to);
+        let spread = 1.0
+            + (model.crease_initial[c] - model.crease_neutral[c])
+                .abs()
+                .max((model.crease_initial[c] - target).abs());
         let sum: f64 = g.iter().map(|v| v.norm()).sum();
         for (s, &p) in n.iter().enumerate() {
             crease_row[p as usize] += kl * spread * g[s].norm() * sum;

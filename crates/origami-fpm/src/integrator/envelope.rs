@@ -127,7 +127,7 @@ impl Envelope {
 
     /// Factorises A = L·U in place (Doolittle, row i of L and column i of U together). A
     /// pivot smaller than `floor` × its diagonal entry (a nearly dependent row) is raised to
-    /// it, so the factor stays usable as an approximate inverse.
+    /// it, so the factor stays usable as an approximate inverse; an all-zero row gets pivot 1.
     pub fn factor(&mut self, floor: f64) {
         let n = self.len();
         for i in 0..n {
@@ -150,8 +150,14 @@ impl Envelope {
             for k in fi..i {
                 d -= self.lower[si + k - fi] * self.upper[si + k - fi];
             }
-            let min = floor * a.abs();
-            self.diag[i] = if d.abs() >= min { d } else { min.copysign(d) };
+            // A row of zeros (a bar whose ends are both fixed) gets a unit pivot: its unknown
+            // stays 0 instead of turning the solve into 0/0.
+            let min = if a == 0.0 { 1.0 } else { floor * a.abs() };
+            self.diag[i] = if d.abs() >= min {
+                d
+            } else {
+                min.copysign(if d == 0.0 { 1.0 } else { d })
+            };
         }
     }
 

@@ -1,5 +1,7 @@
 //! Files in and out: scene files, run summaries, crease-pattern pictures.
 
+pub mod fold;
+pub mod mesh;
 pub mod scene;
 pub mod summary;
 pub mod svg;

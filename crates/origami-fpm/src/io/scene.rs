@@ -96,6 +96,8 @@ pub enum PatternKind {
     Resch,
     /// Two equilateral triangles and one crease (validation).
     SimpleFold,
+    /// Any crease pattern from a FOLD file (`path`; `side` = metres per FOLD unit).
+    Fold,
 }
 
 /// `[pattern]`.
@@ -112,6 +114,9 @@ pub struct PatternSpec {
     pub initial_dihedral_deg: Option<f64>,
     /// Resch: how far every Y crease is opened from the degenerate fully folded state, degrees.
     pub opening_deg: Option<f64>,
+    /// Fold: the FOLD file (relative paths are relative to the scene file).
+    #[serde(default)]
+    pub path: Option<String>,
 }
 
 impl Default for PatternSpec {
@@ -122,6 +127,7 @@ impl Default for PatternSpec {
             side: 0.03,
             initial_dihedral_deg: None,
             opening_deg: None,
+            path: None,
         }
     }
 }
@@ -342,7 +348,16 @@ impl Scene {
             path: path.to_path_buf(),
             source,
         })?;
-        Scene::parse(&text, path)
+        let mut scene = Scene::parse(&text, path)?;
+        if let Some(fold) = &scene.pattern.path {
+            let p = Path::new(fold);
+            if p.is_relative() {
+                if let Some(dir) = path.parent() {
+                    scene.pattern.path = Some(dir.join(p).to_string_lossy().into_owned());
+                }
+            }
+        }
+        Ok(scene)
     }
 
     /// Parses and validates scene text; `path` only labels messages.
@@ -390,11 +405,25 @@ impl Scene {
                     ));
                 }
                 not_for("pattern.initial_dihedral_deg", p.initial_dihedral_deg, "resch")?;
+                not_for("pattern.path", p.path.clone(), "resch")?;
                 if let Some(o) = p.opening_deg {
                     range("pattern.opening_deg", o, 0.0, 10.0, "must be in (0, 10] degrees")?;
                 }
             }
+            PatternKind::Fold => {
+                not_for("pattern.loops", p.loops, "fold")?;
+                not_for("pattern.opening_deg", p.opening_deg, "fold")?;
+                not_for("pattern.initial_dihedral_deg", p.initial_dihedral_deg, "fold")?;
+                if p.path.is_none() {
+                    return Err(Error::field(
+                        "pattern.path",
+                        "missing",
+                        "a FOLD pattern needs the path of its .fold file",
+                    ));
+                }
+            }
             PatternKind::SimpleFold => {
+                not_for("pattern.path", p.path.clone(), "simple_fold")?;
                 not_for("pattern.loops", p.loops, "simple_fold")?;
                 not_for("pattern.opening_deg", p.opening_deg, "simple_fold")?;
                 let d = p.initial_dihedral_deg.ok_or_else(|| {

@@ -12,6 +12,9 @@ use nalgebra::Vector3;
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 
+/// Facet creases (edges meant to stay flat) are this many times stiffer than folds.
+pub const FACET_STIFFNESS: f64 = 100.0;
+
 impl Model {
     /// Builds the pattern a scene names and its model.
     pub fn build(scene: &Scene) -> Result<Model> {
@@ -36,6 +39,14 @@ impl Model {
             }
             PatternKind::SimpleFold => {
                 pattern::simple_fold::build(p.side, p.initial_dihedral_deg.unwrap_or(180.0).to_radians())
+            }
+            PatternKind::Fold => {
+                let path = p.path.as_deref().unwrap_or_default();
+                let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+                    path: path.into(),
+                    source,
+                })?;
+                pattern::fold::import(&text, path, p.side)?
             }
         };
         Model::from_pattern(&pattern, scene)
@@ -150,7 +161,11 @@ impl Model {
             crease_length.push((flat[n[1] as usize] - flat[n[2] as usize]).norm());
             let folded = theta_of(&pattern.folded, n);
             let (neutral, k) = match info.kind {
-                CreaseKind::Y | CreaseKind::Fold => (c.neutral_angle_deg.to_radians(), mat.crease_stiffness),
+                CreaseKind::Y | CreaseKind::Fold => (
+                    info.neutral.unwrap_or(c.neutral_angle_deg.to_radians()),
+                    mat.crease_stiffness,
+                ),
+                CreaseKind::Facet => (std::f64::consts::PI, FACET_STIFFNESS * mat.crease_stiffness),
                 CreaseKind::Axis => (
                     c.axis_neutral_angle_deg.map_or(folded, f64::to_radians),
                     c.axis_stiffness.unwrap_or(mat.crease_stiffness),
@@ -319,8 +334,6 @@ impl Model {
     }
 }
 
-/// The locks (wing tips tied into groups that move as one) and supports of a scene, and the
-/// warnings of the Magliozzi rule.
 /// The locks of a scene: which creases, released when, and which tucks they hold.
 struct Locks<'a> {
     crease: &'a [bool],
@@ -328,6 +341,8 @@ struct Locks<'a> {
     tucks: &'a [u32],
 }
 
+/// The locks (wing tips tied into groups that move as one) and supports of a scene, and the
+/// warnings of the Magliozzi rule.
 fn constraints(
     pattern: &Pattern,
     scene: &Scene,
@@ -399,6 +414,17 @@ fn constraints(
         tie_start.push(tied.len() as u32);
         tie_release.push(group_release.get(&r).copied().unwrap_or(f64::INFINITY));
     }
+    // A support on a tied particle holds its whole group (they share one position).
+    let mut pinned = Vec::new();
+    for g in tie_start.windows(2) {
+        let group = &tied[g[0] as usize..g[1] as usize];
+        if group.iter().any(|p| fixed.binary_search(p).is_ok()) {
+            pinned.extend_from_slice(group);
+        }
+    }
+    fixed.extend(pinned);
+    fixed.sort_unstable();
+    fixed.dedup();
     if !locked_tucks.is_empty() {
         let closure = selection::lock_closure(pattern, locked_tucks);
         let extra: Vec<usize> = (0..closure.len())
@@ -406,7 +432,7 @@ fn constraints(
             .collect();
         if closure.iter().all(|&x| x) {
             warnings.push(format!(
-                "the locks constrain every tuck (rule of Magliozzi et al.: a tuck with three locked neighbours is locked): the pattern cannot unfold; tucks also constrained: {extra:?}"
+                "while locked, the locks constrain every tuck (rule of Magliozzi et al.: a tuck with three locked neighbours is locked): the pattern cannot unfold; tucks also constrained: {extra:?}"
             ));
         } else if !extra.is_empty() {
             warnings.push(format!(
@@ -511,10 +537,12 @@ fn contact_model(
         excluded_start.push(flat.len() as u32);
     }
     let energy = 1.01 * (model.stored_energy() + model.initial_strain_energy());
+    let ramped_to = |c: usize| model.crease_ramps.iter().find(|r| r.crease as usize == c).map(|r| r.to);
     let can_close = (0..model.creases()).any(|c| {
         let kl = model.crease_stiffness[c] * model.crease_length[c];
-        let t = model.crease_neutral[c];
-        0.5 * kl * t * t <= energy || 0.5 * kl * (TAU - t) * (TAU - t) <= energy
+        let close = |t: f64| 0.5 * kl * t * t <= energy || 0.5 * kl * (TAU - t) * (TAU - t) <= energy;
+        // A ramp adds energy and moves the neutral angle: its target counts as reachable.
+        close(model.crease_neutral[c]) || ramped_to(c).is_some()
     });
     let cfg = &scene.contact;
     let (hinge, vertex_panel) = match cfg.mode {

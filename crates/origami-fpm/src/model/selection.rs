@@ -168,6 +168,13 @@ pub fn select(pattern: &Pattern, sel: &TuckSelection, field: &str) -> Result<Vec
             out.push(id);
         }
     }
+    if out.is_empty() {
+        return Err(Error::field(
+            field,
+            "…",
+            format!("selects no tuck of this {}-tuck pattern; widen the selection", n),
+        ));
+    }
     Ok(out)
 }
 

@@ -3,6 +3,7 @@
 //! A [`Pattern`] is pure geometry and topology; [`crate::model::Model::build`] turns it and a
 //! scene's material into bars, springs and masses.
 
+pub mod fold;
 pub mod resch;
 pub mod simple_fold;
 
@@ -19,8 +20,11 @@ pub enum CreaseKind {
     Axis,
     /// Resch: tuck half-edge shared with a top triangle (folded at 90°).
     TuckEdge,
-    /// The single crease of the simple fold.
+    /// A crease of the simple fold or of an imported pattern (mountain or valley).
     Fold,
+    /// A facet crease: an edge that should stay flat (FOLD `F`, or added when a polygonal
+    /// face is triangulated); a stiff spring with a flat neutral angle.
+    Facet,
 }
 
 impl CreaseKind {
@@ -31,6 +35,7 @@ impl CreaseKind {
             CreaseKind::Axis => "axis",
             CreaseKind::TuckEdge => "tuck_edge",
             CreaseKind::Fold => "fold",
+            CreaseKind::Facet => "facet",
         }
     }
 }
@@ -53,6 +58,9 @@ pub struct CreaseInfo {
     pub assignment: Assignment,
     /// Tuck the crease belongs to, if any (Resch).
     pub tuck: Option<u32>,
+    /// Neutral angle given by the pattern itself (FOLD `edges_foldAngle`), internal
+    /// convention, rad; `None` takes the scene's.
+    pub neutral: Option<f64>,
 }
 
 /// One tuck of a Resch pattern.

@@ -169,6 +169,7 @@ pub fn build(loops: u32, side: f64, opening: f64, closed: &[(i32, i32)]) -> Resu
                     kind,
                     assignment,
                     tuck: Some(t),
+                    neutral: None,
                 },
             );
             creases.insert(
@@ -177,6 +178,7 @@ pub fn build(loops: u32, side: f64, opening: f64, closed: &[(i32, i32)]) -> Resu
                     kind: CreaseKind::TuckEdge,
                     assignment: Assignment::Mountain,
                     tuck: Some(t),
+                    neutral: None,
                 },
             );
             // The top triangle on the outer side of the half-edge b[k] → b[k1].

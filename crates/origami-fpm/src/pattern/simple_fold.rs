@@ -25,6 +25,7 @@ pub fn build(side: f64, dihedral: f64) -> Pattern {
             kind: CreaseKind::Fold,
             assignment: Assignment::Valley,
             tuck: None,
+            neutral: None,
         },
     );
     Pattern {

@@ -1,0 +1,188 @@
+//! FOLD import and export: round trips, the spec's own examples, and errors that name the field.
+
+use crate::common::resch_paper;
+use origami_fpm::io::fold::fold_json;
+use origami_fpm::io::scene::{PatternKind, PatternSpec, Scene};
+use origami_fpm::pattern::{edge_key, CreaseKind};
+use origami_fpm::{run, Model, NoObserver, State};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("origami-fpm-fold-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn fold_scene(path: &Path, scale: f64) -> Scene {
+    let mut s = Scene {
+        pattern: PatternSpec {
+            kind: PatternKind::Fold,
+            loops: None,
+            side: scale,
+            initial_dihedral_deg: None,
+            opening_deg: None,
+            path: Some(path.to_string_lossy().into_owned()),
+        },
+        ..Scene::default()
+    };
+    s.solver.threads = 1;
+    s
+}
+
+fn import_text(name: &str, text: &str) -> origami_fpm::Result<Model> {
+    let path = tmp(name);
+    std::fs::write(&path, text).unwrap();
+    let mut s = fold_scene(&path, 0.03);
+    s.solver.dt = 1e-6.into();
+    Model::build(&s)
+}
+
+#[test]
+fn export_then_import_gives_the_same_model() {
+    let a = Model::build(&resch_paper(3)).unwrap();
+    let doc = fold_json(&a, &[("start", &a.particle_initial, &a.crease_initial)]);
+    let path = tmp("resch3.fold");
+    std::fs::write(&path, serde_json::to_string(&doc).unwrap()).unwrap();
+    let mut s = fold_scene(&path, 1.0);
+    s.solver = resch_paper(3).solver;
+    let b = Model::build(&s).unwrap();
+    assert_eq!(
+        (a.particles(), a.bars(), a.creases(), a.panels()),
+        (b.particles(), b.bars(), b.creases(), b.panels())
+    );
+    assert_eq!(a.particle_flat, b.particle_flat);
+    assert_eq!(a.particle_initial, b.particle_initial);
+    let index: BTreeMap<(u32, u32), usize> = b
+        .crease_nodes
+        .iter()
+        .enumerate()
+        .map(|(c, n)| (edge_key(n[1], n[2]), c))
+        .collect();
+    for (c, n) in a.crease_nodes.iter().enumerate() {
+        let d = index[&edge_key(n[1], n[2])];
+        assert_eq!(a.crease_assignment[c], b.crease_assignment[d], "crease {c}");
+        assert!(
+            (a.crease_neutral[c] - b.crease_neutral[d]).abs() < 1e-12,
+            "neutral of crease {c}"
+        );
+        assert!(
+            (a.crease_initial[c] - b.crease_initial[d]).abs() < 1e-9,
+            "start angle of crease {c}"
+        );
+        assert!(b.crease_kind[d] == CreaseKind::Fold);
+    }
+    assert_eq!(a.particle_mass, b.particle_mass);
+}
+
+#[test]
+fn the_spec_examples_import_or_are_refused_with_a_reason() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/test-data/fold");
+    for (name, ok) in [
+        ("diagonal-cp.fold", true),
+        ("diagonal-folded.fold", true),
+        ("simple.fold", false),
+        ("box.fold", false),
+        ("squaretwist.fold", false),
+    ] {
+        let path = dir.join(name);
+        if !path.exists() {
+            println!("{name}: not here ({}), skipped", path.display());
+            continue;
+        }
+        let mut s = fold_scene(&path, 0.1);
+        s.solver.dt = 1e-6.into();
+        match Model::build(&s) {
+            Ok(m) => {
+                assert!(ok, "{name} imported");
+                assert_eq!((m.particles(), m.panels(), m.creases()), (4, 2, 1), "{name}");
+                // The diagonal is a valley with fold angle 180: neutral dihedral 0.
+                assert!(m.crease_neutral[0].abs() < 1e-12);
+                println!("{name}: imported, 4 particles, 2 panels, 1 valley crease");
+            }
+            Err(e) => {
+                assert!(!ok, "{name}: {e}");
+                assert!(e.to_string().contains("folded form with no crease pattern"), "{e}");
+                println!("{name}: refused: {e}");
+            }
+        }
+    }
+}
+
+const SQUARE: &str = r#"{"vertices_coords": [[0,0],[1,0],[1,1],[0,1]], "faces_vertices": [[0,1,2,3]]}"#;
+
+#[test]
+fn polygons_are_triangulated_with_stiff_flat_facets() {
+    let m = import_text("square.fold", SQUARE).unwrap();
+    assert_eq!((m.panels(), m.creases(), m.bars()), (2, 1, 5));
+    assert_eq!(m.crease_kind[0], CreaseKind::Facet);
+    assert_eq!(m.crease_neutral[0], std::f64::consts::PI);
+    assert_eq!(m.crease_stiffness[0], 100.0 * 0.102);
+}
+
+#[test]
+fn bad_fold_input_names_the_field_and_index() {
+    let cases = [
+        (r#"{"vertices_coords": [[0,0],[1,0],[0,1]]}"#, "faces_vertices"),
+        (
+            r#"{"vertices_coords": [[0,0],[1,0],[0,1]], "faces_vertices": [[0,1,7]]}"#,
+            "faces_vertices[0][2]",
+        ),
+        (
+            r#"{"vertices_coords": [[0,0],[1,0],[0,null]], "faces_vertices": [[0,1,2]]}"#,
+            "vertices_coords[2]",
+        ),
+        (
+            r#"{"vertices_coords": [[0,0],[1,0],[2,0]], "faces_vertices": [[0,1,2]]}"#,
+            "degenerate",
+        ),
+        (
+            r#"{"vertices_coords": [[0,0],[1,0],[0,1],[1,1],[0,-1]], "faces_vertices": [[0,1,2],[1,3,2],[1,2,4]]}"#,
+            "non-manifold",
+        ),
+        (
+            r#"{"vertices_coords": [[0,0],[1,0],[0,1],[1,1]], "faces_vertices": [[0,1,2],[1,3,2]],
+               "edges_vertices": [[1,2]], "edges_assignment": ["X"]}"#,
+            "edges_assignment[0]",
+        ),
+        (
+            r#"{"vertices_coords": [[0,0],[1,0],[0,1],[1,1]], "faces_vertices": [[0,1,2],[1,3,2]],
+               "edges_vertices": [[1,2]], "edges_assignment": ["C"]}"#,
+            "cut",
+        ),
+        (
+            r#"{"vertices_coords": [[0,0],[1,0],[0,1],[1,1]], "faces_vertices": [[0,1,2],[1,3,2]],
+               "edges_vertices": [[1,2]], "edges_assignment": ["M"], "edges_foldAngle": [90]}"#,
+            "other sign",
+        ),
+        (r#"[1, 2]"#, "JSON object"),
+    ];
+    for (k, (text, needle)) in cases.iter().enumerate() {
+        let err = import_text(&format!("bad{k}.fold"), text).unwrap_err().to_string();
+        println!("{err}");
+        assert!(err.contains(needle), "case {k}: {err}");
+    }
+}
+
+#[test]
+fn an_imported_valley_folds_from_flat_to_its_fold_angle() {
+    // Two triangles, the diagonal a valley with fold angle 90: the dihedral goes to 90°.
+    let text = r#"{"file_spec": 1.1, "frame_classes": ["creasePattern"],
+        "vertices_coords": [[0,0],[1,0],[1,1],[0,1]], "faces_vertices": [[0,1,3],[1,2,3]],
+        "edges_vertices": [[0,1],[1,2],[2,3],[3,0],[3,1]], "edges_assignment": ["B","B","B","B","V"],
+        "edges_foldAngle": [0,0,0,0,90]}"#;
+    let path = tmp("valley.fold");
+    std::fs::write(&path, text).unwrap();
+    let mut s = fold_scene(&path, 0.03);
+    s.solver.t_end = 30.0;
+    let model = Model::build(&s).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    let theta = origami_fpm::analysis::crease_angles(&model, &state)[0].to_degrees();
+    println!(
+        "FOLD valley at 90: final dihedral {theta:.4}° ({:?})",
+        report.stop_reason
+    );
+    assert!((theta - 90.0).abs() < 0.01, "{theta}");
+    assert!(report.energy.balance_error() < 1e-3);
+}
