@@ -186,3 +186,56 @@ fn an_imported_valley_folds_from_flat_to_its_fold_angle() {
     assert!((theta - 90.0).abs() < 0.01, "{theta}");
     assert!(report.energy.balance_error() < 1e-3);
 }
+
+fn miura_scene(keep_folded_frame: bool) -> Scene {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fold/miura.fold");
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&src).unwrap()).unwrap();
+    if !keep_folded_frame {
+        doc.as_object_mut().unwrap().remove("file_frames");
+    }
+    let path = tmp(if keep_folded_frame { "miura-folded.fold" } else { "miura-flat.fold" });
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let mut s = fold_scene(&path, 0.03);
+    s.solver.dt = 1e-3.into();
+    s.solver.mass_scaling = origami_fpm::io::scene::OrAuto::Auto;
+    s.solver.t_end = 200.0;
+    s.solver.rest_tolerance = 1e-8;
+    s
+}
+
+#[test]
+fn the_miura_example_folded_frame_sits_exactly_at_its_fold_angles() {
+    // The start state (the folded frame) measured by our dihedral equals the neutral angles
+    // read from edges_foldAngle: the sign conventions of import and geometry agree.
+    let m = Model::build(&miura_scene(true)).unwrap();
+    let folds: Vec<usize> = (0..m.creases()).filter(|&c| m.crease_kind[c] == CreaseKind::Fold).collect();
+    assert_eq!(folds.len(), 24);
+    let worst = folds
+        .iter()
+        .map(|&c| (m.crease_initial[c] - m.crease_neutral[c]).abs().to_degrees())
+        .fold(0.0, f64::max);
+    println!("Miura folded frame vs its fold angles: largest difference {worst:.2e}°");
+    assert!(worst < 1e-6, "{worst}°");
+    assert!(m.stored_energy() < 1e-12);
+}
+
+#[test]
+fn the_miura_example_folds_from_flat_to_its_fold_angles() {
+    let model = Model::build(&miura_scene(false)).unwrap();
+    assert_eq!(model.panels(), 32, "16 parallelograms, triangulated");
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    let theta = origami_fpm::analysis::crease_angles(&model, &state);
+    let worst = (0..model.creases())
+        .filter(|&c| model.crease_kind[c] == CreaseKind::Fold)
+        .map(|c| (theta[c] - model.crease_neutral[c]).abs().to_degrees())
+        .fold(0.0, f64::max);
+    println!(
+        "Miura from flat: {:?} after {} steps; largest fold-angle error {worst:.4}°, balance {:.2e}",
+        report.stop_reason,
+        report.steps,
+        report.energy.balance_error()
+    );
+    assert_eq!(report.stop_reason, origami_fpm::StopReason::Rest);
+    assert!(worst < 0.5, "{worst}°");
+}
