@@ -40,6 +40,7 @@ pub fn simple_fold(initial_deg: f64, neutral_deg: f64) -> Scene {
             initial_dihedral_deg: Some(initial_deg),
             opening_deg: None,
             path: None,
+            start: None,
         },
         ..Scene::default()
     };

@@ -23,6 +23,7 @@ fn fold_scene(path: &Path, scale: f64) -> Scene {
             initial_dihedral_deg: None,
             opening_deg: None,
             path: Some(path.to_string_lossy().into_owned()),
+            start: None,
         },
         ..Scene::default()
     };
@@ -193,7 +194,11 @@ fn miura_scene(keep_folded_frame: bool) -> Scene {
     if !keep_folded_frame {
         doc.as_object_mut().unwrap().remove("file_frames");
     }
-    let path = tmp(if keep_folded_frame { "miura-folded.fold" } else { "miura-flat.fold" });
+    let path = tmp(if keep_folded_frame {
+        "miura-folded.fold"
+    } else {
+        "miura-flat.fold"
+    });
     std::fs::write(&path, doc.to_string()).unwrap();
     let mut s = fold_scene(&path, 0.03);
     s.solver.dt = 1e-3.into();
@@ -208,7 +213,9 @@ fn the_miura_example_folded_frame_sits_exactly_at_its_fold_angles() {
     // The start state (the folded frame) measured by our dihedral equals the neutral angles
     // read from edges_foldAngle: the sign conventions of import and geometry agree.
     let m = Model::build(&miura_scene(true)).unwrap();
-    let folds: Vec<usize> = (0..m.creases()).filter(|&c| m.crease_kind[c] == CreaseKind::Fold).collect();
+    let folds: Vec<usize> = (0..m.creases())
+        .filter(|&c| m.crease_kind[c] == CreaseKind::Fold)
+        .collect();
     assert_eq!(folds.len(), 24);
     let worst = folds
         .iter()
@@ -238,4 +245,64 @@ fn the_miura_example_folds_from_flat_to_its_fold_angles() {
     );
     assert_eq!(report.stop_reason, origami_fpm::StopReason::Rest);
     assert!(worst < 0.5, "{worst}°");
+}
+
+/// Runs an example scene of examples/fold/ to rest; returns the model and final internal
+/// dihedrals.
+fn run_example(name: &str) -> (Model, Vec<f64>) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../examples/fold/{name}.toml"));
+    let mut scene = Scene::load(&path).unwrap();
+    scene.solver.threads = 1;
+    let model = Model::build(&scene).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    assert_eq!(report.stop_reason, origami_fpm::StopReason::Rest, "{name}");
+    assert!(
+        report.energy.balance_error() < 5e-3,
+        "{name}: {:e}",
+        report.energy.balance_error()
+    );
+    (model.clone(), origami_fpm::analysis::crease_angles(&model, &state))
+}
+
+#[test]
+fn the_square_twist_unfolds_from_hulls_folded_form_to_flat_and_the_waterbomb_base_folds() {
+    let (m, theta) = run_example("squaretwist");
+    assert!(m.stored_energy() > 1e-3, "it starts folded");
+    let worst = theta.iter().map(|t| (t.to_degrees() - 180.0).abs()).fold(0.0, f64::max);
+    println!("square twist: unfolded to within {worst:.4}° of flat");
+    assert!(worst < 0.01);
+    let (m, theta) = run_example("waterbomb");
+    let worst = (0..m.creases())
+        .map(|c| (theta[c] - m.crease_neutral[c]).abs().to_degrees())
+        .fold(0.0, f64::max);
+    println!("waterbomb base: folded from flat to within {worst:.4}° of its fold angles");
+    assert!(worst < 0.5);
+    let (m, theta) = run_example("miura");
+    let worst = (0..m.creases())
+        .filter(|&c| m.crease_kind[c] == CreaseKind::Fold)
+        .map(|c| (theta[c] - m.crease_neutral[c]).abs().to_degrees())
+        .fold(0.0, f64::max);
+    println!("Miura-ori (example scene): folded from flat to within {worst:.4}° of its fold angles");
+    assert!(worst < 0.5);
+}
+
+#[test]
+fn an_origami_simulator_style_file_imports_with_its_folded_frame() {
+    // file_spec 1.1, a crease pattern key frame, and a foldedForm frame that inherits it.
+    let text = r#"{"file_spec": 1.1, "file_creator": "Origami Simulator", "file_classes": ["singleModel"],
+        "frame_classes": ["creasePattern"],
+        "vertices_coords": [[0,0],[1,0],[1,1],[0,1]], "faces_vertices": [[0,1,3],[1,2,3]],
+        "edges_vertices": [[0,1],[1,2],[2,3],[3,0],[3,1]], "edges_assignment": ["B","B","B","B","V"],
+        "edges_foldAngle": [0,0,0,0,90],
+        "file_frames": [{"frame_classes": ["foldedForm"], "frame_inherit": true, "frame_parent": 0,
+            "vertices_coords": [[0,0,0],[1,0,0],[0.5,0.5,0.7071067811865476],[0,1,0]]}]}"#;
+    let m = import_text("simulator.fold", text).unwrap();
+    let start = m.crease_initial[0].to_degrees();
+    println!(
+        "Origami Simulator style: start dihedral {start:.6}°, neutral {:.6}°",
+        m.crease_neutral[0].to_degrees()
+    );
+    assert!((start - 90.0).abs() < 1e-9, "{start}");
+    assert!((m.crease_neutral[0].to_degrees() - 90.0).abs() < 1e-12);
 }

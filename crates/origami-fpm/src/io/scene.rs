@@ -117,6 +117,10 @@ pub struct PatternSpec {
     /// Fold: the FOLD file (relative paths are relative to the scene file).
     #[serde(default)]
     pub path: Option<String>,
+    /// Fold: `"frame"` (default) starts from the file's first 3D folded frame, `"flat"` from
+    /// the flat crease pattern.
+    #[serde(default)]
+    pub start: Option<String>,
 }
 
 impl Default for PatternSpec {
@@ -128,6 +132,7 @@ impl Default for PatternSpec {
             initial_dihedral_deg: None,
             opening_deg: None,
             path: None,
+            start: None,
         }
     }
 }
@@ -406,6 +411,7 @@ impl Scene {
                 }
                 not_for("pattern.initial_dihedral_deg", p.initial_dihedral_deg, "resch")?;
                 not_for("pattern.path", p.path.clone(), "resch")?;
+                not_for("pattern.start", p.start.clone(), "resch")?;
                 if let Some(o) = p.opening_deg {
                     range("pattern.opening_deg", o, 0.0, 10.0, "must be in (0, 10] degrees")?;
                 }
@@ -421,9 +427,15 @@ impl Scene {
                         "a FOLD pattern needs the path of its .fold file",
                     ));
                 }
+                if let Some(start) = &p.start {
+                    if start != "frame" && start != "flat" {
+                        return Err(Error::field("pattern.start", start, "must be \"frame\" or \"flat\""));
+                    }
+                }
             }
             PatternKind::SimpleFold => {
                 not_for("pattern.path", p.path.clone(), "simple_fold")?;
+                not_for("pattern.start", p.start.clone(), "simple_fold")?;
                 not_for("pattern.loops", p.loops, "simple_fold")?;
                 not_for("pattern.opening_deg", p.opening_deg, "simple_fold")?;
                 let d = p.initial_dihedral_deg.ok_or_else(|| {

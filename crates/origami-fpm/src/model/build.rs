@@ -46,7 +46,7 @@ impl Model {
                     path: path.into(),
                     source,
                 })?;
-                pattern::fold::import(&text, path, p.side)?
+                pattern::fold::import(&text, path, p.side, p.start.as_deref() != Some("flat"))?
             }
         };
         Model::from_pattern(&pattern, scene)

@@ -111,8 +111,9 @@ fn triangulate(x: &[Vector3<f64>], poly: &[u32]) -> Option<Vec<[u32; 3]>> {
     Some(out)
 }
 
-/// The pattern of a FOLD document; `source` labels errors, `scale` is m per FOLD unit.
-pub fn import(text: &str, source: &str, scale: f64) -> Result<Pattern> {
+/// The pattern of a FOLD document; `source` labels errors, `scale` is m per FOLD unit;
+/// `from_frame` starts from the first 3D folded frame (if any), else from the flat sheet.
+pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<Pattern> {
     let root: Value = serde_json::from_str(text).map_err(|e| bad(source, format!("not JSON: {e}")))?;
     let root = root
         .as_object()
@@ -326,7 +327,7 @@ pub fn import(text: &str, source: &str, scale: f64) -> Result<Pattern> {
     }
     // The start state: the first folded frame with 3D coordinates of every vertex.
     let mut initial = flat.clone();
-    for frame in &all {
+    for frame in all.iter().filter(|_| from_frame) {
         if !has_class(frame, "foldedForm") {
             continue;
         }
