@@ -56,17 +56,27 @@ impl State {
         }
     }
 
-    /// Moves the ramped neutral angles to time `t` and books the work done on the springs,
-    /// U(θ, θN new) − U(θ, θN old) at the tracked θ.
-    pub fn ramp_neutral(&mut self, model: &Model, t: f64) {
+    /// Moves the ramped neutral angles to time `t`, keeping the previous values in `old`
+    /// (one per ramp) for [`State::book_ramp_work`].
+    pub fn ramp_neutral(&mut self, model: &Model, t: f64, old: &mut Vec<f64>) {
+        old.clear();
         for r in &model.crease_ramps {
             let c = r.crease as usize;
-            let (old, new) = (self.crease_neutral[c], r.at(t));
-            if new != old {
+            old.push(self.crease_neutral[c]);
+            self.crease_neutral[c] = r.at(t);
+        }
+    }
+
+    /// Books the work the last ramp move did on the springs, U(θ, θN new) − U(θ, θN old) at
+    /// the angles θ of the evaluation that followed it (`old` from [`State::ramp_neutral`]).
+    pub fn book_ramp_work(&mut self, model: &Model, old: &[f64]) {
+        for (r, &was) in model.crease_ramps.iter().zip(old) {
+            let c = r.crease as usize;
+            let now = self.crease_neutral[c];
+            if now != was {
                 let kl = model.crease_stiffness[c] * model.crease_length[c];
                 let th = self.crease_theta[c];
-                self.actuation_work += 0.5 * kl * ((th - new).powi(2) - (th - old).powi(2));
-                self.crease_neutral[c] = new;
+                self.actuation_work += 0.5 * kl * ((th - now).powi(2) - (th - was).powi(2));
             }
         }
     }

@@ -18,8 +18,9 @@ use rayon::prelude::*;
 /// Advances `state` by one step of Δt = `model.opt.dt`.
 pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     // 1. Element forces at x_n into their slots (neutral angles at t_n).
-    if !model.crease_ramps.is_empty() {
-        state.ramp_neutral(model, state.time);
+    let ramps = !model.crease_ramps.is_empty();
+    if ramps {
+        state.ramp_neutral(model, state.time, &mut ws.ramp_old);
     }
     let neutral: &[f64] = if state.crease_neutral.is_empty() {
         &model.crease_neutral
@@ -34,6 +35,9 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         &mut state.crease_dir,
         ws,
     );
+    if ramps {
+        state.book_ramp_work(model, &ws.ramp_old);
+    }
 
     // 2. Gather each particle's slots and predict x_{n+1}; without contact the prediction is
     //    final and the velocity v_n = (x_{n+1} − x_{n−1})/(2Δt) is taken in the same pass.
