@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from . import _core
 from .errors import OrigamiError, SceneError, UnstableError
+from .mcap_io import McapResult, load_mcap
 from .runner import Result, run
 from .scene import Scene
 from .sweep import expand, figures, sweep
@@ -26,7 +27,9 @@ __all__ = [
     "Scene",
     "SceneError",
     "UnstableError",
+    "McapResult",
     "expand",
+    "load_mcap",
     "figures",
     "run",
     "sweep",

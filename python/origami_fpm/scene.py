@@ -15,7 +15,7 @@ from typing import Any, Dict, Mapping, Optional
 from . import _core
 from .errors import SceneError
 
-_TABLES = ("pattern", "material", "creases", "solver", "contact")
+_TABLES = ("pattern", "material", "creases", "solver", "contact", "output")
 # Arrays of tables (`[[crease_group]]`, `[[support]]`): an override replaces the whole list.
 _LISTS = ("crease_group", "support")
 

@@ -157,8 +157,23 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
                 .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
             let mut bar = progress::Progress::new(model.opt.t_end, !quiet, interrupted);
-            let report = origami_fpm::run(&model, &mut state, &mut bar).map_err(|e| e.to_string());
+            let mut log = origami_fpm::io::mcap_log::McapLog::from_scene(&model, &scene).map_err(|e| e.to_string())?;
+            if let Some(log) = log.as_mut() {
+                log.start(&model, &state);
+            }
+            let report = match log.as_mut() {
+                Some(log) => origami_fpm::run(&model, &mut state, &mut origami_fpm::Both(&mut bar, log)),
+                None => origami_fpm::run(&model, &mut state, &mut bar),
+            }
+            .map_err(|e| e.to_string());
             bar.finish();
+            if let Some(mut log) = log {
+                // The final state is the last frame, even if it falls between frame times.
+                if let Ok(r) = &report {
+                    log.log(&model, &state, &r.final_energy());
+                }
+                log.finish().map_err(|e| e.to_string())?;
+            }
             let report = report?;
             let json = summary::summary(&model, &state, &report);
             if let Some(path) = summary_path {

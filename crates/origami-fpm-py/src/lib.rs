@@ -251,18 +251,29 @@ fn run<'py>(
     rec.record(&model, &state);
     rec.next = every;
     let t_end = model.opt.t_end;
+    let mut log = origami_fpm::io::mcap_log::McapLog::from_scene(&model, &scene).map_err(|e| to_py(py, e))?;
+    if let Some(log) = log.as_mut() {
+        log.start(&model, &state);
+    }
     let (outcome, raised) = supervised(
         py,
         &stop,
         || {
-            let report = origami_fpm::run(&model, &mut state, &mut rec);
+            let report = match log.as_mut() {
+                Some(log) => origami_fpm::run(&model, &mut state, &mut origami_fpm::Both(&mut rec, log)),
+                None => origami_fpm::run(&model, &mut state, &mut rec),
+            };
             if let Ok(r) = &report {
                 if rec.time.last() != Some(&state.time) {
                     rec.record(&model, &state);
                 }
-                let _ = r;
+                if let Some(log) = log.as_mut() {
+                    log.log(&model, &state, &r.final_energy());
+                }
             }
-            report
+            // Finish the log whatever happened (an interrupted run leaves a complete file).
+            let finished = log.take().map(|l| l.finish());
+            (report, finished)
         },
         |py| match &progress {
             Some(cb) => cb
@@ -271,6 +282,10 @@ fn run<'py>(
             None => Ok(()),
         },
     );
+    let (outcome, finished) = outcome;
+    if let Some(Err(e)) = finished {
+        return Err(to_py(py, e));
+    }
     if let Some(e) = raised {
         return Err(e);
     }

@@ -55,6 +55,21 @@ pub trait Observer: Send {
     fn observe(&mut self, model: &Model, state: &State, sample: &EnergySample) -> Flow;
 }
 
+/// Two observers in turn (e.g. a progress bar and a log); stops if either asks to.
+pub struct Both<'a>(pub &'a mut dyn Observer, pub &'a mut dyn Observer);
+
+impl Observer for Both<'_> {
+    fn observe(&mut self, model: &Model, state: &State, sample: &EnergySample) -> Flow {
+        let a = self.0.observe(model, state, sample);
+        let b = self.1.observe(model, state, sample);
+        if a == Flow::Stop || b == Flow::Stop {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    }
+}
+
 /// An observer that only watches.
 pub struct NoObserver;
 

@@ -1,6 +1,7 @@
 //! Files in and out: scene files, run summaries, crease-pattern pictures.
 
 pub mod fold;
+pub mod mcap_log;
 pub mod mesh;
 pub mod scene;
 pub mod summary;

@@ -34,6 +34,32 @@ pub struct Scene {
     /// `[[support]]`: particles held fixed at their start position.
     #[serde(default)]
     pub support: Vec<Support>,
+    /// `[output]`: logs written while the run goes.
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// `[output]`: an MCAP log for Foxglove (off unless `mcap` is given; costs nothing then).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// The MCAP file to write (relative to the working directory).
+    pub mcap: Option<String>,
+    /// Simulated seconds between logged frames (default 1/60 s: 60 frames per simulated
+    /// second).
+    pub frame_interval: f64,
+    /// Panel colours: `"kind"` (tuck panels / others) or `"tuck"`.
+    pub color_by: String,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            mcap: None,
+            frame_interval: 1.0 / 60.0,
+            color_by: "kind".into(),
+        }
+    }
 }
 
 /// `[[crease_group]]`: the three Y creases of each selected tuck form a group (paper §5.3).
@@ -525,6 +551,14 @@ impl Scene {
         }
         if let Some(m) = self.contact.margin {
             positive("contact.margin", m)?;
+        }
+        positive("output.frame_interval", self.output.frame_interval)?;
+        if self.output.color_by != "kind" && self.output.color_by != "tuck" {
+            return Err(Error::field(
+                "output.color_by",
+                &self.output.color_by,
+                "must be \"kind\" or \"tuck\"",
+            ));
         }
         for (g, group) in self.crease_group.iter().enumerate() {
             if p.kind != PatternKind::Resch {

@@ -1,0 +1,308 @@
+//! MCAP logs that open in Foxglove with no plugin (`[output] mcap = "run.mcap"`): protobuf
+//! messages with the published Foxglove schemas, written by the official SDK through the mcap
+//! crate in zstd-compressed chunks, so a killed run leaves every complete chunk readable.
+//!
+//! Channels (log time = simulated time):
+//! * `/sheet` — `foxglove.SceneUpdate`: one entity `sheet` in frame `world`, a triangle list
+//!   coloured by panel kind (two lists over all particles, in model order, with the index
+//!   triples of the tuck panels and of the others) or by tuck (three points per panel, a
+//!   colour per point).
+//! * `/energy` — the energy terms (J) for Foxglove's plot panel (JSON with a JSON schema).
+//! * `/dihedrals` — every crease's dihedral, the paper's convention in degrees (JSON).
+//!
+//! A metadata record `model` holds the sizes, the panels and the crease table as JSON.
+
+use crate::analysis::crease_angles;
+use crate::analysis::energy::EnergySample;
+use crate::error::Error;
+use crate::model::Model;
+use crate::run::{Flow, Observer};
+use crate::state::State;
+use foxglove::schemas::{Color, Point3, SceneEntity, SceneUpdate, Timestamp, TriangleListPrimitive};
+use foxglove::{
+    Channel, Context, McapCompression, McapWriteOptions, McapWriter, McapWriterHandle, PartialMetadata, RawChannel,
+    Schema,
+};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// JSON schema of the `/energy` messages (J).
+const ENERGY_SCHEMA: &str = r#"{"title": "origami_fpm.Energy", "type": "object", "properties": {
+"stored": {"type": "number"}, "released": {"type": "number"}, "remaining": {"type": "number"},
+"strain": {"type": "number"}, "kinetic": {"type": "number"}, "damping": {"type": "number"},
+"contact": {"type": "number"}, "actuation": {"type": "number"}}}"#;
+
+/// JSON schema of the `/dihedrals` messages (degrees, one per crease).
+const DIHEDRAL_SCHEMA: &str = r#"{"title": "origami_fpm.Dihedrals", "type": "object", "properties": {"deg": {"type": "array", "items": {"type": "number"}}}}"#;
+
+/// Tuck panels' colour (amber) and the others' (blue).
+const TUCK: Color = Color {
+    r: 0.95,
+    g: 0.76,
+    b: 0.31,
+    a: 1.0,
+};
+const OTHER: Color = Color {
+    r: 0.29,
+    g: 0.56,
+    b: 0.85,
+    a: 1.0,
+};
+
+/// An observer that logs frames every `every` simulated seconds.
+pub struct McapLog {
+    path: PathBuf,
+    /// The SDK context that binds the channels to the writer (kept alive with them).
+    _ctx: Arc<Context>,
+    writer: Option<McapWriterHandle<BufWriter<File>>>,
+    sheet: Channel<SceneUpdate>,
+    energy: Arc<RawChannel>,
+    dihedrals: Arc<RawChannel>,
+    /// Colour per panel (`color_by = "tuck"`), or `None`: two lists, tuck panels and others.
+    colors: Option<Vec<Color>>,
+    /// (panels) whether each panel is a tuck panel.
+    in_tuck: Vec<u8>,
+    every: f64,
+    next: f64,
+    /// Frames written so far.
+    pub frames: u64,
+    /// Simulated time of the last frame, s.
+    last: f64,
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    }
+}
+
+impl McapLog {
+    /// Creates `path` (replacing it) and writes the model's metadata.
+    pub fn create(model: &Model, path: &Path, every: f64, by_tuck: bool) -> crate::error::Result<McapLog> {
+        let ctx = Context::new();
+        let options = McapWriteOptions::new()
+            .compression(Some(McapCompression::Zstd))
+            .chunk_size(Some(256 * 1024));
+        let file = File::create(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let writer = McapWriter::with_options(options)
+            .context(&ctx)
+            .create(BufWriter::new(file))
+            .map_err(|e| io_err(path, e))?;
+        let panels = serde_json::to_string(&model.panel_nodes).unwrap_or_default();
+        let creases: Vec<serde_json::Value> = (0..model.creases())
+            .map(|c| {
+                serde_json::json!({
+                    "id": c,
+                    "kind": model.crease_kind[c].name(),
+                    "tuck": model.crease_tuck[c],
+                    "nodes": model.crease_nodes[c],
+                })
+            })
+            .collect();
+        let mut meta = BTreeMap::new();
+        meta.insert("particles".into(), model.particles().to_string());
+        meta.insert("panels".into(), panels);
+        meta.insert("creases".into(), serde_json::to_string(&creases).unwrap_or_default());
+        meta.insert("frame_interval_s".into(), every.to_string());
+        writer.write_metadata("model", meta).map_err(|e| io_err(path, e))?;
+        let in_tuck = crate::io::mesh::panel_in_tuck(model);
+        let panel_tuck = panel_tucks(model);
+        let palette = |k: u32| {
+            let h = (k as f64 * 0.618_034) % 1.0;
+            Color {
+                r: 0.35 + 0.6 * h,
+                g: 0.45 + 0.5 * (1.0 - h),
+                b: 0.9 - 0.6 * h,
+                a: 1.0,
+            }
+        };
+        let colors = by_tuck.then(|| {
+            (0..model.panels())
+                .map(|f| match panel_tuck[f] {
+                    Some(t) => palette(t),
+                    None => Color {
+                        r: 0.8,
+                        g: 0.8,
+                        b: 0.8,
+                        a: 1.0,
+                    },
+                })
+                .collect()
+        });
+        let json_channel = |topic: &str, name: &str, schema: &str| {
+            ctx.channel_builder(topic)
+                .message_encoding("json")
+                .schema(Schema::new(name, "jsonschema", schema.as_bytes().to_vec()))
+                .build_raw()
+                .map_err(|e| io_err(path, e))
+        };
+        let energy = json_channel("/energy", "origami_fpm.Energy", ENERGY_SCHEMA)?;
+        let dihedrals = json_channel("/dihedrals", "origami_fpm.Dihedrals", DIHEDRAL_SCHEMA)?;
+        Ok(McapLog {
+            _ctx: ctx.clone(),
+            path: path.to_path_buf(),
+            writer: Some(writer),
+            sheet: ctx.channel_builder("/sheet").build(),
+            energy,
+            dihedrals,
+            colors,
+            in_tuck,
+            every,
+            next: 0.0,
+            frames: 0,
+            last: f64::NAN,
+        })
+    }
+
+    /// Logs the state as one frame at simulated time `state.time` (once per time).
+    pub fn log(&mut self, model: &Model, state: &State, sample: &EnergySample) {
+        if state.time == self.last {
+            return;
+        }
+        self.last = state.time;
+        let t = (state.time * 1e9).round() as u64;
+        let stamp = Timestamp::new((t / 1_000_000_000) as u32, (t % 1_000_000_000) as u32);
+        let point = |p: u32| {
+            let x = state.position[p as usize];
+            Point3 { x: x.x, y: x.y, z: x.z }
+        };
+        let triangles = match &self.colors {
+            // One colour per panel: three points per panel, a colour per point.
+            Some(colors) => {
+                let mut points = Vec::with_capacity(3 * model.panels());
+                let mut per_point = Vec::with_capacity(3 * model.panels());
+                for (f, tri) in model.panel_nodes.iter().enumerate() {
+                    for &p in tri {
+                        points.push(point(p));
+                        per_point.push(colors[f]);
+                    }
+                }
+                vec![TriangleListPrimitive {
+                    points,
+                    colors: per_point,
+                    ..Default::default()
+                }]
+            }
+            // By kind: every particle once, and two index lists (tuck panels, the others).
+            None => {
+                let points: Vec<Point3> = (0..model.particles() as u32).map(point).collect();
+                [(1u8, TUCK), (0u8, OTHER)]
+                    .into_iter()
+                    .map(|(kind, color)| TriangleListPrimitive {
+                        points: points.clone(),
+                        color: Some(color),
+                        indices: model
+                            .panel_nodes
+                            .iter()
+                            .zip(&self.in_tuck)
+                            .filter(|(_, &k)| k == kind)
+                            .flat_map(|(t, _)| t.iter().copied())
+                            .collect(),
+                        ..Default::default()
+                    })
+                    .collect()
+            }
+        };
+        let update = SceneUpdate {
+            deletions: Vec::new(),
+            entities: vec![SceneEntity {
+                timestamp: Some(stamp),
+                frame_id: "world".into(),
+                id: "sheet".into(),
+                frame_locked: true,
+                triangles,
+                ..Default::default()
+            }],
+        };
+        self.sheet.log_with_time(&update, t);
+        let meta = PartialMetadata { log_time: Some(t) };
+        let e = serde_json::json!({
+            "stored": sample.stored,
+            "released": sample.released,
+            "remaining": sample.remaining,
+            "strain": sample.strain,
+            "kinetic": sample.kinetic,
+            "damping": sample.damping,
+            "contact": sample.contact,
+            "actuation": sample.actuation,
+        });
+        self.energy.log_with_meta(e.to_string().as_bytes(), meta);
+        let deg: Vec<f64> = crease_angles(model, state).iter().map(|a| a.to_degrees()).collect();
+        self.dihedrals
+            .log_with_meta(serde_json::json!({ "deg": deg }).to_string().as_bytes(), meta);
+        self.frames += 1;
+    }
+
+    /// Writes the summary and footer; the file is complete.
+    pub fn finish(mut self) -> crate::error::Result<u64> {
+        if let Some(w) = self.writer.take() {
+            w.close().map_err(|e| io_err(&self.path, e))?;
+        }
+        Ok(self.frames)
+    }
+}
+
+/// (panels) the tuck each panel belongs to, if it borders one of its creases.
+fn panel_tucks(model: &Model) -> Vec<Option<u32>> {
+    let mut edge: BTreeMap<(u32, u32), u32> = BTreeMap::new();
+    for (c, n) in model.crease_nodes.iter().enumerate() {
+        if let Some(t) = model.crease_tuck[c] {
+            if model.crease_kind[c] == crate::pattern::CreaseKind::Y {
+                edge.insert(crate::pattern::edge_key(n[1], n[2]), t);
+            }
+        }
+    }
+    model
+        .panel_nodes
+        .iter()
+        .map(|tri| (0..3).find_map(|k| edge.get(&crate::pattern::edge_key(tri[k], tri[(k + 1) % 3])).copied()))
+        .collect()
+}
+
+impl McapLog {
+    /// Logs the start state (t = 0) as the first frame.
+    pub fn start(&mut self, model: &Model, state: &State) {
+        let stored = model.stored_energy();
+        let sample = EnergySample {
+            stored,
+            remaining: stored,
+            strain: model.initial_strain_energy(),
+            ..EnergySample::default()
+        };
+        self.log(model, state, &sample);
+        self.next = self.every;
+    }
+
+    /// The log a scene asks for (`[output] mcap`), if any.
+    pub fn from_scene(model: &Model, scene: &crate::Scene) -> crate::error::Result<Option<McapLog>> {
+        match &scene.output.mcap {
+            None => Ok(None),
+            Some(path) => McapLog::create(
+                model,
+                Path::new(path),
+                scene.output.frame_interval,
+                scene.output.color_by == "tuck",
+            )
+            .map(Some),
+        }
+    }
+}
+
+impl Observer for McapLog {
+    fn observe(&mut self, model: &Model, state: &State, sample: &EnergySample) -> Flow {
+        if state.time >= self.next - 1e-9 * model.opt.dt {
+            self.log(model, state, sample);
+            while self.next <= state.time + 1e-9 * model.opt.dt {
+                self.next += self.every;
+            }
+        }
+        Flow::Continue
+    }
+}
