@@ -12,11 +12,15 @@ use nalgebra::Vector3;
 /// (creases) dihedral at the state's current positions, on the branch tracked by the run,
 /// internal convention, rad.
 pub fn crease_angles(model: &Model, state: &State) -> Vec<f64> {
-    let x = &state.position;
-    model
-        .crease_nodes
+    crease_angles_at(&model.crease_nodes, &state.position, &state.crease_theta)
+}
+
+/// (creases) dihedrals of creases `nodes` at positions `x`, each on the branch nearest its
+/// tracked angle in `near`, internal convention, rad.
+pub fn crease_angles_at(nodes: &[[u32; 4]], x: &[Vector3<f64>], near: &[f64]) -> Vec<f64> {
+    nodes
         .iter()
-        .zip(&state.crease_theta)
+        .zip(near)
         .map(|(n, &near)| {
             let raw = dihedral(
                 &x[n[0] as usize],

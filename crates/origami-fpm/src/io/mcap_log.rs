@@ -12,7 +12,7 @@
 //!
 //! A metadata record `model` holds the sizes, the panels and the crease table as JSON.
 
-use crate::analysis::crease_angles;
+use crate::analysis::crease_angles_at;
 use crate::analysis::energy::EnergySample;
 use crate::error::Error;
 use crate::model::Model;
@@ -27,7 +27,9 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{sync_channel, SyncSender};
 use std::sync::Arc;
+use std::thread::JoinHandle;
 
 /// JSON schema of the `/energy` messages (J).
 const ENERGY_SCHEMA: &str = r#"{"title": "origami_fpm.Energy", "type": "object", "properties": {
@@ -52,12 +54,21 @@ const OTHER: Color = Color {
     a: 1.0,
 };
 
-/// An observer that logs frames every `every` simulated seconds.
-pub struct McapLog {
-    path: PathBuf,
-    /// The SDK context that binds the channels to the writer (kept alive with them).
+/// One frame on its way to the writer thread.
+struct Frame {
+    /// Log time, ns of simulated time.
+    t: u64,
+    /// (particles) positions, m.
+    x: Vec<nalgebra::Vector3<f64>>,
+    /// (creases) tracked angles, rad.
+    theta: Vec<f64>,
+    sample: EnergySample,
+}
+
+/// What the writer thread owns: the SDK context, channels and writer, and the model's topology.
+struct Writer {
     _ctx: Arc<Context>,
-    writer: Option<McapWriterHandle<BufWriter<File>>>,
+    writer: McapWriterHandle<BufWriter<File>>,
     sheet: Channel<SceneUpdate>,
     energy: Arc<RawChannel>,
     dihedrals: Arc<RawChannel>,
@@ -65,9 +76,20 @@ pub struct McapLog {
     colors: Option<Vec<Color>>,
     /// (panels) whether each panel is a tuck panel.
     in_tuck: Vec<u8>,
+    panels: Vec<[u32; 3]>,
+    crease_nodes: Vec<[u32; 4]>,
+}
+
+/// An observer that logs frames every `every` simulated seconds. Frames are encoded,
+/// compressed and written by a thread of their own, so the run only pays for copying the
+/// positions (the writer thread uses the core a serial run leaves free).
+pub struct McapLog {
+    path: PathBuf,
+    send: Option<SyncSender<Frame>>,
+    thread: Option<JoinHandle<std::result::Result<(), String>>>,
     every: f64,
     next: f64,
-    /// Frames written so far.
+    /// Frames logged so far.
     pub frames: u64,
     /// Simulated time of the last frame, s.
     last: f64,
@@ -81,7 +103,7 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
 }
 
 impl McapLog {
-    /// Creates `path` (replacing it) and writes the model's metadata.
+    /// Creates `path` (replacing it), writes the model's metadata and starts the writer.
     pub fn create(model: &Model, path: &Path, every: f64, by_tuck: bool) -> crate::error::Result<McapLog> {
         let ctx = Context::new();
         let options = McapWriteOptions::new()
@@ -145,15 +167,31 @@ impl McapLog {
         };
         let energy = json_channel("/energy", "origami_fpm.Energy", ENERGY_SCHEMA)?;
         let dihedrals = json_channel("/dihedrals", "origami_fpm.Dihedrals", DIHEDRAL_SCHEMA)?;
-        Ok(McapLog {
-            _ctx: ctx.clone(),
-            path: path.to_path_buf(),
-            writer: Some(writer),
+        let w = Writer {
             sheet: ctx.channel_builder("/sheet").build(),
+            _ctx: ctx,
+            writer,
             energy,
             dihedrals,
             colors,
             in_tuck,
+            panels: model.panel_nodes.clone(),
+            crease_nodes: model.crease_nodes.clone(),
+        };
+        let (send, receive) = sync_channel::<Frame>(64);
+        let thread = std::thread::Builder::new()
+            .name("mcap-writer".into())
+            .spawn(move || {
+                for frame in receive {
+                    w.write(&frame);
+                }
+                w.writer.close().map(|_| ()).map_err(|e| e.to_string())
+            })
+            .map_err(|e| io_err(path, e))?;
+        Ok(McapLog {
+            path: path.to_path_buf(),
+            send: Some(send),
+            thread: Some(thread),
             every,
             next: 0.0,
             frames: 0,
@@ -162,26 +200,52 @@ impl McapLog {
     }
 
     /// Logs the state as one frame at simulated time `state.time` (once per time).
-    pub fn log(&mut self, model: &Model, state: &State, sample: &EnergySample) {
+    pub fn log(&mut self, _model: &Model, state: &State, sample: &EnergySample) {
         if state.time == self.last {
             return;
         }
         self.last = state.time;
-        let t = (state.time * 1e9).round() as u64;
-        let stamp = Timestamp::new((t / 1_000_000_000) as u32, (t % 1_000_000_000) as u32);
+        let frame = Frame {
+            t: (state.time * 1e9).round() as u64,
+            x: state.position.clone(),
+            theta: state.crease_theta.clone(),
+            sample: *sample,
+        };
+        if let Some(send) = &self.send {
+            // A writer that died (disk full, say) reports at finish.
+            let _ = send.send(frame);
+        }
+        self.frames += 1;
+    }
+
+    /// Waits for the writer, which writes the summary and footer: the file is complete.
+    pub fn finish(mut self) -> crate::error::Result<u64> {
+        drop(self.send.take());
+        if let Some(t) = self.thread.take() {
+            t.join()
+                .map_err(|_| io_err(&self.path, "the MCAP writer thread panicked"))?
+                .map_err(|e| io_err(&self.path, e))?;
+        }
+        Ok(self.frames)
+    }
+}
+
+impl Writer {
+    fn write(&self, f: &Frame) {
+        let stamp = Timestamp::new((f.t / 1_000_000_000) as u32, (f.t % 1_000_000_000) as u32);
         let point = |p: u32| {
-            let x = state.position[p as usize];
+            let x = f.x[p as usize];
             Point3 { x: x.x, y: x.y, z: x.z }
         };
         let triangles = match &self.colors {
             // One colour per panel: three points per panel, a colour per point.
             Some(colors) => {
-                let mut points = Vec::with_capacity(3 * model.panels());
-                let mut per_point = Vec::with_capacity(3 * model.panels());
-                for (f, tri) in model.panel_nodes.iter().enumerate() {
+                let mut points = Vec::with_capacity(3 * self.panels.len());
+                let mut per_point = Vec::with_capacity(3 * self.panels.len());
+                for (k, tri) in self.panels.iter().enumerate() {
                     for &p in tri {
                         points.push(point(p));
-                        per_point.push(colors[f]);
+                        per_point.push(colors[k]);
                     }
                 }
                 vec![TriangleListPrimitive {
@@ -192,14 +256,14 @@ impl McapLog {
             }
             // By kind: every particle once, and two index lists (tuck panels, the others).
             None => {
-                let points: Vec<Point3> = (0..model.particles() as u32).map(point).collect();
+                let points: Vec<Point3> = (0..f.x.len() as u32).map(point).collect();
                 [(1u8, TUCK), (0u8, OTHER)]
                     .into_iter()
                     .map(|(kind, color)| TriangleListPrimitive {
                         points: points.clone(),
                         color: Some(color),
-                        indices: model
-                            .panel_nodes
+                        indices: self
+                            .panels
                             .iter()
                             .zip(&self.in_tuck)
                             .filter(|(_, &k)| k == kind)
@@ -221,31 +285,26 @@ impl McapLog {
                 ..Default::default()
             }],
         };
-        self.sheet.log_with_time(&update, t);
-        let meta = PartialMetadata { log_time: Some(t) };
+        self.sheet.log_with_time(&update, f.t);
+        let meta = PartialMetadata { log_time: Some(f.t) };
+        let s = &f.sample;
         let e = serde_json::json!({
-            "stored": sample.stored,
-            "released": sample.released,
-            "remaining": sample.remaining,
-            "strain": sample.strain,
-            "kinetic": sample.kinetic,
-            "damping": sample.damping,
-            "contact": sample.contact,
-            "actuation": sample.actuation,
+            "stored": s.stored,
+            "released": s.released,
+            "remaining": s.remaining,
+            "strain": s.strain,
+            "kinetic": s.kinetic,
+            "damping": s.damping,
+            "contact": s.contact,
+            "actuation": s.actuation,
         });
         self.energy.log_with_meta(e.to_string().as_bytes(), meta);
-        let deg: Vec<f64> = crease_angles(model, state).iter().map(|a| a.to_degrees()).collect();
+        let deg: Vec<f64> = crease_angles_at(&self.crease_nodes, &f.x, &f.theta)
+            .iter()
+            .map(|a| a.to_degrees())
+            .collect();
         self.dihedrals
             .log_with_meta(serde_json::json!({ "deg": deg }).to_string().as_bytes(), meta);
-        self.frames += 1;
-    }
-
-    /// Writes the summary and footer; the file is complete.
-    pub fn finish(mut self) -> crate::error::Result<u64> {
-        if let Some(w) = self.writer.take() {
-            w.close().map_err(|e| io_err(&self.path, e))?;
-        }
-        Ok(self.frames)
     }
 }
 
