@@ -39,9 +39,10 @@ test:
 	      END {printf "tests: %d passed, %d failed\n", p, f}' .test.log
 	@rm -f .test.log
 
-# Criterion benchmarks of one time step.
+# Criterion benchmarks: one time step; what MCAP logging costs a run.
 bench:
 	$(CARGO) bench --bench step
+	$(CARGO) bench --bench mcap
 
 # The speed-accuracy study: docs/tradeoff.{md,csv,svg}.
 tradeoff:
