@@ -21,20 +21,6 @@ def _figure(**kw: Any) -> Any:
     return Figure(**kw)
 
 
-def _panel_kinds(result: Result) -> Tuple[np.ndarray, np.ndarray]:
-    """(panels,) whether each panel belongs to a tuck, and (panels,) its tuck id or -1."""
-    index: Dict[Tuple[int, ...], int] = {tuple(sorted(p)): n for n, p in enumerate(result.panels.tolist())}
-    tuck = np.full(len(index), -1, dtype=np.int64)
-    for c, (i, j, k, l) in enumerate(result.crease_nodes.tolist()):
-        if result.crease_kind[c] != "y":
-            continue
-        for tri in ((i, j, k), (l, k, j)):
-            n = index.get(tuple(sorted(tri)))
-            if n is not None:
-                tuck[n] = result.crease_tuck[c]
-    return tuck >= 0, tuck
-
-
 def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Optional[str] = None) -> Any:
     """The folded shape at ``frame``: panels coloured by ``"kind"`` (top triangles / tuck
     panels) or by ``"tuck"`` (one colour per tuck, top triangles grey)."""
@@ -42,7 +28,8 @@ def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Option
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     x = result.positions[frame] * 1e3
-    in_tuck, tuck = _panel_kinds(result)
+    tuck = result.panel_tuck
+    in_tuck = tuck >= 0
     if color_by == "kind":
         colours: List[Any] = ["#f2c14e" if t else "#4a90d9" for t in in_tuck]
     elif color_by == "tuck":

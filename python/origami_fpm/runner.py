@@ -34,6 +34,7 @@ class Result:
         crease_locked: (creases,) bool, the creases a ``[[crease_group]]`` lock holds.
         crease_nodes: (creases, 4) particles (i, j, k, l): hinge j-k, wing tips i and l.
         panels: (panels, 3) particle indices of each triangle.
+        panel_tuck: (panels,) the tuck of each tuck panel (bordering a Y crease), -1 otherwise.
         flat_positions: (particles, 3) the flat crease pattern, m.
         top_vertex_particles: (tucks, 3) the particles averaged into each vertex of the
             top-surface mesh (a tuck's three edge midpoints); empty without tucks.
@@ -52,6 +53,7 @@ class Result:
     crease_locked: np.ndarray
     crease_nodes: np.ndarray
     panels: np.ndarray
+    panel_tuck: np.ndarray
     flat_positions: np.ndarray
     top_vertex_particles: np.ndarray
     top_faces: np.ndarray

@@ -221,21 +221,11 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             for w in &model.warnings {
                 eprintln!("warning: {w}");
             }
-            let dt = critical_dt(&model);
             if json {
-                let out = serde_json::json!({
-                    "model": summary::model_sizes(&model),
-                    "dt": model.opt.dt,
-                    "dt_critical": dt.value,
-                    "dt_critical_bars": dt.bars,
-                    "dt_critical_creases": dt.creases,
-                    "dt_critical_damping": dt.damping,
-                    "mass_scaling": model.opt.mass_scaling,
-                    "bars": model.opt.bars.name(),
-                    "stored_energy": model.stored_energy(),
-                });
+                let out = summary::check_json(&model);
                 say!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
             } else {
+                let dt = critical_dt(&model);
                 let kind = match scene.pattern.kind {
                     PatternKind::Resch => {
                         format!("resch, {} loops", scene.pattern.loops.unwrap_or(1))

@@ -9,9 +9,8 @@
 use numpy::{IntoPyArray, PyArrayMethods};
 use origami_fpm::analysis::crease_angles;
 use origami_fpm::analysis::energy::EnergySample;
-use origami_fpm::integrator::critical_dt;
 use origami_fpm::io::summary;
-use origami_fpm::{Error, Flow, Model, Observer, RunReport, Scene, State};
+use origami_fpm::{Error, Flow, FrameClock, Model, Observer, RunReport, Scene, State};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -128,26 +127,13 @@ fn load_scene(py: Python<'_>, path: &str) -> PyResult<String> {
 fn check(py: Python<'_>, json: &str) -> PyResult<String> {
     let scene = scene_from_json(py, json)?;
     let model = Model::build(&scene).map_err(|e| to_py(py, e))?;
-    let c = critical_dt(&model);
-    let out = serde_json::json!({
-        "model": summary::model_sizes(&model),
-        "dt": model.opt.dt,
-        "dt_critical": c.value,
-        "dt_critical_bars": c.bars,
-        "dt_critical_creases": c.creases,
-        "dt_critical_damping": c.damping,
-        "mass_scaling": model.opt.mass_scaling,
-        "bars": model.opt.bars.name(),
-        "stored_energy": model.stored_energy(),
-    });
-    Ok(out.to_string())
+    Ok(summary::check_json(&model).to_string())
 }
 
 /// Records frames (positions and dihedrals) every `every` seconds of simulated time, and
 /// stops when asked to from the waiting thread.
 struct Recorder<'a> {
-    every: f64,
-    next: f64,
+    clock: FrameClock,
     time: Vec<f64>,
     positions: Vec<f64>,
     dihedral_deg: Vec<f64>,
@@ -168,11 +154,8 @@ impl Recorder<'_> {
 
 impl Observer for Recorder<'_> {
     fn observe(&mut self, model: &Model, state: &State, _: &EnergySample) -> Flow {
-        if state.time >= self.next - 1e-9 * model.opt.dt {
+        if self.clock.due(state.time, model.opt.dt) {
             self.record(model, state);
-            while self.next <= state.time + 1e-9 * model.opt.dt {
-                self.next += self.every;
-            }
         }
         self.now.store(state.time.to_bits(), Ordering::Relaxed);
         if self.stop.load(Ordering::Relaxed) {
@@ -239,9 +222,9 @@ fn run<'py>(
     let stop = AtomicBool::new(false);
     let now = AtomicU64::new(0f64.to_bits());
     let mut state = State::new(&model);
+    // The start state is the first frame; the next is `every` later.
     let mut rec = Recorder {
-        every,
-        next: 0.0,
+        clock: FrameClock::new(every, every),
         time: Vec::new(),
         positions: Vec::new(),
         dihedral_deg: Vec::new(),
@@ -249,7 +232,6 @@ fn run<'py>(
         now: &now,
     };
     rec.record(&model, &state);
-    rec.next = every;
     let t_end = model.opt.t_end;
     let mut log = origami_fpm::io::mcap_log::McapLog::from_scene(&model, &scene).map_err(|e| to_py(py, e))?;
     if let Some(log) = log.as_mut() {
@@ -338,6 +320,10 @@ fn result_dict<'py>(
     d.set_item("crease_locked", locked.into_pyarray(py))?;
     let nodes: Vec<i64> = model.crease_nodes.iter().flatten().map(|&p| p as i64).collect();
     d.set_item("crease_nodes", nodes.into_pyarray(py).reshape([nc, 4])?)?;
+    d.set_item(
+        "panel_tuck",
+        opt(&origami_fpm::io::mesh::panel_tucks(model)).into_pyarray(py),
+    )?;
     let panels: Vec<i64> = model.panel_nodes.iter().flatten().map(|&p| p as i64).collect();
     d.set_item("panels", panels.into_pyarray(py).reshape([model.panels(), 3])?)?;
     let flat: Vec<f64> = model.particle_flat.iter().flat_map(|p| [p.x, p.y, p.z]).collect();

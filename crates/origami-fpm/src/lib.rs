@@ -24,5 +24,5 @@ pub mod state;
 pub use error::{Error, Result};
 pub use io::scene::Scene;
 pub use model::Model;
-pub use run::{run, Both, Flow, NoObserver, Observer, RunReport, StopReason};
+pub use run::{run, Both, Flow, FrameClock, NoObserver, Observer, RunReport, StopReason};
 pub use state::State;

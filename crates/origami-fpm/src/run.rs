@@ -55,6 +55,35 @@ pub trait Observer: Send {
     fn observe(&mut self, model: &Model, state: &State, sample: &EnergySample) -> Flow;
 }
 
+/// Which samples are frames: one every `every` simulated seconds, the first at `next`
+/// (shared by the observers that record or log frames).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameClock {
+    /// Simulated seconds between frames.
+    pub every: f64,
+    /// Time of the next frame, s.
+    pub next: f64,
+}
+
+impl FrameClock {
+    /// Frames every `every` s from `first`.
+    pub fn new(every: f64, first: f64) -> FrameClock {
+        FrameClock { every, next: first }
+    }
+
+    /// Whether the sample at `time` is a frame (allowing rounding of a part of a step `dt`);
+    /// if so, moves on to the next frame time after it.
+    pub fn due(&mut self, time: f64, dt: f64) -> bool {
+        if time < self.next - 1e-9 * dt {
+            return false;
+        }
+        while self.next <= time + 1e-9 * dt {
+            self.next += self.every;
+        }
+        true
+    }
+}
+
 /// Two observers in turn (e.g. a progress bar and a log); stops if either asks to.
 pub struct Both<'a>(pub &'a mut dyn Observer, pub &'a mut dyn Observer);
 
@@ -196,16 +225,10 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
             .sum();
         first.remaining + first.strain + kinetic
     };
-    let last_event = model.last_event();
-    // Lock releases and ramp ends, in time order: the rest check starts afresh after each.
-    let mut events: Vec<f64> = model
-        .constraints
-        .iter()
-        .flat_map(|c| c.tie_release.iter().copied())
-        .chain(model.crease_ramps.iter().map(|r| r.t1))
-        .filter(|t| t.is_finite())
-        .collect();
-    events.sort_by(f64::total_cmp);
+    // Lock releases and ramp ends, in time order: the rest check starts afresh after each,
+    // and no rest is declared before the last.
+    let events = model.scheduled_events();
+    let last_event = events.last().copied().unwrap_or(0.0);
     let mut next_event = 0;
     let mut good = state.clone();
     let mut peak_strain: f64 = 0.0;

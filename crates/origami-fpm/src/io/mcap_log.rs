@@ -16,7 +16,7 @@ use crate::analysis::crease_angles_at;
 use crate::analysis::energy::EnergySample;
 use crate::error::Error;
 use crate::model::Model;
-use crate::run::{Flow, Observer};
+use crate::run::{Flow, FrameClock, Observer};
 use crate::state::State;
 use foxglove::schemas::{Color, Point3, SceneEntity, SceneUpdate, Timestamp, TriangleListPrimitive};
 use foxglove::{
@@ -87,8 +87,7 @@ pub struct McapLog {
     path: PathBuf,
     send: Option<SyncSender<Frame>>,
     thread: Option<JoinHandle<std::result::Result<(), String>>>,
-    every: f64,
-    next: f64,
+    clock: FrameClock,
     /// Frames logged so far.
     pub frames: u64,
     /// Simulated time of the last frame, s.
@@ -134,8 +133,8 @@ impl McapLog {
         meta.insert("creases".into(), serde_json::to_string(&creases).unwrap_or_default());
         meta.insert("frame_interval_s".into(), every.to_string());
         writer.write_metadata("model", meta).map_err(|e| io_err(path, e))?;
-        let in_tuck = crate::io::mesh::panel_in_tuck(model);
-        let panel_tuck = panel_tucks(model);
+        let panel_tuck = crate::io::mesh::panel_tucks(model);
+        let in_tuck: Vec<u8> = panel_tuck.iter().map(|t| t.is_some() as u8).collect();
         let palette = |k: u32| {
             let h = (k as f64 * 0.618_034) % 1.0;
             Color {
@@ -192,8 +191,7 @@ impl McapLog {
             path: path.to_path_buf(),
             send: Some(send),
             thread: Some(thread),
-            every,
-            next: 0.0,
+            clock: FrameClock::new(every, 0.0),
             frames: 0,
             last: f64::NAN,
         })
@@ -308,23 +306,6 @@ impl Writer {
     }
 }
 
-/// (panels) the tuck each panel belongs to, if it borders one of its creases.
-fn panel_tucks(model: &Model) -> Vec<Option<u32>> {
-    let mut edge: BTreeMap<(u32, u32), u32> = BTreeMap::new();
-    for (c, n) in model.crease_nodes.iter().enumerate() {
-        if let Some(t) = model.crease_tuck[c] {
-            if model.crease_kind[c] == crate::pattern::CreaseKind::Y {
-                edge.insert(crate::pattern::edge_key(n[1], n[2]), t);
-            }
-        }
-    }
-    model
-        .panel_nodes
-        .iter()
-        .map(|tri| (0..3).find_map(|k| edge.get(&crate::pattern::edge_key(tri[k], tri[(k + 1) % 3])).copied()))
-        .collect()
-}
-
 impl McapLog {
     /// Logs the start state (t = 0) as the first frame.
     pub fn start(&mut self, model: &Model, state: &State) {
@@ -336,7 +317,7 @@ impl McapLog {
             ..EnergySample::default()
         };
         self.log(model, state, &sample);
-        self.next = self.every;
+        self.clock.next = self.clock.every;
     }
 
     /// The log a scene asks for (`[output] mcap`), if any.
@@ -356,11 +337,8 @@ impl McapLog {
 
 impl Observer for McapLog {
     fn observe(&mut self, model: &Model, state: &State, sample: &EnergySample) -> Flow {
-        if state.time >= self.next - 1e-9 * model.opt.dt {
+        if self.clock.due(state.time, model.opt.dt) {
             self.log(model, state, sample);
-            while self.next <= state.time + 1e-9 * model.opt.dt {
-                self.next += self.every;
-            }
         }
         Flow::Continue
     }

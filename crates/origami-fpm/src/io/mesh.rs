@@ -19,19 +19,25 @@ pub fn obj(model: &Model, x: &[Vector3<f64>]) -> String {
     s
 }
 
-/// Per panel: 1 if it borders a Y crease (a tuck panel of a Resch pattern), else 0.
-pub fn panel_in_tuck(model: &Model) -> Vec<u8> {
-    let mut tuck_edge = std::collections::BTreeSet::new();
+/// (panels) the tuck of each panel that borders one of its Y creases (a tuck panel of a
+/// Resch pattern), `None` for the others.
+pub fn panel_tucks(model: &Model) -> Vec<Option<u32>> {
+    let mut edge = std::collections::BTreeMap::new();
     for (c, n) in model.crease_nodes.iter().enumerate() {
-        if model.crease_kind[c] == CreaseKind::Y {
-            tuck_edge.insert(crate::pattern::edge_key(n[1], n[2]));
+        if let (CreaseKind::Y, Some(t)) = (model.crease_kind[c], model.crease_tuck[c]) {
+            edge.insert(crate::pattern::edge_key(n[1], n[2]), t);
         }
     }
     model
         .panel_nodes
         .iter()
-        .map(|t| (0..3).any(|k| tuck_edge.contains(&crate::pattern::edge_key(t[k], t[(k + 1) % 3]))) as u8)
+        .map(|t| (0..3).find_map(|k| edge.get(&crate::pattern::edge_key(t[k], t[(k + 1) % 3])).copied()))
         .collect()
+}
+
+/// Per panel: 1 if it borders a Y crease (a tuck panel of a Resch pattern), else 0.
+pub fn panel_in_tuck(model: &Model) -> Vec<u8> {
+    panel_tucks(model).iter().map(|t| t.is_some() as u8).collect()
 }
 
 /// Legacy VTK text of the panels at positions `x` (m): cell fields `panel_kind` (1 = tuck

@@ -19,6 +19,23 @@ pub fn model_sizes(model: &Model) -> Value {
     })
 }
 
+/// What `origami-fpm check --json` prints: model sizes, the time step and the critical steps,
+/// the bar mode, the mass scaling and the stored energy.
+pub fn check_json(model: &Model) -> Value {
+    let c = critical_dt(model);
+    json!({
+        "model": model_sizes(model),
+        "dt": model.opt.dt,
+        "dt_critical": c.value,
+        "dt_critical_bars": c.bars,
+        "dt_critical_creases": c.creases,
+        "dt_critical_damping": c.damping,
+        "mass_scaling": model.opt.mass_scaling,
+        "bars": model.opt.bars.name(),
+        "stored_energy": model.stored_energy(),
+    })
+}
+
 /// The full summary of a finished run (for an unstable run: of its last good sample, plus
 /// `solver.instability`).
 pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {

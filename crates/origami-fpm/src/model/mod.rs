@@ -181,16 +181,18 @@ impl Model {
     pub fn tucks(&self) -> usize {
         self.tuck_ring.len()
     }
-    /// The time of the last scheduled change (a lock release or the end of a ramp), s; 0 if
-    /// none. A run does not stop at rest before it.
-    pub fn last_event(&self) -> f64 {
-        let releases = self
+    /// The times of the scheduled changes (lock releases, ends of ramps), sorted, s. A run
+    /// does not stop at rest before the last.
+    pub fn scheduled_events(&self) -> Vec<f64> {
+        let mut events: Vec<f64> = self
             .constraints
             .iter()
-            .flat_map(|c| c.tie_release.iter())
-            .filter(|r| r.is_finite());
-        let ramps = self.crease_ramps.iter().map(|r| &r.t1);
-        releases.chain(ramps).fold(0.0, |a, &b| a.max(b))
+            .flat_map(|c| c.tie_release.iter().copied())
+            .chain(self.crease_ramps.iter().map(|r| r.t1))
+            .filter(|t| t.is_finite())
+            .collect();
+        events.sort_by(f64::total_cmp);
+        events
     }
 
     /// Whether bar forces are computed (elastic bars); rigid bars are constraints instead.
