@@ -69,12 +69,12 @@ impl Observer for Watch {
         if self.seen % self.every == 0 {
             self.frames += 1;
         }
-        if self.asym.is_none() && std::env::var_os("TRACK_D3").is_some() {
-            {
-                let d = symmetry_deviation(model, &state.crease_theta);
-                if d > 1e-9 {
-                    self.asym = Some((state.time, d));
-                }
+        if std::env::var_os("TRACK_D3").is_some() {
+            let d = symmetry_deviation(model, &state.crease_theta);
+            let next = self.asym.map_or(1e-9, |(_, a)| a * 10.0);
+            if d > next && next < 1.0 {
+                println!("  D3 {d:.2e} at t={:.4}", state.time);
+                self.asym = Some((state.time, next));
             }
         }
         if self.seen % self.every == 0 {
@@ -427,7 +427,10 @@ fn contact_matrix_report() {
         };
         if f[1] != "paper" {
             scene.solver.t_end = f.get(3).map_or(0.1, |t| t.parse().unwrap());
-            scene.solver.sample_interval = 1e-4;
+            scene.solver.sample_interval = std::env::var("SAMPLE")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(1e-4);
         } else {
             scene.solver.t_end = f.get(3).map_or(60.0, |t| t.parse().unwrap());
             if std::env::var_os("TRACK_D3").is_some() {
@@ -440,10 +443,20 @@ fn contact_matrix_report() {
             ContactMode::Auto
         };
         scene.creases.neutral_angle_deg = neutral;
+        if let Some(o) = std::env::var("OPENING").ok().and_then(|v| v.parse::<f64>().ok()) {
+            scene.pattern.opening_deg = Some(o);
+        }
+        if let Some(dt) = std::env::var("DT").ok().and_then(|v| v.parse::<f64>().ok()) {
+            scene.solver.dt = dt.into();
+        }
         let model = Model::build(&scene).unwrap();
         let mut state = State::new(&model);
         let side = scene.pattern.side;
-        let mut watch = Watch::new(5, 1e-9 * side);
+        let every = std::env::var("WATCH_EVERY")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(5);
+        let mut watch = Watch::new(every, 1e-9 * side);
         let started = std::time::Instant::now();
         let report = run(&model, &mut state, &mut watch).unwrap();
         let wall = started.elapsed().as_secs_f64();

@@ -72,6 +72,14 @@ pub struct ContactModel {
     pub tolerance: f64,
     /// Most detection–correction passes per step.
     pub max_passes: usize,
+    /// Vertex–vertex layer (runs with layer b): particle pairs sharing no panel that start
+    /// closer than `pair_radius`, sorted.
+    pub vertex_pairs: Vec<[u32; 2]>,
+    /// (vertex pairs) least distance each pair keeps: half its initial distance, m.
+    pub vertex_gap: Vec<f64>,
+    /// Initial distance below which two particles count as near-coincident (1% of the
+    /// shortest bar), m.
+    pub pair_radius: f64,
     /// (creases) panel holding (i, j, k) and panel holding (l, k, j).
     pub crease_panels: Vec<[u32; 2]>,
     /// (particles + 1) CSR offsets into `excluded`.
@@ -134,6 +142,8 @@ enum Event {
     /// Candidate k's vertex, not yet clear of its panel's plane, entered the panel in the
     /// plane through the edge opposite corner m.
     InPlane(u32, u8),
+    /// Vertex pair k came closer than its least distance.
+    Vertex(u32),
 }
 
 impl ContactWorkspace {
@@ -208,6 +218,7 @@ pub fn resolve(
         if cm.vertex_panel {
             detect_pairs(model, cm, x0, x1, scan, cw, &mut events);
             detect_edges(model, cm, x0, x1, scan, cw, &mut events);
+            detect_vertices(cm, x1, cw, &mut events);
         }
         cw.events = events;
         if cw.events.is_empty() {
@@ -218,7 +229,7 @@ pub fn resolve(
             out.residual = cw
                 .events
                 .iter()
-                .map(|e| depth(model, x1, theta0, &cw.list, e))
+                .map(|e| depth(model, cm, x1, theta0, &cw.list, e))
                 .fold(0.0, f64::max);
             break;
         }
@@ -235,7 +246,7 @@ pub fn resolve(
         for _ in 0..REFINE {
             let mut again = false;
             for k in 0..cw.events.len() {
-                if depth(model, x1, theta0, &cw.list, &cw.events[k]) > cm.tolerance {
+                if depth(model, cm, x1, theta0, &cw.list, &cw.events[k]) > cm.tolerance {
                     apply(model, cm, x0, x1, theta0, cw, k);
                     again = true;
                 }
@@ -429,6 +440,15 @@ fn detect_pairs(
     }
 }
 
+fn detect_vertices(cm: &ContactModel, x1: &[Vector3<f64>], cw: &ContactWorkspace, events: &mut Vec<Event>) {
+    for (k, (&[a, b], &gap)) in cm.vertex_pairs.iter().zip(&cm.vertex_gap).enumerate() {
+        let (a, b) = (a as usize, b as usize);
+        if cw.check(&[a, b]) && (x1[b] - x1[a]).norm() < gap - cm.tolerance {
+            events.push(Event::Vertex(k as u32));
+        }
+    }
+}
+
 /// Unit normal of two edges' directions and the signed distance between their lines along
 /// it, n·(q0 − p0); (0, 0) for parallel edges.
 fn edge_separation(x: &[Vector3<f64>], p: [u32; 2], q: [u32; 2]) -> (Vector3<f64>, f64) {
@@ -524,8 +544,12 @@ fn detect_edges(
 }
 
 /// Penetration depth of an event at positions x, m.
-fn depth(model: &Model, x: &[Vector3<f64>], theta0: &[f64], list: &CandidateList, e: &Event) -> f64 {
+fn depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], theta0: &[f64], list: &CandidateList, e: &Event) -> f64 {
     match *e {
+        Event::Vertex(k) => {
+            let [a, b] = cm.vertex_pairs[k as usize].map(|p| p as usize);
+            (cm.vertex_gap[k as usize] - (x[b] - x[a]).norm()).max(0.0)
+        }
         Event::Hinge(c) => {
             let gap = hinge_gap(model, c as usize, x).0;
             if theta0[c as usize] < FRAC_PI_2 {
@@ -605,6 +629,16 @@ fn apply(
             let (edge, depth, t) = in_plane_gap(x1, cand.vertex, tri, m, cm.tolerance);
             let (i, j) = (tri[(m as usize + 1) % 3], tri[(m as usize + 2) % 3]);
             response::push(cw, &[(cand.vertex, 1.0)], &[(i, 1.0 - t), (j, t)], edge * depth);
+        }
+        Event::Vertex(k) => {
+            // The two apart along their line, to the least distance (plus 2·tolerance).
+            let [a, b] = cm.vertex_pairs[k as usize];
+            let r = x1[b as usize] - x1[a as usize];
+            let d = r.norm();
+            if d > 0.0 {
+                let gap = r / d * (d - cm.vertex_gap[k as usize] - 2.0 * cm.tolerance);
+                response::push(cw, &[(b, 1.0)], &[(a, 1.0)], gap);
+            }
         }
         Event::Edge(k, s, u) => {
             let cand = cw.list.edge_candidates[k as usize];
