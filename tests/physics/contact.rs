@@ -77,6 +77,35 @@ impl Observer for Watch {
                 self.asym = Some((state.time, next));
             }
         }
+        if let Ok(spec) = std::env::var("TRACE_PANELS") {
+            let ids: Vec<usize> = spec.split(',').filter_map(|v| v.parse().ok()).collect();
+            let (t0, t1) = (ids[2] as f64 * 1e-4, ids[3] as f64 * 1e-4);
+            if state.time >= t0 && state.time <= t1 {
+                let x = &state.position;
+                let (pa, pb) = (model.panel_nodes[ids[0]], model.panel_nodes[ids[1]]);
+                let tri = |n: [u32; 3]| n.map(|v| x[v as usize]);
+                let ta = tri(pa);
+                let nrm = (ta[1] - ta[0]).cross(&(ta[2] - ta[0])).normalize();
+                let dist: Vec<String> = pb
+                    .iter()
+                    .map(|&v| format!("{v}:{:+.3e}", nrm.dot(&(x[v as usize] - ta[0]))))
+                    .collect();
+                let pts: Vec<String> = pa
+                    .iter()
+                    .chain(&pb)
+                    .map(|&v| {
+                        let y = x[v as usize] * 1e3;
+                        format!("{v}({:.3},{:.3},{:.3})", y.x, y.y, y.z)
+                    })
+                    .collect();
+                println!(
+                    "  t={:.5} B-from-A-plane {} | {}",
+                    state.time,
+                    dist.join(" "),
+                    pts.join(" ")
+                );
+            }
+        }
         if self.seen % self.every == 0 {
             for p in penetrations(model, state, self.tol) {
                 if self.first.is_none() {
@@ -332,23 +361,33 @@ fn three_loops_unfold_without_penetration_in_the_papers_regime() {
     }
 }
 
-#[test]
-fn four_loops_unfold_without_penetration_in_the_papers_regime() {
-    // The 4-loop pattern has boundary top triangles that start coplanar with nearly coincident
-    // free edges, and fins whose corners nearly touch other top triangles: before the joint
-    // solve, the in-plane events and the sides kept across rebuilds, 60° and 104.05° left
-    // millimetre penetrations. D3 symmetry is printed, not asserted: on 4 loops and more it
-    // is not yet held to 1e-6 rad at every angle (README, "Contact").
+/// The 4- and 6-loop patterns in the paper's regime: no penetration on any checked frame, and
+/// D3-symmetric final shapes. Their boundary top triangles start coplanar with nearly
+/// coincident free edges, and fins' corners start a few µm from other panels' corners: before
+/// the vertex–vertex layer, those corners passed each other where inside-or-beside was left to
+/// rounding, and 6 loops ended up to 1.8 rad from symmetric.
+fn larger_patterns_unfold_symmetric_without_penetration(loops: u32, every: u64) {
     for neutral in [60.0, 104.05, 120.0] {
-        let u = unfold_papers_regime(4, neutral, 10);
+        let u = unfold_papers_regime(loops, neutral, every);
         eprintln!(
-            "4 loops, thetaN {neutral}, paper's regime: {} frames, deepest {:.2e} m, {} contact events, D3 {:.2e} rad",
+            "{loops} loops, thetaN {neutral}, paper's regime: {} frames, deepest {:.2e} m, {} contact events, D3 {:.2e} rad",
             u.frames, u.deepest, u.events, u.sym
         );
-        assert!(u.frames >= 200);
+        assert!(u.frames >= 100, "{} frames checked", u.frames);
         assert!(u.events > 1000, "contact acted");
         assert_eq!(u.deepest, 0.0, "thetaN {neutral}: penetration {:e} m", u.deepest);
+        assert!(u.sym < 1e-6, "thetaN {neutral}: D3 deviation {:e} rad", u.sym);
     }
+}
+
+#[test]
+fn four_loops_unfold_without_penetration_in_the_papers_regime() {
+    larger_patterns_unfold_symmetric_without_penetration(4, 10);
+}
+
+#[test]
+fn six_loops_unfold_without_penetration_in_the_papers_regime() {
+    larger_patterns_unfold_symmetric_without_penetration(6, 20);
 }
 
 /// Smallest tracked crease angle seen over a run, rad.
