@@ -506,7 +506,7 @@ fn contact_matrix_report() {
         let theta = crease_angles(&model, &state);
         println!(
             "{case}: {:?} t={:.3} steps={} wall={wall:.1}s ({:.0} us/step) frames={} deepest={:.2e} at {:?} end={end:.2e} \
-             events={} residual={:.1e} D3={:.1e} balance={:.2e}",
+             events={} passes={} unresolved={} residual={:.1e} D3={:.1e} balance={:.2e}",
             report.stop_reason,
             report.sim_time,
             report.steps,
@@ -515,6 +515,8 @@ fn contact_matrix_report() {
             watch.deepest,
             watch.worst,
             state.contact_events,
+            state.contact_passes,
+            state.contact_unresolved_steps,
             state.contact_max_penetration,
             symmetry_deviation(&model, &theta),
             report.energy.balance_error()

@@ -46,6 +46,10 @@ pub struct State {
     pub contact_events: u64,
     /// Deepest penetration left after any step so far, m.
     pub contact_max_penetration: f64,
+    /// Contact detection passes so far (each step runs at least one).
+    pub contact_passes: u64,
+    /// Steps that ran out of contact passes (`ContactModel::max_passes`) with a penetration left.
+    pub contact_unresolved_steps: u64,
 }
 
 impl State {
@@ -111,6 +115,8 @@ impl State {
             actuation_work: 0.0,
             contact_events: 0,
             contact_max_penetration: 0.0,
+            contact_passes: 0,
+            contact_unresolved_steps: 0,
         }
     }
 }

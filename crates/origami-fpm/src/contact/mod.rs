@@ -94,8 +94,10 @@ pub struct ContactModel {
 pub struct StepContact {
     /// Penetrations found in the first pass.
     pub events: u32,
-    /// Deepest penetration left after the correction, m.
+    /// Deepest penetration left after the correction, m (0 unless the passes ran out).
     pub residual: f64,
+    /// Detection passes run.
+    pub passes: u32,
 }
 
 /// Scratch and history of the contact solver, owned by the stepper.
@@ -113,8 +115,6 @@ pub struct ContactWorkspace {
     pub rows: solve::Rows,
     /// (particles) 1/m, 1/kg.
     inv_mass: Vec<f64>,
-    /// Detection passes run so far (all steps).
-    pub passes: u64,
     /// (particles) moved by the last pass's corrections: later passes re-check only pairs
     /// that involve one.
     dirty: Vec<bool>,
@@ -208,7 +208,7 @@ pub fn resolve(
     };
     let mut out = StepContact::default();
     for pass in 0..=cm.max_passes {
-        cw.passes += 1;
+        out.passes += 1;
         cw.start_pass(pass == 0);
         let mut events = std::mem::take(&mut cw.events);
         events.clear();

@@ -111,10 +111,19 @@ pub fn curvature_summary(model: &Model, state: &State) -> Value {
     }
 }
 
-/// `contact.{mode,layers,events,max_penetration}`.
+/// `contact.{mode,layers,events,max_penetration,passes,unresolved_steps}` (`margin` too when
+/// contact runs). A step that runs out of passes leaves a penetration: `unresolved_steps`
+/// counts them and `max_penetration` is the deepest left.
 pub fn contact_summary(model: &Model, state: &State) -> Value {
     match &model.contact {
-        None => json!({"mode": "off", "layers": [], "events": 0, "max_penetration": 0.0}),
+        None => json!({
+            "mode": "off",
+            "layers": [],
+            "events": 0,
+            "max_penetration": 0.0,
+            "passes": 0,
+            "unresolved_steps": 0,
+        }),
         Some(c) => {
             let mut layers = Vec::new();
             if c.hinge {
@@ -123,11 +132,16 @@ pub fn contact_summary(model: &Model, state: &State) -> Value {
             if c.vertex_panel {
                 layers.push("vertex_panel");
             }
+            if !c.vertex_pairs.is_empty() {
+                layers.push("vertex_vertex");
+            }
             json!({
                 "mode": c.mode,
                 "layers": layers,
                 "events": state.contact_events,
                 "max_penetration": state.contact_max_penetration,
+                "passes": state.contact_passes,
+                "unresolved_steps": state.contact_unresolved_steps,
                 "margin": c.margin,
             })
         }
