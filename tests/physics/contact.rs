@@ -482,6 +482,7 @@ fn contact_matrix_report() {
             ContactMode::Auto
         };
         scene.creases.neutral_angle_deg = neutral;
+        scene.contact.max_passes = std::env::var("MAX_PASSES").ok().and_then(|v| v.parse().ok());
         if let Some(o) = std::env::var("OPENING").ok().and_then(|v| v.parse::<f64>().ok()) {
             scene.pattern.opening_deg = Some(o);
         }

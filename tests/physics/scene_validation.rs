@@ -29,6 +29,7 @@ fn bad_values_name_their_field() {
         ("[solver]\nmass_scaling = 0.0\n", "solver.mass_scaling"),
         ("[solver]\ndamping = -0.1\n", "solver.damping"),
         ("[creases]\nneutral_angle_deg = 400.0\n", "creases.neutral_angle_deg"),
+        ("[contact]\nmax_passes = 0\n", "contact.max_passes"),
     ] {
         let e = parse(&format!("{BASE}{extra}")).unwrap_err().to_string();
         assert!(e.contains(field), "{field}: {e}");

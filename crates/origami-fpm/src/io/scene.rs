@@ -111,6 +111,10 @@ pub struct Contact {
     pub vertex_panel: Option<bool>,
     /// Candidate-list margin, m; default a tenth of the shortest bar.
     pub margin: Option<f64>,
+    /// Most detection–correction passes per step; default 2000. A step that runs out keeps
+    /// the penetration left (counted in the summary's `contact.unresolved_steps`, deepest in
+    /// `contact.max_penetration`): fewer passes trade that depth for time (README, "Contact").
+    pub max_passes: Option<u32>,
 }
 
 /// The pattern kinds a scene can ask for.
@@ -574,6 +578,9 @@ impl Scene {
         }
         if let Some(m) = self.contact.margin {
             positive("contact.margin", m)?;
+        }
+        if self.contact.max_passes == Some(0) {
+            return Err(Error::field("contact.max_passes", 0, "needs at least 1 pass per step"));
         }
         positive("output.frame_interval", self.output.frame_interval)?;
         if self.output.color_by != "kind" && self.output.color_by != "tuck" {

@@ -574,7 +574,7 @@ fn contact_model(
         pair_radius,
         margin: cfg.margin.unwrap_or(0.1 * shortest),
         tolerance: 1e-12 * longest,
-        max_passes: 2000,
+        max_passes: cfg.max_passes.unwrap_or(2000) as usize,
         crease_panels,
         excluded_start,
         excluded: flat,
