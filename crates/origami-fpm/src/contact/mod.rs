@@ -73,13 +73,10 @@ pub struct ContactModel {
     /// Most detection–correction passes per step.
     pub max_passes: usize,
     /// Vertex–vertex layer (runs with layer b): particle pairs sharing no panel that start
-    /// closer than `pair_radius`, sorted.
+    /// closer than 1% of the shortest bar (near-coincident), sorted.
     pub vertex_pairs: Vec<[u32; 2]>,
     /// (vertex pairs) least distance each pair keeps: half its initial distance, m.
     pub vertex_gap: Vec<f64>,
-    /// Initial distance below which two particles count as near-coincident (1% of the
-    /// shortest bar), m.
-    pub pair_radius: f64,
     /// (creases) panel holding (i, j, k) and panel holding (l, k, j).
     pub crease_panels: Vec<[u32; 2]>,
     /// (particles + 1) CSR offsets into `excluded`.

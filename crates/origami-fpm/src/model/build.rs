@@ -559,9 +559,8 @@ fn contact_model(
     }
     let shortest = model.bar_rest_length.iter().cloned().fold(f64::INFINITY, f64::min);
     let longest = model.bar_rest_length.iter().cloned().fold(0.0, f64::max);
-    let pair_radius = 0.01 * shortest;
     let (vertex_pairs, vertex_gap) = if vertex_panel {
-        near_coincident_pairs(&model.particle_initial, &pattern.panels, pair_radius)
+        near_coincident_pairs(&model.particle_initial, &pattern.panels, 0.01 * shortest)
     } else {
         (Vec::new(), Vec::new())
     };
@@ -571,7 +570,6 @@ fn contact_model(
         vertex_panel,
         vertex_pairs,
         vertex_gap,
-        pair_radius,
         margin: cfg.margin.unwrap_or(0.1 * shortest),
         tolerance: 1e-12 * longest,
         max_passes: cfg.max_passes.unwrap_or(2000) as usize,
