@@ -33,12 +33,23 @@ fn explain(model: &Model, state: &State, a: usize, b: usize, tol: f64) {
     }
 }
 
+/// The diagnostic's env setting `name`, parsed (unset or unparsable: None).
+fn env<T: std::str::FromStr>(name: &str) -> Option<T> {
+    std::env::var(name).ok().and_then(|v| v.parse().ok())
+}
+
 /// Runs the independent penetration check every `every` samples; keeps the deepest.
 struct Watch {
     /// First penetration seen: (time, panels).
     first: Option<(f64, (usize, usize))>,
-    /// First time the D3 deviation of the crease angles exceeded 1e-8 rad, and its value.
+    /// With `TRACK_D3`: the last decade (from 1e-9 rad) the D3 deviation of the crease angles
+    /// passed, and when; each new decade is printed as it is passed.
     asym: Option<(f64, f64)>,
+    /// Env `TRACK_D3` set.
+    track_d3: bool,
+    /// Env `TRACE_PANELS="A,B,T0,T1"`: print panel B's corners' distances from panel A's plane
+    /// and both panels' corners while T0·1e-4 s ≤ t ≤ T1·1e-4 s.
+    trace: Option<[usize; 4]>,
     every: u64,
     seen: u64,
     frames: u64,
@@ -53,6 +64,12 @@ impl Watch {
         Watch {
             first: None,
             asym: None,
+            track_d3: std::env::var_os("TRACK_D3").is_some(),
+            trace: std::env::var("TRACE_PANELS").ok().map(|spec| {
+                let ids: Vec<usize> = spec.split(',').filter_map(|v| v.parse().ok()).collect();
+                ids.try_into()
+                    .expect("TRACE_PANELS=\"A,B,T0,T1\": two panels, two times in 1e-4 s")
+            }),
             every,
             seen: 0,
             frames: 0,
@@ -69,7 +86,7 @@ impl Observer for Watch {
         if self.seen % self.every == 0 {
             self.frames += 1;
         }
-        if std::env::var_os("TRACK_D3").is_some() {
+        if self.track_d3 {
             let d = symmetry_deviation(model, &state.crease_theta);
             let next = self.asym.map_or(1e-9, |(_, a)| a * 10.0);
             if d > next && next < 1.0 {
@@ -77,8 +94,7 @@ impl Observer for Watch {
                 self.asym = Some((state.time, next));
             }
         }
-        if let Ok(spec) = std::env::var("TRACE_PANELS") {
-            let ids: Vec<usize> = spec.split(',').filter_map(|v| v.parse().ok()).collect();
+        if let Some(ids) = self.trace {
             let (t0, t1) = (ids[2] as f64 * 1e-4, ids[3] as f64 * 1e-4);
             if state.time >= t0 && state.time <= t1 {
                 let x = &state.position;
@@ -466,10 +482,7 @@ fn contact_matrix_report() {
         };
         if f[1] != "paper" {
             scene.solver.t_end = f.get(3).map_or(0.1, |t| t.parse().unwrap());
-            scene.solver.sample_interval = std::env::var("SAMPLE")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(1e-4);
+            scene.solver.sample_interval = env("SAMPLE").unwrap_or(1e-4);
         } else {
             scene.solver.t_end = f.get(3).map_or(60.0, |t| t.parse().unwrap());
             if std::env::var_os("TRACK_D3").is_some() {
@@ -482,20 +495,17 @@ fn contact_matrix_report() {
             ContactMode::Auto
         };
         scene.creases.neutral_angle_deg = neutral;
-        scene.contact.max_passes = std::env::var("MAX_PASSES").ok().and_then(|v| v.parse().ok());
-        if let Some(o) = std::env::var("OPENING").ok().and_then(|v| v.parse::<f64>().ok()) {
+        scene.contact.max_passes = env("MAX_PASSES");
+        if let Some(o) = env("OPENING") {
             scene.pattern.opening_deg = Some(o);
         }
-        if let Some(dt) = std::env::var("DT").ok().and_then(|v| v.parse::<f64>().ok()) {
+        if let Some(dt) = env::<f64>("DT") {
             scene.solver.dt = dt.into();
         }
         let model = Model::build(&scene).unwrap();
         let mut state = State::new(&model);
         let side = scene.pattern.side;
-        let every = std::env::var("WATCH_EVERY")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(5);
+        let every = env("WATCH_EVERY").unwrap_or(5);
         let mut watch = Watch::new(every, 1e-9 * side);
         let started = std::time::Instant::now();
         let report = run(&model, &mut state, &mut watch).unwrap();
@@ -523,7 +533,7 @@ fn contact_matrix_report() {
             report.energy.balance_error()
         );
         if let Some((t, d)) = watch.asym {
-            println!("  D3 deviation first above 1e-8 rad at t={t:.3}: {d:.2e}");
+            println!("  D3 deviation last passed {d:.0e} rad at t={t:.3}");
         }
         if let Some((t, (a, b))) = watch.first {
             let tucks = origami_fpm::io::mesh::panel_tucks(&model);
