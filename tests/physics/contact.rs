@@ -517,7 +517,7 @@ fn contact_matrix_report() {
         let theta = crease_angles(&model, &state);
         println!(
             "{case}: {:?} t={:.3} steps={} wall={wall:.1}s ({:.0} us/step) frames={} deepest={:.2e} at {:?} end={end:.2e} \
-             events={} passes={} unresolved={} residual={:.1e} D3={:.1e} balance={:.2e}",
+             events={} passes={} zones={} unresolved={} residual={:.1e} D3={:.1e} balance={:.2e}",
             report.stop_reason,
             report.sim_time,
             report.steps,
@@ -527,6 +527,7 @@ fn contact_matrix_report() {
             watch.worst,
             state.contact_events,
             state.contact_passes,
+            state.contact_zone_steps,
             state.contact_unresolved_steps,
             state.contact_max_penetration,
             symmetry_deviation(&model, &theta),
@@ -563,6 +564,51 @@ fn contact_matrix_report() {
                 let x = x0[*v as usize] * 1e3;
                 println!("    particle {v}: start ({:.4}, {:.4}, {:.4}) mm", x.x, x.y, x.z);
             }
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn initial_distances_report() {
+    use origami_fpm::contact::narrow_phase::{closest_point, segment_params};
+    for loops in [3u32, 8] {
+        let model = Model::build(&resch(loops)).unwrap();
+        let state = State::new(&model);
+        let x = &state.position;
+        let mut vt: Vec<f64> = Vec::new();
+        for tri in &model.panel_nodes {
+            for v in 0..model.particles() as u32 {
+                if tri.contains(&v) {
+                    continue;
+                }
+                let [a, b, c] = tri.map(|p| x[p as usize]);
+                let (_, cp) = closest_point(&x[v as usize], &a, &b, &c);
+                vt.push((x[v as usize] - cp).norm());
+            }
+        }
+        let mut ee: Vec<f64> = Vec::new();
+        for (i, e) in model.bar_nodes.iter().enumerate() {
+            for f in &model.bar_nodes[i + 1..] {
+                if e.iter().any(|p| f.contains(p)) {
+                    continue;
+                }
+                let [p0, p1, q0, q1] = [e[0], e[1], f[0], f[1]].map(|p| x[p as usize]);
+                let (s, u) = segment_params(&p0, &p1, &q0, &q1);
+                ee.push(((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm());
+            }
+        }
+        vt.sort_by(f64::total_cmp);
+        ee.sort_by(f64::total_cmp);
+        let shortest = model.bar_rest_length.iter().copied().fold(f64::INFINITY, f64::min);
+        println!(
+            "{loops} loops: shortest bar {shortest:.3e}; vertex-panel smallest {:?}; edge-edge smallest {:?}",
+            &vt[..8.min(vt.len())],
+            &ee[..8.min(ee.len())]
+        );
+        let below = |v: &[f64], t: f64| v.iter().filter(|&&d| d < t).count();
+        for t in [1e-9, 1e-8, 1e-7, 1e-6, 1e-5] {
+            println!("  < {t:e}: vertex-panel {}, edge-edge {}", below(&vt, t), below(&ee, t));
         }
     }
 }

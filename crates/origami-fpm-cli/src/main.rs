@@ -329,11 +329,12 @@ fn print_run(json: &serde_json::Value) {
     );
     let c = &json["contact"];
     say!(
-        "contact: mode {}, layers {}, {} events, {} passes, {} steps unresolved, max penetration {:.3e} m",
+        "contact: mode {}, layers {}, {} events, {} passes, {} steps in impact zones, {} unresolved, max penetration {:.3e} m",
         c["mode"].as_str().unwrap_or("?"),
         c["layers"],
         c["events"],
         c["passes"],
+        c["zone_steps"],
         c["unresolved_steps"],
         c["max_penetration"].as_f64().unwrap_or(0.0)
     );

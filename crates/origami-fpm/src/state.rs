@@ -48,7 +48,10 @@ pub struct State {
     pub contact_max_penetration: f64,
     /// Contact detection passes so far (each step runs at least one).
     pub contact_passes: u64,
-    /// Steps that ran out of contact passes (`ContactModel::max_passes`) with a penetration left.
+    /// Steps that ran out of contact passes (`ContactModel::max_passes`) and fell back on rigid
+    /// impact zones.
+    pub contact_zone_steps: u64,
+    /// Steps left with a penetration that even the impact zones could not remove.
     pub contact_unresolved_steps: u64,
 }
 
@@ -116,6 +119,7 @@ impl State {
             contact_events: 0,
             contact_max_penetration: 0.0,
             contact_passes: 0,
+            contact_zone_steps: 0,
             contact_unresolved_steps: 0,
         }
     }

@@ -13,7 +13,6 @@ use crate::model::Model;
 use nalgebra::{Point3, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
-use std::collections::HashMap;
 
 /// A vertex–panel pair that may come into contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,9 +21,6 @@ pub struct Candidate {
     pub vertex: u32,
     /// The panel.
     pub panel: u32,
-    /// Which side of the panel's plane the vertex belongs on: ±1, or 0 while it lies in the
-    /// plane (then its first clear move decides).
-    pub side: f64,
     /// Distance from the vertex to the panel when the list was built, m.
     pub distance: f64,
 }
@@ -34,8 +30,6 @@ pub struct Candidate {
 pub struct EdgeCandidate {
     /// The two edges (bar ids).
     pub edges: [u32; 2],
-    /// Sign of ((p1 − p0) × (q1 − q0))·(q0 − p0) to keep: ±1, or 0 while undecided.
-    pub side: f64,
     /// Distance between the segments when the list was built, m.
     pub distance: f64,
 }
@@ -83,18 +77,19 @@ fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]>) -> (Vec<u32>, V
 
 impl CandidateList {
     /// Rebuilds the list if needed for the step x0 → x1 and returns the distance below which
-    /// candidates must be checked this step (twice the largest displacement since the build).
+    /// candidates must be checked this step (twice the largest displacement since the build,
+    /// plus the thickness).
     pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
         let mut moved = if self.anchor.is_empty() {
             f64::INFINITY
         } else {
             self.update_reach(x1)
         };
-        if 2.0 * moved > cm.margin {
+        if 2.0 * moved > cm.margin - cm.thickness {
             self.build(model, cm, x0, x1);
             moved = self.update_reach(x1);
         }
-        2.0 * moved + cm.tolerance
+        2.0 * moved + cm.thickness
     }
 
     /// Recomputes every particle's reach for positions x1; returns the largest.
@@ -130,15 +125,6 @@ impl CandidateList {
             })
             .collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
-        // A pair already in the list keeps the side it has been tracked on: taken afresh from
-        // a configuration that still holds a penetration (a residual the passes left), the
-        // side would make that penetration the new normal.
-        let kept: HashMap<(u32, u32), f64> = self
-            .candidates
-            .iter()
-            .filter(|c| c.side != 0.0)
-            .map(|c| ((c.vertex, c.panel), c.side))
-            .collect();
         self.candidates.clear();
         for v in 0..model.particles() {
             let (a, b) = (x0[v], x1[v]);
@@ -150,17 +136,9 @@ impl CandidateList {
                 }
                 let [pa, pb, pc] = model.panel_nodes[panel as usize].map(|p| x0[p as usize]);
                 let (_, closest) = closest_point(&a, &pa, &pb, &pc);
-                let normal = (pb - pa).cross(&(pc - pa)).normalize();
-                let d = normal.dot(&(a - pa));
-                let side = match kept.get(&(v as u32, panel)) {
-                    Some(&side) => side,
-                    None if d.abs() > cm.tolerance => d.signum(),
-                    None => 0.0,
-                };
                 self.candidates.push(Candidate {
                     vertex: v as u32,
                     panel,
-                    side,
                     distance: (a - closest).norm(),
                 });
             }
@@ -206,12 +184,6 @@ impl CandidateList {
         };
         let boxes: Vec<Aabb> = model.bar_nodes.iter().map(|e| swept(e, cm.margin)).collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
-        let kept: HashMap<[u32; 2], f64> = self
-            .edge_candidates
-            .iter()
-            .filter(|c| c.side != 0.0)
-            .map(|c| (c.edges, c.side))
-            .collect();
         self.edge_candidates.clear();
         for (e, nodes) in model.bar_nodes.iter().enumerate() {
             let query = swept(nodes, 0.0);
@@ -224,21 +196,8 @@ impl CandidateList {
                 let [q0, q1] = other.map(|v| x0[v as usize]);
                 let (s, u) = segment_params(&p0, &p1, &q0, &q1);
                 let distance = ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm();
-                let n = (p1 - p0).cross(&(q1 - q0));
-                let nn = n.norm();
-                let d = if nn > 1e-12 * (p1 - p0).norm() * (q1 - q0).norm() {
-                    n.dot(&(q0 - p0)) / nn
-                } else {
-                    0.0
-                };
-                let side = match kept.get(&[e as u32, f]) {
-                    Some(&side) => side,
-                    None if d.abs() > cm.tolerance => d.signum(),
-                    None => 0.0,
-                };
                 self.edge_candidates.push(EdgeCandidate {
                     edges: [e as u32, f],
-                    side,
                     distance,
                 });
             }

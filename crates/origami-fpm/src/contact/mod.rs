@@ -4,22 +4,30 @@
 //! * **hinge** (panels that share a crease): the sign indicator η of the dihedral (app. B)
 //!   flips when a wing tip passes through the neighbouring panel, i.e. θ crosses 0 or 2π. Every
 //!   crease within a quarter turn of closing is checked every step, O(creases).
-//! * **vertex–panel** (pairs that share no crease): a parry BVH over panel boxes builds a
-//!   Verlet-style candidate list (pairs closer than `margin`), rebuilt only when some particle
-//!   has moved `margin/2` since; each step checks only the candidates closer than twice the
-//!   largest displacement since the rebuild, with the exact swept narrow phase of
-//!   [`narrow_phase`].
+//! * **vertex–panel and edge–edge** (pairs that share no crease, no particle): a parry BVH over
+//!   panel and edge boxes builds Verlet-style candidate lists (pairs closer than `margin`),
+//!   rebuilt only when some particle has moved `margin/2` since; each step checks only the
+//!   candidates within reach, with the exact swept narrow phase of [`narrow_phase`].
 //!
-//! The response ([`response`]) is eqs. (6)–(9): a virtual particle l″ on the panel where the
-//! vertex's path crosses it, and the force pair that removes the penetration in this step.
-//! All events of a pass are corrected together ([`solve`]: conjugate gradients on the coupled
-//! rows with an active set, order-independent), and detection and correction repeat until no
-//! penetration is left. So a vertex touching several panels, a panel touched by several
-//! vertices, and a vertex wedged between closing panels are handled by the same solve.
-//! Vertices that start in the plane of a panel (the top triangles of the folded state) are kept
-//! from entering it within the plane until they leave the plane beside it.
+//! Every such pair keeps at least half the contact thickness h (`ContactModel::thickness`,
+//! 1e-6 of the shortest bar) between its features. A pair is an event when it ends the step
+//! closer than h/2, or when, at a moment of the step where its features are coplanar, they are
+//! closer than h/2 (the only way to pass through each other). Since every pair starts a step at
+//! least h/2 apart, the direction from one feature to the other at the start of the step is
+//! well defined, and it is the contact normal: no side has to be remembered or decided, and
+//! the degenerate configurations of the folded Resch state (coincident corners, coplanar
+//! panels) need no special case.
+//!
+//! The response ([`response`]) is eqs. (6)–(9): a virtual particle l″ on the panel (or edge)
+//! at the contact point, and the force pair that moves the features h apart in this step. All
+//! events of a pass are corrected together ([`solve`]: conjugate gradients on the coupled rows
+//! with an active set, order-independent), and detection and correction repeat until no event
+//! is left. So a vertex touching several panels, a panel touched by several vertices, and a
+//! vertex wedged between closing panels are handled by the same solve. A step whose passes run
+//! out falls back on rigid impact zones ([`impact_zones`]), which leave no penetration.
 
 pub mod broad_phase;
+pub mod impact_zones;
 pub mod narrow_phase;
 pub mod response;
 pub mod solve;
@@ -27,17 +35,15 @@ pub mod solve;
 use crate::model::Model;
 use broad_phase::CandidateList;
 use nalgebra::Vector3;
-use narrow_phase::{barycentric, closest_point, inside, segment_params, EdgeSweep, Sweep};
+use narrow_phase::{EdgeSweep, Sweep};
 use std::f64::consts::{FRAC_PI_2, TAU};
-
-/// A crossing within this barycentric distance of a panel's corner is a vertex–vertex touch,
-/// not a vertex–panel penetration: the folded Resch state has many coincident vertices, and
-/// whether one of them "crosses" the corner of the other's panel is otherwise decided by
-/// rounding (which breaks the pattern's symmetry).
-pub const CORNER_SLACK: f64 = 1e-9;
 
 /// Re-linearisations of a pass's events before the next detection pass.
 const REFINE: usize = 4;
+
+/// Most rounds of impact-zone merging after the passes ran out (each round that finds events
+/// merges zones, so the particles bound it; this only bounds a pathological step).
+const MAX_ZONE_ROUNDS: usize = 200;
 
 /// What the scene asked for.
 ///
@@ -70,13 +76,10 @@ pub struct ContactModel {
     pub margin: f64,
     /// Penetration tolerated after a step, m (1e-12 of the longest bar).
     pub tolerance: f64,
-    /// Most detection–correction passes per step.
+    /// Most detection–correction passes per step before the impact zones.
     pub max_passes: usize,
-    /// Vertex–vertex layer (runs with layer b): particle pairs sharing no panel that start
-    /// closer than 1% of the shortest bar (near-coincident), sorted.
-    pub vertex_pairs: Vec<[u32; 2]>,
-    /// (vertex pairs) least distance each pair keeps: half its initial distance, m.
-    pub vertex_gap: Vec<f64>,
+    /// Contact thickness h, m: layer (b) pushes a pair that came closer than h/2 back to h.
+    pub thickness: f64,
     /// (creases) panel holding (i, j, k) and panel holding (l, k, j).
     pub crease_panels: Vec<[u32; 2]>,
     /// (particles + 1) CSR offsets into `excluded`.
@@ -91,10 +94,13 @@ pub struct ContactModel {
 pub struct StepContact {
     /// Penetrations found in the first pass.
     pub events: u32,
-    /// Deepest penetration left after the correction, m (0 unless the passes ran out).
+    /// Deepest penetration left after the correction, m (0 unless the impact zones could not
+    /// remove it either).
     pub residual: f64,
-    /// Detection passes run.
+    /// Detection passes run (impact-zone rounds included).
     pub passes: u32,
+    /// Impact-zone rounds run (0 unless the passes ran out).
+    pub zone_rounds: u32,
 }
 
 /// Scratch and history of the contact solver, owned by the stepper.
@@ -126,21 +132,22 @@ pub struct ContactWorkspace {
     /// Generation stamps per candidate id, to collect each once.
     stamp: (u32, Vec<u32>),
     events: Vec<Event>,
+    /// The fail-safe's rigid zones ([`impact_zones`]).
+    zones: impact_zones::Zones,
+    /// Scratch: the corrections of a solve, applied after it.
+    moves: Vec<(u32, Vector3<f64>)>,
 }
 
 #[derive(Clone, Copy, Debug)]
 enum Event {
     /// Crease c closed through 0 (or 2π).
     Hinge(u32),
-    /// Candidate k's vertex crossed its panel at weights w.
-    Pair(u32, [f64; 3]),
-    /// Edge candidate k's edges crossed at parameters (s, u).
-    Edge(u32, f64, f64),
-    /// Candidate k's vertex, not yet clear of its panel's plane, entered the panel in the
-    /// plane through the edge opposite corner m.
-    InPlane(u32, u8),
-    /// Vertex pair k came closer than its least distance.
-    Vertex(u32),
+    /// Candidate k's vertex came within h/2 of its panel's point with weights w; n is the unit
+    /// direction from the panel to the vertex at the start of the step.
+    Pair(u32, [f64; 3], Vector3<f64>),
+    /// Edge candidate k's edges came within h/2 at parameters (s, u); n is the unit direction
+    /// from the first edge to the second at the start of the step.
+    Edge(u32, f64, f64, Vector3<f64>),
 }
 
 impl ContactWorkspace {
@@ -151,35 +158,77 @@ impl ContactWorkspace {
             is_touched: vec![false; model.particles()],
             inv_mass: model.particle_mass.iter().map(|m| 1.0 / m).collect(),
             dirty: vec![false; model.particles()],
+            zones: impact_zones::Zones::new(model.particles()),
             ..Default::default()
+        }
+    }
+
+    /// Moves particle p's prediction by dx and records it (correction, touched, moved).
+    fn displace(&mut self, p: u32, dx: Vector3<f64>, x1: &mut [Vector3<f64>], track_reach: bool) {
+        let q = p as usize;
+        x1[q] += dx;
+        self.correction[q] += dx;
+        if track_reach {
+            self.list.moved(q, &x1[q]);
+        }
+        self.moved_now.push(p);
+        if !self.is_touched[q] {
+            self.is_touched[q] = true;
+            self.touched.push(p);
         }
     }
 
     /// Solves the pass's rows together and moves the particles (an order-independent
     /// result: a symmetric unfolding stays symmetric).
     fn commit(&mut self, x1: &mut [Vector3<f64>], track_reach: bool) {
-        let ContactWorkspace {
-            rows,
-            inv_mass,
-            list,
-            correction,
-            moved_now,
-            is_touched,
-            touched,
-            ..
-        } = self;
-        rows.solve(inv_mass, |p, dx| {
-            x1[p as usize] += dx;
-            correction[p as usize] += dx;
-            if track_reach {
-                list.moved(p as usize, &x1[p as usize]);
+        let mut moves = std::mem::take(&mut self.moves);
+        moves.clear();
+        self.rows.solve(&self.inv_mass, |p, dx| moves.push((p, dx)));
+        for &(p, dx) in &moves {
+            self.displace(p, dx, x1, track_reach);
+        }
+        self.moves = moves;
+    }
+
+    /// One impact-zone round: merges the particles of every event left into zones and moves
+    /// the zones that changed rigidly. Events inside one zone are dropped first: a rigid zone
+    /// keeps its features as far apart as they started, so they are artefacts of the straight
+    /// paths the narrow phase assumes for its turning particles. False if no zone moved.
+    fn zone_round(&mut self, model: &Model, x0: &[Vector3<f64>], x1: &mut [Vector3<f64>], track_reach: bool) -> bool {
+        let mut events = std::mem::take(&mut self.events);
+        events.retain(|e| !self.zones.together(&event_particles(model, &self.list, e)));
+        for e in &events {
+            self.zones.merge(&event_particles(model, &self.list, e));
+        }
+        self.events = events;
+        let mut moves = std::mem::take(&mut self.moves);
+        moves.clear();
+        let moved = self
+            .zones
+            .move_rigidly(&model.particle_mass, x0, x1, |p, x| moves.push((p, x - x1[p as usize])));
+        for &(p, dx) in &moves {
+            if dx != Vector3::zeros() {
+                self.displace(p, dx, x1, track_reach);
             }
-            moved_now.push(p);
-            if !is_touched[p as usize] {
-                is_touched[p as usize] = true;
-                touched.push(p);
-            }
-        });
+        }
+        self.moves = moves;
+        moved > 0
+    }
+}
+
+/// The particles an event involves.
+fn event_particles(model: &Model, list: &CandidateList, e: &Event) -> [u32; 4] {
+    match *e {
+        Event::Hinge(c) => model.crease_nodes[c as usize],
+        Event::Pair(k, _, _) => {
+            let cand = &list.candidates[k as usize];
+            let [a, b, c] = model.panel_nodes[cand.panel as usize];
+            [cand.vertex, a, b, c]
+        }
+        Event::Edge(k, _, _, _) => {
+            let [p, q] = list.edge_candidates[k as usize].edges.map(|e| model.bar_nodes[e as usize]);
+            [p[0], p[1], q[0], q[1]]
+        }
     }
 }
 
@@ -204,7 +253,8 @@ pub fn resolve(
         0.0
     };
     let mut out = StepContact::default();
-    for pass in 0..=cm.max_passes {
+    let last = cm.max_passes + MAX_ZONE_ROUNDS;
+    for pass in 0..=last {
         out.passes += 1;
         cw.start_pass(pass == 0);
         let mut events = std::mem::take(&mut cw.events);
@@ -215,23 +265,46 @@ pub fn resolve(
         if cm.vertex_panel {
             detect_pairs(model, cm, x0, x1, scan, cw, &mut events);
             detect_edges(model, cm, x0, x1, scan, cw, &mut events);
-            detect_vertices(cm, x1, cw, &mut events);
         }
         cw.events = events;
         if cw.events.is_empty() {
             break;
         }
-        if pass == cm.max_passes {
-            // Passes exhausted: report what is left.
-            out.residual = cw
-                .events
-                .iter()
-                .map(|e| depth(model, cm, x1, theta0, &cw.list, e))
-                .fold(0.0, f64::max);
-            break;
-        }
         if pass == 0 {
             out.events = cw.events.len() as u32;
+        }
+        if std::env::var_os("DEBUG_EV").is_some() {
+            let mut kinds = [0usize; 3];
+            for e in &cw.events {
+                kinds[match e { Event::Hinge(_) => 0, Event::Pair(..) => 1, Event::Edge(..) => 2 }] += 1;
+            }
+            eprintln!("EV pass {pass} hinge {} pair {} edge {}", kinds[0], kinds[1], kinds[2]);
+            if std::env::var_os("DEBUG_EV_ALL").is_some() {
+                static DUMP: std::sync::Once = std::sync::Once::new();
+                DUMP.call_once(|| {
+                    for (i, q) in model.particle_initial.iter().enumerate() {
+                        eprintln!("P {i} {} {} {}", q.x, q.y, q.z);
+                    }
+                });
+                for e in &cw.events {
+                    let ps = event_particles(model, &cw.list, e);
+                    let r: Vec<String> = ps.iter().map(|&p| { let q = model.particle_initial[p as usize]; format!("{:.6},{:.6},{:.6}", q.x, q.y, q.z) }).collect();
+                    eprintln!("   {:?} parts {:?} depth {:.3e} at {}", e, ps, depth(model, cm, x1, theta0, &cw.list, e), r.join(";"));
+                }
+            }
+        }
+        if pass >= cm.max_passes {
+            // The passes ran out: rigid impact zones, until no event is left.
+            out.zone_rounds += 1;
+            if pass == last || !cw.zone_round(model, x0, x1, cm.vertex_panel) {
+                out.residual = cw
+                    .events
+                    .iter()
+                    .map(|e| depth(model, cm, x1, theta0, &cw.list, e))
+                    .fold(0.0, f64::max);
+                break;
+            }
+            continue;
         }
         for k in 0..cw.events.len() {
             apply(model, cm, x0, x1, theta0, cw, k);
@@ -254,6 +327,7 @@ pub fn resolve(
             cw.commit(x1, cm.vertex_panel);
         }
     }
+    cw.zones.clear();
     cw.clear_dirty();
     out
 }
@@ -384,80 +458,125 @@ fn detect_pairs(
     if !*all {
         collect(dirty_list, vf_start, vf_of, stamp, ids);
     }
+    let near = 0.5 * cm.thickness;
     for k in to_check(*all, n, ids) {
-        let cand = &mut candidates[k];
+        let cand = &candidates[k];
         if cand.distance > scan {
             continue;
         }
         let v = cand.vertex as usize;
         let tri = model.panel_nodes[cand.panel as usize];
         let [a, b, c] = tri.map(|p| p as usize);
-        if cand.distance > reach[v] + reach[a].max(reach[b]).max(reach[c]) + cm.tolerance {
-            continue;
-        }
-        let d = plane_distance(x1, v, tri).1;
-        if cand.side == 0.0 {
-            // Coplanar since the list was built (the top triangles of the folded state): no
-            // side yet. Entering the panel within the plane is a penetration (pushed back out
-            // in the plane); a clear move out of the plane beside the panel gives the side.
-            let w = barycentric(&x1[v], &x1[a], &x1[b], &x1[c]);
-            let m = (0..3).min_by(|&i, &j| w[i].total_cmp(&w[j])).unwrap_or(0);
-            if w[m] > CORNER_SLACK {
-                events.push(Event::InPlane(k as u32, m as u8));
-            } else if d.abs() > cm.tolerance {
-                cand.side = d.signum();
-            }
-            continue;
-        }
-        if d * cand.side >= -cm.tolerance {
-            continue;
-        }
-        // The vertex–triangle distance changes by at most the motions of the vertex and of
-        // the farthest-moving corner: if it is larger than that at the end of the step, the
-        // vertex crossed the plane beside the panel, not through it.
-        let motion = (x1[v] - x0[v]).norm() + [a, b, c].iter().map(|&q| (x1[q] - x0[q]).norm()).fold(0.0, f64::max);
-        let (_, closest) = closest_point(&x1[v], &x1[a], &x1[b], &x1[c]);
-        if (x1[v] - closest).norm() > motion + cm.tolerance {
-            cand.side = -cand.side;
+        if cand.distance > reach[v] + reach[a].max(reach[b]).max(reach[c]) + near {
             continue;
         }
         let sweep = Sweep {
             p: [x0[v], x1[v]],
             tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
         };
-        let t = sweep.crossing_time();
-        let w = sweep.weights_at(t);
-        let at_corner = w.iter().filter(|&&x| x < CORNER_SLACK).count() >= 2;
-        if inside(&w, 1e-12) && !at_corner {
-            events.push(Event::Pair(k as u32, w));
-        } else {
-            // Passed beside the panel: it is now legitimately on the other side.
-            cand.side = -cand.side;
+        let (_, d1) = sweep.closest_at(1.0);
+        let (w0, d0) = sweep.closest_at(0.0);
+        let dv = x1[v] - x0[v];
+        let motion = [a, b, c]
+            .iter()
+            .map(|&q| (dv - (x1[q] - x0[q])).norm())
+            .fold(0.0, f64::max);
+        if d1 >= near && d0 + d1 - motion >= 2.0 * near {
+            continue;
+        }
+        let Some(normal) = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0) else {
+            continue;
+        };
+        // The first moment they come closer than near/2, against the half-space along their
+        // separation at the start; where that holds at the end of the step but the features
+        // passed through each other later in it (sliding past each other), the crossing; and
+        // where they end closer than near/2 elsewhere, that contact.
+        let f = |t: f64| sweep.coplanarity(t);
+        let deep = |w: [f64; 3], n: Vector3<f64>| {
+            let e = Event::Pair(k as u32, w, n);
+            (pair_depth(model, cm, x1, candidates, &e) > cm.tolerance).then_some(e)
+        };
+        let event = first_close(|t| sweep.closest_at(t).1, d0, motion, near)
+            .and_then(|t| deep(sweep.closest_at(t).0, normal))
+            .or_else(|| {
+                if coplanar(f, |t| sweep.normal_at(t), near) {
+                    return None;
+                }
+                crossing(f, |t| sweep.normal_at(t), |t| sweep.closest_at(t).1, near)
+                    .and_then(|(t, n)| deep(sweep.closest_at(t).0, n))
+            })
+            .or_else(|| if d1 < near { deep(sweep.closest_at(1.0).0, normal) } else { None });
+        if let Some(e) = event {
+            events.push(e);
         }
     }
 }
 
-fn detect_vertices(cm: &ContactModel, x1: &[Vector3<f64>], cw: &ContactWorkspace, events: &mut Vec<Event>) {
-    for (k, (&[a, b], &gap)) in cm.vertex_pairs.iter().zip(&cm.vertex_gap).enumerate() {
-        let (a, b) = (a as usize, b as usize);
-        if cw.check(&[a, b]) && (x1[b] - x1[a]).norm() < gap - cm.tolerance {
-            events.push(Event::Vertex(k as u32));
-        }
-    }
+/// Whether two features stay within `near` (m) of coplanar over the whole step: their
+/// coplanarity function f (whose sign says which side) over the length of its normal stays
+/// below it at t = 0, ⅓, ⅔ and 1. Their roots then say nothing (rounding decides them), and
+/// the features can only meet by moving within their common plane.
+fn coplanar(f: impl Fn(f64) -> f64, normal_at: impl Fn(f64) -> Vector3<f64>, near: f64) -> bool {
+    [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].iter().all(|&t| {
+        let n = normal_at(t).norm();
+        !(n > 0.0) || f(t).abs() < near * n
+    })
 }
 
-/// Unit normal of two edges' directions and the signed distance between their lines along
-/// it, n·(q0 − p0); (0, 0) for parallel edges.
-fn edge_separation(x: &[Vector3<f64>], p: [u32; 2], q: [u32; 2]) -> (Vector3<f64>, f64) {
-    let [p0, p1] = p.map(|v| x[v as usize]);
-    let [q0, q1] = q.map(|v| x[v as usize]);
-    let n = (p1 - p0).cross(&(q1 - q0));
-    let nn = n.norm();
-    if nn <= 1e-12 * (p1 - p0).norm() * (q1 - q0).norm() {
-        return (Vector3::zeros(), 0.0);
+/// For two features that do not stay coplanar: the first moment of the step at which they are
+/// coplanar (a root of f) and closer than `near` (m) — where they pass through each other —,
+/// and the unit normal there, turned to the side the features were on just before.
+fn crossing(
+    f: impl Fn(f64) -> f64,
+    normal_at: impl Fn(f64) -> Vector3<f64>,
+    distance: impl Fn(f64) -> f64,
+    near: f64,
+) -> Option<(f64, Vector3<f64>)> {
+    let (times, count) = narrow_phase::cubic_roots(&f);
+    let mut before = 0.0;
+    for &t in &times[..count] {
+        if distance(t) < near {
+            let n = normal_at(t);
+            let nn = n.norm();
+            let side = f(0.5 * (before + t));
+            if nn > 0.0 && side != 0.0 {
+                return Some((t, n * (side.signum() / nn)));
+            }
+        }
+        before = t;
     }
-    let n = n / nn;
-    (n, n.dot(&(q0 - p0)))
+    None
+}
+
+/// Most conservative-advancement iterations per pair; a pair that needs more is taken as an
+/// event where the advance stopped (erring on the side of contact).
+const MAX_ADVANCE: usize = 64;
+
+/// The first time in the step at which two features come closer than `near` (m), by
+/// conservative advancement: their distance `distance(t)` (m, `d0` at t = 0) changes at most
+/// by `motion` (m, a bound on their relative displacement over the step) per unit time, so
+/// from a time where it is d the step can advance by (d − near/2)/motion and the features stay
+/// at least near/2 apart meanwhile. Exact for any motion, coplanar or not, which is what the
+/// coplanar layers of the folded state need; none if they stay at least `near` apart.
+fn first_close(distance: impl Fn(f64) -> f64, d0: f64, motion: f64, near: f64) -> Option<f64> {
+    let (mut t, mut d) = (0.0, d0);
+    for _ in 0..MAX_ADVANCE {
+        if d < near {
+            return Some(t);
+        }
+        if t >= 1.0 || d - motion * (1.0 - t) >= near {
+            return None;
+        }
+        t = (t + (d - 0.5 * near) / motion).min(1.0);
+        d = distance(t);
+    }
+    Some(t)
+}
+
+/// The unit vector along `r`, the separation of two features at the start of a step (length
+/// `d`, m); none for features that start in touch (the invariant h/2 apart was broken).
+fn start_direction(r: Vector3<f64>, d: f64) -> Option<Vector3<f64>> {
+    (d > 0.0).then(|| r / d).filter(|n| n.iter().all(|c| c.is_finite()))
 }
 
 fn detect_edges(
@@ -492,61 +611,81 @@ fn detect_edges(
     if !*all {
         collect(dirty_list, ee_start, ee_of, stamp, ids);
     }
+    let near = 0.5 * cm.thickness;
     for k in to_check(*all, n, ids) {
-        let cand = &mut edge_candidates[k];
+        let cand = &edge_candidates[k];
         if cand.distance > scan {
             continue;
         }
         let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
         let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| v as usize);
-        if cand.distance > reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]) + cm.tolerance {
-            continue;
-        }
-        let (n, d) = edge_separation(x1, p, q);
-        // Edges coplanar when the list was built (crossing lines, e.g. at coincident
-        // vertices) have no side yet; the next build, made from a clear configuration, gives
-        // them one. Deciding it from their first move would leave it to rounding (and, for the
-        // coplanar top triangles of the folded state, lets an edge that slid over another in
-        // the plane keep that side); the in-plane vertex–panel events keep them apart meanwhile.
-        if n == Vector3::zeros() || cand.side == 0.0 {
-            continue;
-        }
-        if d * cand.side >= -cm.tolerance {
-            continue;
-        }
-        // Same bound for two segments: their distance changes by at most the largest motion
-        // of an end of each.
-        let motion = |e: [u32; 2]| {
-            e.iter()
-                .map(|&v| (x1[v as usize] - x0[v as usize]).norm())
-                .fold(0.0, f64::max)
-        };
-        let (s1, u1) = segment_params(&x1[p0], &x1[p1], &x1[q0], &x1[q1]);
-        let gap1 = ((x1[p0] + (x1[p1] - x1[p0]) * s1) - (x1[q0] + (x1[q1] - x1[q0]) * u1)).norm();
-        if gap1 > motion(p) + motion(q) + cm.tolerance {
-            cand.side = -cand.side;
+        if cand.distance > reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]) + near {
             continue;
         }
         let at = |e: [u32; 2]| e.map(|v| [x0[v as usize], x1[v as usize]]);
         let sweep = EdgeSweep { p: at(p), q: at(q) };
-        let (s, u) = sweep.params_at(sweep.crossing_time());
-        let at_end = |t: f64| !(CORNER_SLACK..=1.0 - CORNER_SLACK).contains(&t);
-        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u) && !(at_end(s) || at_end(u)) {
-            events.push(Event::Edge(k as u32, s, u));
-        } else {
-            // The edges passed each other's lines beside the segments.
-            cand.side = -cand.side;
+        let (_, _, d1) = sweep.closest_at(1.0);
+        let (s0, u0, d0) = sweep.closest_at(0.0);
+        let d = |v: u32| x1[v as usize] - x0[v as usize];
+        let motion = [p0, p1]
+            .iter()
+            .flat_map(|&i| [q0, q1].map(|j| (d(i as u32) - d(j as u32)).norm()))
+            .fold(0.0, f64::max);
+        if d1 >= near && d0 + d1 - motion >= 2.0 * near {
+            continue;
+        }
+        let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
+        let Some(normal) = start_direction(r0, d0) else {
+            continue;
+        };
+        if let Some(w) = std::env::var("DEBUG_E").ok() {
+            let want: Vec<u32> = w.split(',').map(|x| x.parse().unwrap()).collect();
+            if (p == [want[0], want[1]] || p == [want[1], want[0]] || q == [want[0], want[1]] || q == [want[1], want[0]]) && d0 < 1e-3 {
+                eprintln!("E {:?} {:?} d0 {:.3e} d1 {:.3e} motion {:.3e} hit {:?} all {}", p, q, d0, d1, motion, first_close(|t| sweep.closest_at(t).2, d0, motion, near), *all);
+            }
+        }
+        let f = |t: f64| sweep.coplanarity(t);
+        let deep = |t: f64, n: Vector3<f64>| {
+            let (s, u, _) = sweep.closest_at(t);
+            let e = Event::Edge(k as u32, s, u, n);
+            (edge_depth(model, cm, x1, edge_candidates, &e) > cm.tolerance).then_some(e)
+        };
+        let event = first_close(|t| sweep.closest_at(t).2, d0, motion, near)
+            .and_then(|t| deep(t, normal))
+            .or_else(|| {
+                if coplanar(f, |t| sweep.normal_at(t), near) {
+                    return None;
+                }
+                crossing(f, |t| sweep.normal_at(t), |t| sweep.closest_at(t).2, near).and_then(|(t, n)| deep(t, n))
+            })
+            .or_else(|| if d1 < near { deep(1.0, normal) } else { None });
+        if let Some(e) = event {
+            events.push(e);
         }
     }
 }
 
-/// Penetration depth of an event at positions x, m.
+/// For a vertex–panel event: how far the vertex is inside the half-space h beyond the panel
+/// point along the start normal, m (≤ 0: none).
+fn pair_depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], candidates: &[broad_phase::Candidate], e: &Event) -> f64 {
+    let Event::Pair(k, w, n) = *e else { return 0.0 };
+    let cand = &candidates[k as usize];
+    let [a, b, c] = model.panel_nodes[cand.panel as usize].map(|p| x[p as usize]);
+    cm.thickness - n.dot(&(x[cand.vertex as usize] - (a * w[0] + b * w[1] + c * w[2])))
+}
+
+/// For an edge–edge event: the same along the start normal between the two edge points, m.
+fn edge_depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], candidates: &[broad_phase::EdgeCandidate], e: &Event) -> f64 {
+    let Event::Edge(k, s, u, n) = *e else { return 0.0 };
+    let [p, q] = candidates[k as usize].edges.map(|e| model.bar_nodes[e as usize]);
+    let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| x[v as usize]);
+    cm.thickness - n.dot(&((q0 + (q1 - q0) * u) - (p0 + (p1 - p0) * s)))
+}
+
+/// How far an event is from holding, m: the penetration of a hinge; for a pair, how much
+/// closer than h its features are along the event's normal.
 fn depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], theta0: &[f64], list: &CandidateList, e: &Event) -> f64 {
     match *e {
-        Event::Vertex(k) => {
-            let [a, b] = cm.vertex_pairs[k as usize].map(|p| p as usize);
-            (cm.vertex_gap[k as usize] - (x[b] - x[a]).norm()).max(0.0)
-        }
         Event::Hinge(c) => {
             let gap = hinge_gap(model, c as usize, x).0;
             if theta0[c as usize] < FRAC_PI_2 {
@@ -555,22 +694,8 @@ fn depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], theta0: &[f64], l
                 gap.max(0.0)
             }
         }
-        Event::Edge(k, _, _) => {
-            let cand = &list.edge_candidates[k as usize];
-            let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
-            (edge_separation(x, p, q).1 * cand.side).min(0.0).abs()
-        }
-        Event::Pair(k, _) => {
-            let cand = &list.candidates[k as usize];
-            let d = plane_distance(x, cand.vertex as usize, model.panel_nodes[cand.panel as usize]).1;
-            (d * cand.side).min(0.0).abs()
-        }
-        Event::InPlane(k, m) => {
-            let cand = &list.candidates[k as usize];
-            in_plane_gap(x, cand.vertex, model.panel_nodes[cand.panel as usize], m, 0.0)
-                .1
-                .max(0.0)
-        }
+        Event::Pair(..) => pair_depth(model, cm, x, &list.candidates, e).max(0.0),
+        Event::Edge(..) => edge_depth(model, cm, x, &list.edge_candidates, e).max(0.0),
     }
 }
 
@@ -584,11 +709,12 @@ fn apply(
     cw: &mut ContactWorkspace,
     k: usize,
 ) {
-    match cw.events[k] {
-        Event::Pair(cand, w) => {
+    let e = cw.events[k];
+    match e {
+        Event::Pair(cand, w, n) => {
             let cand = cw.list.candidates[cand as usize];
             let tri = model.panel_nodes[cand.panel as usize];
-            let gap = normal_gap(x1, cand.vertex, tri, cand.side, cm.tolerance);
+            let gap = -n * (pair_depth(model, cm, x1, &cw.list.candidates, &e) + 2.0 * cm.tolerance);
             let panel = [(tri[0], w[0]), (tri[1], w[1]), (tri[2], w[2])];
             response::push(cw, &[(cand.vertex, 1.0)], &panel, gap);
         }
@@ -605,11 +731,9 @@ fn apply(
                     p: [x0[t], x1[t]],
                     tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[cc], x1[cc]]],
                 };
-                let mut w = sweep.weights_at(sweep.crossing_time());
-                if !inside(&w, 0.0) {
-                    // The tip crossed the plane beside the panel: clamp l″ into the panel.
-                    w = closest_point(&x1[t], &x1[a], &x1[b], &x1[cc]).0;
-                }
+                // l″ where the tip crossed the panel's plane, clamped into the panel.
+                let (times, count) = sweep.coplanar_times();
+                let w = sweep.closest_at(if count > 0 { times[0] } else { 1.0 }).0;
                 // Tip l lies on the +normal side of (i, j, k) for θ ∈ (0, π); the same holds
                 // for tip i and (l, k, j).
                 let gap = normal_gap(x1, tip, tri, side, cm.tolerance);
@@ -620,29 +744,11 @@ fn apply(
                 response::push(cw, &[(tip, 1.0)], &panel, gap);
             }
         }
-        Event::InPlane(k, m) => {
-            let cand = cw.list.candidates[k as usize];
-            let tri = model.panel_nodes[cand.panel as usize];
-            let (edge, depth, t) = in_plane_gap(x1, cand.vertex, tri, m, cm.tolerance);
-            let (i, j) = (tri[(m as usize + 1) % 3], tri[(m as usize + 2) % 3]);
-            response::push(cw, &[(cand.vertex, 1.0)], &[(i, 1.0 - t), (j, t)], edge * depth);
-        }
-        Event::Vertex(k) => {
-            // The two apart along their line, to the least distance (plus 2·tolerance).
-            let [a, b] = cm.vertex_pairs[k as usize];
-            let r = x1[b as usize] - x1[a as usize];
-            let d = r.norm();
-            if d > 0.0 {
-                let gap = r / d * (d - cm.vertex_gap[k as usize] - 2.0 * cm.tolerance);
-                response::push(cw, &[(b, 1.0)], &[(a, 1.0)], gap);
-            }
-        }
-        Event::Edge(k, s, u) => {
+        Event::Edge(k, s, u, n) => {
             let cand = cw.list.edge_candidates[k as usize];
             let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
-            let (n, d) = edge_separation(x1, p, q);
-            let gap = n * (d - 2.0 * cm.tolerance * cand.side);
-            // A = the point of edge q, B = the point of edge p: d = n·(A − B).
+            let gap = -n * (edge_depth(model, cm, x1, &cw.list.edge_candidates, &e) + 2.0 * cm.tolerance);
+            // A = the point of edge q, B = the point of edge p.
             response::push(cw, &[(q[0], 1.0 - u), (q[1], u)], &[(p[0], 1.0 - s), (p[1], s)], gap);
         }
     }
@@ -654,25 +760,6 @@ fn apply(
 fn normal_gap(x: &[Vector3<f64>], vertex: u32, tri: [u32; 3], side: f64, tolerance: f64) -> Vector3<f64> {
     let (n, d) = plane_distance(x, vertex as usize, tri);
     n * (d - 2.0 * tolerance * side)
-}
-
-/// For a vertex inside panel `tri` within its plane: the inward unit normal of the edge
-/// opposite corner m (in the plane), how far inside that edge the vertex is plus
-/// 2·tolerance, m, and the parameter along the edge (from its first end) of the vertex's foot.
-fn in_plane_gap(x: &[Vector3<f64>], vertex: u32, tri: [u32; 3], m: u8, tolerance: f64) -> (Vector3<f64>, f64, f64) {
-    let m = m as usize;
-    let (c, i, j) = (
-        x[tri[m] as usize],
-        x[tri[(m + 1) % 3] as usize],
-        x[tri[(m + 2) % 3] as usize],
-    );
-    let e = j - i;
-    let len2 = e.norm_squared();
-    let inward = (c - i) - e * ((c - i).dot(&e) / len2);
-    let inward = inward.normalize();
-    let v = x[vertex as usize];
-    let t = ((v - i).dot(&e) / len2).clamp(0.0, 1.0);
-    (inward, inward.dot(&(v - i)) + 2.0 * tolerance, t)
 }
 
 /// Unit normal of panel `tri` and the signed distance of `vertex` from its plane, m.

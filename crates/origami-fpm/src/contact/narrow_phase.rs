@@ -1,6 +1,7 @@
 //! Exact narrow phase over one step (linear motion in t ∈ [0, 1]): a moving vertex against a
-//! moving triangle, and a moving edge against a moving edge. Both reduce to the first root of a
-//! cubic coplanarity function, then a test of where the features meet.
+//! moving triangle, and a moving edge against a moving edge. Features can only pass through
+//! each other when they are coplanar, at a root of a cubic coplanarity function; every root in
+//! the step is found, and the distance between the features there decides.
 
 use nalgebra::Vector3;
 
@@ -29,16 +30,23 @@ impl Sweep {
         (b - a).cross(&(c - a)).dot(&(p - a))
     }
 
-    /// The time at which the vertex crosses the triangle's plane, given that f changes sign over
-    /// the step (f(0)·f(1) ≤ 0).
-    pub fn crossing_time(&self) -> f64 {
-        regula_falsi(|t| self.coplanarity(t))
+    /// The times in the step at which the vertex lies in the triangle's plane, ascending.
+    pub fn coplanar_times(&self) -> ([f64; 3], usize) {
+        cubic_roots(|t| self.coplanarity(t))
     }
 
-    /// Barycentric coordinates of the vertex in the triangle at time t (both in its plane).
-    pub fn weights_at(&self, t: f64) -> [f64; 3] {
+    /// The triangle's normal (b − a) × (c − a) at time t (not normalised).
+    pub fn normal_at(&self, t: f64) -> Vector3<f64> {
+        let (_, [a, b, c]) = self.at(t);
+        (b - a).cross(&(c - a))
+    }
+
+    /// Barycentric weights of the triangle's point closest to the vertex at time t, and their
+    /// distance, m.
+    pub fn closest_at(&self, t: f64) -> ([f64; 3], f64) {
         let (p, [a, b, c]) = self.at(t);
-        barycentric(&p, &a, &b, &c)
+        let (w, q) = closest_point(&p, &a, &b, &c);
+        (w, (p - q).norm())
     }
 }
 
@@ -122,15 +130,23 @@ impl EdgeSweep {
         (p1 - p0).cross(&(q1 - q0)).dot(&(q0 - p0))
     }
 
-    /// The time at which the edges become coplanar, given a sign change over the step.
-    pub fn crossing_time(&self) -> f64 {
-        regula_falsi(|t| self.coplanarity(t))
+    /// The times in the step at which the edges are coplanar, ascending.
+    pub fn coplanar_times(&self) -> ([f64; 3], usize) {
+        cubic_roots(|t| self.coplanarity(t))
     }
 
-    /// Parameters (s, u) of the closest points of the two segments at time t.
-    pub fn params_at(&self, t: f64) -> (f64, f64) {
+    /// The edges' common normal (p1 − p0) × (q1 − q0) at time t (not normalised).
+    pub fn normal_at(&self, t: f64) -> Vector3<f64> {
         let [p0, p1, q0, q1] = self.at(t);
-        segment_params(&p0, &p1, &q0, &q1)
+        (p1 - p0).cross(&(q1 - q0))
+    }
+
+    /// Parameters (s, u) of the closest points of the two segments at time t, and their
+    /// distance, m.
+    pub fn closest_at(&self, t: f64) -> (f64, f64, f64) {
+        let [p0, p1, q0, q1] = self.at(t);
+        let (s, u) = segment_params(&p0, &p1, &q0, &q1);
+        (s, u, ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm())
     }
 }
 
@@ -158,17 +174,75 @@ pub fn segment_params(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q
     (s, u)
 }
 
-/// A root in [0, 1] of a function that changes sign there: safeguarded regula falsi
-/// (Illinois) to 1e-15; 1 if it does not change sign.
-fn regula_falsi(f: impl Fn(f64) -> f64) -> f64 {
-    let (mut lo, mut hi) = (0.0, 1.0);
-    let (mut f_lo, mut f_hi) = (f(0.0), f(1.0));
-    if f_lo == 0.0 {
-        return 0.0;
+/// The roots in [0, 1] of a cubic f, ascending. The cubic's coefficients come from its values
+/// at t = 0, ⅓, ⅔, 1; the zeros of its derivative split [0, 1] into monotone pieces, and each
+/// piece whose ends differ in sign holds one root, refined on f itself.
+pub fn cubic_roots(f: impl Fn(f64) -> f64) -> ([f64; 3], usize) {
+    let (f0, f1, f2, f3) = (f(0.0), f(1.0 / 3.0), f(2.0 / 3.0), f(1.0));
+    // Forward differences with s = 3t: f = f0 + d1·s + d2·s(s−1)/2 + d3·s(s−1)(s−2)/6.
+    let (d1, d2, d3) = (f1 - f0, f2 - 2.0 * f1 + f0, f3 - 3.0 * f2 + 3.0 * f1 - f0);
+    let c1 = 3.0 * (d1 - d2 / 2.0 + d3 / 3.0);
+    let c2 = 9.0 * (d2 - d3) / 2.0;
+    let c3 = 27.0 * d3 / 6.0;
+    // f'(t) = 3c3·t² + 2c2·t + c1.
+    let mut cuts = [0.0, 1.0, 1.0, 1.0];
+    let mut n = 1;
+    let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, c1);
+    let scale = qa.abs().max(qb.abs()).max(qc.abs());
+    if scale > 0.0 {
+        if qa.abs() > 1e-12 * scale {
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc > 0.0 {
+                let r = disc.sqrt();
+                let q = -0.5 * (qb + qb.signum() * r);
+                let (mut t1, mut t2) = (q / qa, if q != 0.0 { qc / q } else { q / qa });
+                if t1 > t2 {
+                    std::mem::swap(&mut t1, &mut t2);
+                }
+                for t in [t1, t2] {
+                    if t > 0.0 && t < 1.0 {
+                        cuts[n] = t;
+                        n += 1;
+                    }
+                }
+            }
+        } else if qb != 0.0 {
+            let t = -qc / qb;
+            if t > 0.0 && t < 1.0 {
+                cuts[n] = t;
+                n += 1;
+            }
+        }
     }
-    if (f_lo > 0.0) == (f_hi > 0.0) {
-        return 1.0; // no crossing in the step: the features meet (if at all) at its end
+    cuts[n] = 1.0;
+    let (mut roots, mut count) = ([0.0; 3], 0);
+    let mut f_lo = f0;
+    for k in 0..n {
+        let (lo, hi) = (cuts[k], cuts[k + 1]);
+        let f_hi = if hi == 1.0 { f3 } else { f(hi) };
+        let root = if f_lo == 0.0 {
+            Some(lo)
+        } else if (f_lo > 0.0) != (f_hi > 0.0) && f_hi != 0.0 {
+            Some(regula_falsi(&f, lo, hi, f_lo, f_hi))
+        } else if f_hi == 0.0 && hi == 1.0 {
+            Some(1.0)
+        } else {
+            None
+        };
+        if let Some(t) = root {
+            if count < 3 && (count == 0 || t > roots[count - 1]) {
+                roots[count] = t;
+                count += 1;
+            }
+        }
+        f_lo = f_hi;
     }
+    (roots, count)
+}
+
+/// The root in [lo, hi] of f, which has opposite signs f_lo and f_hi at the ends: safeguarded
+/// regula falsi (Illinois) to 1e-15.
+fn regula_falsi(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut f_lo: f64, mut f_hi: f64) -> f64 {
     let mut side = 0;
     for _ in 0..100 {
         if hi - lo < 1e-15 {
@@ -199,4 +273,31 @@ fn regula_falsi(f: impl Fn(f64) -> f64) -> f64 {
         }
     }
     0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cubic_roots;
+
+    #[test]
+    fn a_cubic_with_three_roots_in_the_step_gives_all_three() {
+        let (r, n) = cubic_roots(|t| (t - 0.1) * (t - 0.5) * (t - 0.9));
+        assert_eq!(n, 3);
+        for (got, want) in r.iter().zip([0.1, 0.5, 0.9]) {
+            assert!((got - want).abs() < 1e-14, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn roots_outside_the_step_and_double_roots_are_left_out_or_found_once() {
+        assert_eq!(cubic_roots(|t| (t + 1.0) * (t - 2.0) * (t - 3.0)).1, 0);
+        // Touching zero without crossing (a double root) is not a sign change.
+        assert_eq!(cubic_roots(|t| (t - 0.4) * (t - 0.4) + 1e-9).1, 0);
+        let (r, n) = cubic_roots(|t| 2.0 * (t - 0.25));
+        assert_eq!(n, 1);
+        assert!((r[0] - 0.25).abs() < 1e-15);
+        let (r, n) = cubic_roots(|t| t * (t - 0.7));
+        assert_eq!(n, 2);
+        assert!(r[0] == 0.0 && (r[1] - 0.7).abs() < 1e-15, "{r:?}");
+    }
 }

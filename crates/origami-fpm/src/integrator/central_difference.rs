@@ -198,6 +198,7 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
             state.contact_events += sc.events as u64;
             state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
             state.contact_passes += sc.passes as u64;
+            state.contact_zone_steps += (sc.zone_rounds > 0) as u64;
             state.contact_unresolved_steps += (sc.residual > 0.0) as u64;
             Some(&*cw)
         }

@@ -111,9 +111,10 @@ pub fn curvature_summary(model: &Model, state: &State) -> Value {
     }
 }
 
-/// `contact.{mode,layers,events,max_penetration,passes,unresolved_steps}` (`margin` too when
-/// contact runs). A step that runs out of passes leaves a penetration: `unresolved_steps`
-/// counts them and `max_penetration` is the deepest left.
+/// `contact.{mode,layers,events,max_penetration,passes,zone_steps,unresolved_steps}` (`margin`
+/// too when contact runs). A step that runs out of passes falls back on rigid impact zones
+/// (`zone_steps` counts them); a step that even they leave with a penetration is counted in
+/// `unresolved_steps`, and `max_penetration` is the deepest left.
 pub fn contact_summary(model: &Model, state: &State) -> Value {
     match &model.contact {
         None => json!({
@@ -122,6 +123,7 @@ pub fn contact_summary(model: &Model, state: &State) -> Value {
             "events": 0,
             "max_penetration": 0.0,
             "passes": 0,
+            "zone_steps": 0,
             "unresolved_steps": 0,
         }),
         Some(c) => {
@@ -132,15 +134,13 @@ pub fn contact_summary(model: &Model, state: &State) -> Value {
             if c.vertex_panel {
                 layers.push("vertex_panel");
             }
-            if !c.vertex_pairs.is_empty() {
-                layers.push("vertex_vertex");
-            }
             json!({
                 "mode": c.mode,
                 "layers": layers,
                 "events": state.contact_events,
                 "max_penetration": state.contact_max_penetration,
                 "passes": state.contact_passes,
+                "zone_steps": state.contact_zone_steps,
                 "unresolved_steps": state.contact_unresolved_steps,
                 "margin": c.margin,
             })

@@ -559,17 +559,11 @@ fn contact_model(
     }
     let shortest = model.bar_rest_length.iter().cloned().fold(f64::INFINITY, f64::min);
     let longest = model.bar_rest_length.iter().cloned().fold(0.0, f64::max);
-    let (vertex_pairs, vertex_gap) = if vertex_panel {
-        near_coincident_pairs(&model.particle_initial, &pattern.panels, 0.01 * shortest)
-    } else {
-        (Vec::new(), Vec::new())
-    };
     Some(ContactModel {
         mode: cfg.mode,
         hinge,
         vertex_panel,
-        vertex_pairs,
-        vertex_gap,
+        thickness: std::env::var("THICK").ok().and_then(|v| v.parse().ok()).unwrap_or(1e-6) * shortest,
         margin: cfg.margin.unwrap_or(0.1 * shortest),
         tolerance: 1e-12 * longest,
         max_passes: cfg.max_passes.unwrap_or(2000) as usize,
@@ -577,37 +571,4 @@ fn contact_model(
         excluded_start,
         excluded: flat,
     })
-}
-
-/// Particle pairs that share no panel and start closer than `radius` (the corners that
-/// coincide in the ideal folded Resch state, which the opening sets a few µm apart), with the
-/// least distance each must keep: half its initial distance.
-fn near_coincident_pairs(x: &[Vector3<f64>], panels: &[[u32; 3]], radius: f64) -> (Vec<[u32; 2]>, Vec<f64>) {
-    let mut order: Vec<u32> = (0..x.len() as u32).collect();
-    order.sort_by(|&a, &b| x[a as usize].x.total_cmp(&x[b as usize].x).then(a.cmp(&b)));
-    let mut panels_of: Vec<Vec<u32>> = vec![Vec::new(); x.len()];
-    for (k, tri) in panels.iter().enumerate() {
-        for &v in tri {
-            panels_of[v as usize].push(k as u32);
-        }
-    }
-    let mut pairs = Vec::new();
-    for (i, &a) in order.iter().enumerate() {
-        for &b in &order[i + 1..] {
-            if x[b as usize].x - x[a as usize].x >= radius {
-                break;
-            }
-            let d = (x[b as usize] - x[a as usize]).norm();
-            let share = panels_of[a as usize].iter().any(|k| panels_of[b as usize].contains(k));
-            if d < radius && d > 0.0 && !share {
-                pairs.push([a.min(b), a.max(b)]);
-            }
-        }
-    }
-    pairs.sort_unstable();
-    let gaps = pairs
-        .iter()
-        .map(|&[a, b]| 0.5 * (x[b as usize] - x[a as usize]).norm())
-        .collect();
-    (pairs, gaps)
 }
