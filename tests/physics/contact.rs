@@ -258,6 +258,47 @@ fn a_moving_panel_is_stopped_by_a_vertex() {
 }
 
 #[test]
+fn a_panel_sliding_into_a_coplanar_panel_within_their_plane_is_stopped_at_its_edge() {
+    // The folded Resch state's top triangles are coplanar: a vertex moving within the plane of
+    // a panel has no coplanarity root to find, and must be stopped by its distance alone.
+    let (mut pattern, scene) = vertex_and_panel();
+    let a = 0.03;
+    for (p, x) in [(3, [0.5, -0.05]), (4, [0.4, -0.3]), (5, [0.6, -0.3])] {
+        pattern.flat[p] = Vector3::new(x[0] * a, x[1] * a, 0.0);
+    }
+    pattern.initial = pattern.flat.clone();
+    pattern.folded = pattern.flat.clone();
+    let model = Model::from_pattern(&pattern, &scene).unwrap();
+    let h = model.contact.as_ref().expect("auto turns contact on").thickness;
+    let mut state = State::new(&model);
+    // 10 m/s along +y: the tip reaches the panel's edge y = 0 after 0.15 ms of the 1 ms.
+    for p in [3, 4, 5] {
+        state.prev_position[p] -= Vector3::new(0.0, 10.0, 0.0) * model.opt.dt;
+    }
+    /// The smallest distance over the run of the sliding triangle from the panel's edge 0–1
+    /// (which it pushes along).
+    struct Gap(f64);
+    impl Observer for Gap {
+        fn observe(&mut self, _: &Model, state: &State, _: &EnergySample) -> Flow {
+            let x = &state.position;
+            let edge = x[0].y.min(x[1].y);
+            for p in [3, 4, 5] {
+                assert!(x[p].z.abs() < 1e-12, "particle {p} left the plane");
+                self.0 = self.0.min(edge - x[p].y);
+            }
+            Flow::Continue
+        }
+    }
+    let mut gap = Gap(f64::INFINITY);
+    run(&model, &mut state, &mut gap).unwrap();
+    assert!(state.contact_events >= 1);
+    // The tip reaches the edge, pushes the panel along and is kept the thickness h from it (to
+    // the solve's 5%).
+    assert!(gap.0 >= 0.95 * h, "tip {:e} m from the edge, h = {h:e} m", gap.0);
+    assert!(gap.0 < 2.0 * h, "the tip stopped {:e} m short of the edge", gap.0);
+}
+
+#[test]
 fn a_panel_falling_flat_touches_with_three_vertices_at_once() {
     // Tilt the small panel level: its three corners reach the big one in the same step.
     let (mut pattern, scene) = vertex_and_panel();
@@ -379,9 +420,10 @@ fn three_loops_unfold_without_penetration_in_the_papers_regime() {
 
 /// The 4- and 6-loop patterns in the paper's regime: no penetration on any checked frame, and
 /// D3-symmetric final shapes. Their boundary top triangles start coplanar with nearly
-/// coincident free edges, and fins' corners start a few µm from other panels' corners: before
-/// the vertex–vertex layer, those corners passed each other where inside-or-beside was left to
-/// rounding, and 6 loops ended up to 1.8 rad from symmetric.
+/// coincident free edges, and fins' corners start a few µm from other panels' corners: while
+/// contact remembered which side of a panel each vertex belonged on, those corners passed each
+/// other where inside-or-beside was left to rounding, and 6 loops ended up to 1.8 rad from
+/// symmetric.
 fn larger_patterns_unfold_symmetric_without_penetration(loops: u32, every: u64) {
     for neutral in [60.0, 104.05, 120.0] {
         let u = unfold_papers_regime(loops, neutral, every);
@@ -414,6 +456,38 @@ impl Observer for LowestAngle {
         self.0 = state.crease_theta.iter().cloned().fold(self.0, f64::min);
         Flow::Continue
     }
+}
+
+#[test]
+fn with_one_pass_per_step_impact_zones_take_over_and_leave_no_penetration() {
+    // contact.max_passes = 1: every step whose first correction leaves a contact falls back on
+    // rigid impact zones, which must still leave no penetration, keep the unfolding
+    // symmetric and book their (inelastic) work in the energy balance.
+    let mut scene = resch_paper(3);
+    scene.contact.mode = ContactMode::Auto;
+    scene.contact.max_passes = Some(1);
+    scene.creases.neutral_angle_deg = 60.0;
+    scene.solver.t_end = 5.0;
+    let model = Model::build(&scene).unwrap();
+    let mut state = State::new(&model);
+    let tol = 1e-9 * scene.pattern.side;
+    let mut watch = Watch::new(5, tol);
+    let report = run(&model, &mut state, &mut watch).unwrap();
+    let sym = symmetry_deviation(&model, &crease_angles(&model, &state));
+    eprintln!(
+        "max_passes 1: {} zone steps of {}, {} frames, deepest {:.2e} m, D3 {sym:.2e} rad, balance {:.2e}",
+        state.contact_zone_steps,
+        report.steps,
+        watch.frames,
+        watch.deepest,
+        report.energy.balance_error()
+    );
+    assert!(state.contact_zone_steps > 10, "{} zone steps", state.contact_zone_steps);
+    assert_eq!(state.contact_unresolved_steps, 0);
+    assert!(watch.frames >= 100);
+    assert_eq!(watch.deepest.max(deepest_now(&model, &state, tol)), 0.0);
+    assert!(sym < 1e-6, "D3 deviation {sym:e} rad");
+    assert!(report.energy.balance_error() < 5e-3);
 }
 
 #[test]
@@ -496,6 +570,7 @@ fn contact_matrix_report() {
         };
         scene.creases.neutral_angle_deg = neutral;
         scene.contact.max_passes = env("MAX_PASSES");
+        scene.contact.thickness = env::<f64>("THICKNESS").map(|f| f * 0.03 / 3f64.sqrt());
         if let Some(o) = env("OPENING") {
             scene.pattern.opening_deg = Some(o);
         }
@@ -568,12 +643,19 @@ fn contact_matrix_report() {
     }
 }
 
+/// The contact thickness must be far below the distance between any two features that share
+/// no particle at the start (every step must start with them at least h apart): in the folded
+/// Resch state the closest such pairs are the corners that coincide in the ideal folded state,
+/// which the opening sets 5.24 µm apart, against the default h = 1e-6 of the shortest bar
+/// (17 nm).
 #[test]
-#[ignore]
-fn initial_distances_report() {
+fn the_folded_resch_states_closest_separate_features_are_far_beyond_the_contact_thickness() {
     use origami_fpm::contact::narrow_phase::{closest_point, segment_params};
     for loops in [3u32, 8] {
-        let model = Model::build(&resch(loops)).unwrap();
+        let mut scene = resch(loops);
+        scene.contact.mode = ContactMode::On;
+        let model = Model::build(&scene).unwrap();
+        let h = model.contact.as_ref().unwrap().thickness;
         let state = State::new(&model);
         let x = &state.position;
         let mut vt: Vec<f64> = Vec::new();
@@ -601,14 +683,11 @@ fn initial_distances_report() {
         vt.sort_by(f64::total_cmp);
         ee.sort_by(f64::total_cmp);
         let shortest = model.bar_rest_length.iter().copied().fold(f64::INFINITY, f64::min);
-        println!(
-            "{loops} loops: shortest bar {shortest:.3e}; vertex-panel smallest {:?}; edge-edge smallest {:?}",
-            &vt[..8.min(vt.len())],
-            &ee[..8.min(ee.len())]
+        eprintln!(
+            "{loops} loops: shortest bar {shortest:.3e} m, h {h:.3e} m; closest vertex-panel {:.4e} m, edge-edge {:.4e} m",
+            vt[0], ee[0]
         );
-        let below = |v: &[f64], t: f64| v.iter().filter(|&&d| d < t).count();
-        for t in [1e-9, 1e-8, 1e-7, 1e-6, 1e-5] {
-            println!("  < {t:e}: vertex-panel {}, edge-edge {}", below(&vt, t), below(&ee, t));
-        }
+        assert!(vt[0] > 300.0 * h && ee[0] > 300.0 * h, "h = {h:e} m");
+        assert!((vt[0] - 5.236e-6).abs() < 1e-9, "{}", vt[0]);
     }
 }

@@ -30,10 +30,18 @@ fn bad_values_name_their_field() {
         ("[solver]\ndamping = -0.1\n", "solver.damping"),
         ("[creases]\nneutral_angle_deg = 400.0\n", "creases.neutral_angle_deg"),
         ("[contact]\nmax_passes = 0\n", "contact.max_passes"),
+        ("[contact]\nthickness = 0.0\n", "contact.thickness"),
     ] {
         let e = parse(&format!("{BASE}{extra}")).unwrap_err().to_string();
         assert!(e.contains(field), "{field}: {e}");
     }
+    // A thickness the candidate lists cannot see is refused when the model is built.
+    let scene = parse(&format!(
+        "{BASE}[contact]\nmode = \"on\"\nmargin = 1e-4\nthickness = 6e-5\n"
+    ))
+    .unwrap();
+    let e = Model::build(&scene).unwrap_err().to_string();
+    assert!(e.contains("contact.thickness") && e.contains("contact.margin"), "{e}");
     let e = parse("[pattern]\nkind = \"resch\"\nloops = 0\nside = 0.03\n")
         .unwrap_err()
         .to_string();

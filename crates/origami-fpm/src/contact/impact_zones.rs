@@ -245,7 +245,11 @@ mod tests {
         let out = moved(&mut zones, &mass, &x0, &x1);
         for p in 0..4 {
             // ω = I⁻¹L equals the rotation vector to second order in the angle (0.028 rad).
-            assert!((out[p] - x1[p]).norm() < 1e-4, "particle {p}: {}", (out[p] - x1[p]).norm());
+            assert!(
+                (out[p] - x1[p]).norm() < 1e-4,
+                "particle {p}: {}",
+                (out[p] - x1[p]).norm()
+            );
         }
         assert_eq!(zones.move_rigidly(&mass, &x0, &out, |_, _| ()), 0);
         zones.merge(&[3, 4]);

@@ -226,7 +226,9 @@ fn event_particles(model: &Model, list: &CandidateList, e: &Event) -> [u32; 4] {
             [cand.vertex, a, b, c]
         }
         Event::Edge(k, _, _, _) => {
-            let [p, q] = list.edge_candidates[k as usize].edges.map(|e| model.bar_nodes[e as usize]);
+            let [p, q] = list.edge_candidates[k as usize]
+                .edges
+                .map(|e| model.bar_nodes[e as usize]);
             [p[0], p[1], q[0], q[1]]
         }
     }
@@ -272,26 +274,6 @@ pub fn resolve(
         }
         if pass == 0 {
             out.events = cw.events.len() as u32;
-        }
-        if std::env::var_os("DEBUG_EV").is_some() {
-            let mut kinds = [0usize; 3];
-            for e in &cw.events {
-                kinds[match e { Event::Hinge(_) => 0, Event::Pair(..) => 1, Event::Edge(..) => 2 }] += 1;
-            }
-            eprintln!("EV pass {pass} hinge {} pair {} edge {}", kinds[0], kinds[1], kinds[2]);
-            if std::env::var_os("DEBUG_EV_ALL").is_some() {
-                static DUMP: std::sync::Once = std::sync::Once::new();
-                DUMP.call_once(|| {
-                    for (i, q) in model.particle_initial.iter().enumerate() {
-                        eprintln!("P {i} {} {} {}", q.x, q.y, q.z);
-                    }
-                });
-                for e in &cw.events {
-                    let ps = event_particles(model, &cw.list, e);
-                    let r: Vec<String> = ps.iter().map(|&p| { let q = model.particle_initial[p as usize]; format!("{:.6},{:.6},{:.6}", q.x, q.y, q.z) }).collect();
-                    eprintln!("   {:?} parts {:?} depth {:.3e} at {}", e, ps, depth(model, cm, x1, theta0, &cw.list, e), r.join(";"));
-                }
-            }
         }
         if pass >= cm.max_passes {
             // The passes ran out: rigid impact zones, until no event is left.
@@ -458,7 +440,7 @@ fn detect_pairs(
     if !*all {
         collect(dirty_list, vf_start, vf_of, stamp, ids);
     }
-    let near = 0.5 * cm.thickness;
+    let near = cm.thickness;
     for k in to_check(*all, n, ids) {
         let cand = &candidates[k];
         if cand.distance > scan {
@@ -505,7 +487,13 @@ fn detect_pairs(
                 crossing(f, |t| sweep.normal_at(t), |t| sweep.closest_at(t).1, near)
                     .and_then(|(t, n)| deep(sweep.closest_at(t).0, n))
             })
-            .or_else(|| if d1 < near { deep(sweep.closest_at(1.0).0, normal) } else { None });
+            .or_else(|| {
+                if d1 < near {
+                    deep(sweep.closest_at(1.0).0, normal)
+                } else {
+                    None
+                }
+            });
         if let Some(e) = event {
             events.push(e);
         }
@@ -519,7 +507,7 @@ fn detect_pairs(
 fn coplanar(f: impl Fn(f64) -> f64, normal_at: impl Fn(f64) -> Vector3<f64>, near: f64) -> bool {
     [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].iter().all(|&t| {
         let n = normal_at(t).norm();
-        !(n > 0.0) || f(t).abs() < near * n
+        n.is_nan() || n <= 0.0 || f(t).abs() < near * n
     })
 }
 
@@ -611,7 +599,7 @@ fn detect_edges(
     if !*all {
         collect(dirty_list, ee_start, ee_of, stamp, ids);
     }
-    let near = 0.5 * cm.thickness;
+    let near = cm.thickness;
     for k in to_check(*all, n, ids) {
         let cand = &edge_candidates[k];
         if cand.distance > scan {
@@ -638,12 +626,6 @@ fn detect_edges(
         let Some(normal) = start_direction(r0, d0) else {
             continue;
         };
-        if let Some(w) = std::env::var("DEBUG_E").ok() {
-            let want: Vec<u32> = w.split(',').map(|x| x.parse().unwrap()).collect();
-            if (p == [want[0], want[1]] || p == [want[1], want[0]] || q == [want[0], want[1]] || q == [want[1], want[0]]) && d0 < 1e-3 {
-                eprintln!("E {:?} {:?} d0 {:.3e} d1 {:.3e} motion {:.3e} hit {:?} all {}", p, q, d0, d1, motion, first_close(|t| sweep.closest_at(t).2, d0, motion, near), *all);
-            }
-        }
         let f = |t: f64| sweep.coplanarity(t);
         let deep = |t: f64, n: Vector3<f64>| {
             let (s, u, _) = sweep.closest_at(t);
@@ -667,7 +649,13 @@ fn detect_edges(
 
 /// For a vertex–panel event: how far the vertex is inside the half-space h beyond the panel
 /// point along the start normal, m (≤ 0: none).
-fn pair_depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], candidates: &[broad_phase::Candidate], e: &Event) -> f64 {
+fn pair_depth(
+    model: &Model,
+    cm: &ContactModel,
+    x: &[Vector3<f64>],
+    candidates: &[broad_phase::Candidate],
+    e: &Event,
+) -> f64 {
     let Event::Pair(k, w, n) = *e else { return 0.0 };
     let cand = &candidates[k as usize];
     let [a, b, c] = model.panel_nodes[cand.panel as usize].map(|p| x[p as usize]);
@@ -675,7 +663,13 @@ fn pair_depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], candidates: 
 }
 
 /// For an edge–edge event: the same along the start normal between the two edge points, m.
-fn edge_depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], candidates: &[broad_phase::EdgeCandidate], e: &Event) -> f64 {
+fn edge_depth(
+    model: &Model,
+    cm: &ContactModel,
+    x: &[Vector3<f64>],
+    candidates: &[broad_phase::EdgeCandidate],
+    e: &Event,
+) -> f64 {
     let Event::Edge(k, s, u, n) = *e else { return 0.0 };
     let [p, q] = candidates[k as usize].edges.map(|e| model.bar_nodes[e as usize]);
     let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| x[v as usize]);

@@ -111,10 +111,15 @@ pub struct Contact {
     pub vertex_panel: Option<bool>,
     /// Candidate-list margin, m; default a tenth of the shortest bar.
     pub margin: Option<f64>,
-    /// Most detection–correction passes per step; default 2000. A step that runs out keeps
-    /// the penetration left (counted in the summary's `contact.unresolved_steps`, deepest in
-    /// `contact.max_penetration`): fewer passes trade that depth for time (README, "Contact").
+    /// Most detection–correction passes per step before the rigid impact zones; default 2000.
+    /// A step that runs out moves the particles of the contacts left as rigid zones (counted
+    /// in the summary's `contact.zone_steps`): fewer passes trade time for inelastic, rigid
+    /// contact in those steps (README, "Contact").
     pub max_passes: Option<u32>,
+    /// Contact thickness h, m: pairs of features that share no crease are kept h apart (a pair
+    /// closer than h is pushed back to h); default 1e-6 of the shortest bar. It must be below
+    /// half the margin and below the distance between any two such features at the start.
+    pub thickness: Option<f64>,
 }
 
 /// The pattern kinds a scene can ask for.
@@ -578,6 +583,9 @@ impl Scene {
         }
         if let Some(m) = self.contact.margin {
             positive("contact.margin", m)?;
+        }
+        if let Some(h) = self.contact.thickness {
+            positive("contact.thickness", h)?;
         }
         if self.contact.max_passes == Some(0) {
             return Err(Error::field("contact.max_passes", 0, "needs at least 1 pass per step"));

@@ -330,7 +330,7 @@ impl Model {
             warnings,
             opt,
         };
-        model.contact = contact_model(&model, scene, pattern, crease_panels);
+        model.contact = contact_model(&model, scene, pattern, crease_panels)?;
         pick_time_step(&mut model, &scene.solver)?;
         Ok(model)
     }
@@ -516,7 +516,7 @@ fn contact_model(
     scene: &Scene,
     pattern: &Pattern,
     crease_panels: Vec<[u32; 2]>,
-) -> Option<ContactModel> {
+) -> Result<Option<ContactModel>> {
     let np = model.particles();
     let mut excluded: Vec<Vec<u32>> = vec![Vec::new(); np];
     for (p, tri) in pattern.panels.iter().enumerate() {
@@ -555,20 +555,29 @@ fn contact_model(
     let hinge = cfg.hinge.unwrap_or(hinge) && model.creases() > 0;
     let vertex_panel = cfg.vertex_panel.unwrap_or(vertex_panel) && any_pair;
     if !hinge && !vertex_panel {
-        return None;
+        return Ok(None);
     }
     let shortest = model.bar_rest_length.iter().cloned().fold(f64::INFINITY, f64::min);
     let longest = model.bar_rest_length.iter().cloned().fold(0.0, f64::max);
-    Some(ContactModel {
+    let margin = cfg.margin.unwrap_or(0.1 * shortest);
+    let thickness = cfg.thickness.unwrap_or(1e-6 * shortest);
+    if thickness >= 0.5 * margin {
+        return Err(Error::field(
+            "contact.thickness",
+            thickness,
+            format!("must be below half of contact.margin ({margin:e} m): pairs closer than the margin are the only ones checked"),
+        ));
+    }
+    Ok(Some(ContactModel {
         mode: cfg.mode,
         hinge,
         vertex_panel,
-        thickness: std::env::var("THICK").ok().and_then(|v| v.parse().ok()).unwrap_or(1e-6) * shortest,
-        margin: cfg.margin.unwrap_or(0.1 * shortest),
+        thickness,
+        margin,
         tolerance: 1e-12 * longest,
         max_passes: cfg.max_passes.unwrap_or(2000) as usize,
         crease_panels,
         excluded_start,
         excluded: flat,
-    })
+    }))
 }
