@@ -570,7 +570,9 @@ fn contact_matrix_report() {
         };
         scene.creases.neutral_angle_deg = neutral;
         scene.contact.max_passes = env("MAX_PASSES");
-        scene.contact.thickness = env::<f64>("THICKNESS").map(|f| f * 0.03 / 3f64.sqrt());
+        // THICKNESS and MARGIN as fractions of the shortest bar (side / √3).
+        scene.contact.thickness = env::<f64>("THICKNESS").map(|f| f * scene.pattern.side / 3f64.sqrt());
+        scene.contact.margin = env::<f64>("MARGIN").map(|f| f * scene.pattern.side / 3f64.sqrt());
         if let Some(o) = env("OPENING") {
             scene.pattern.opening_deg = Some(o);
         }

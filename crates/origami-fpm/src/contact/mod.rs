@@ -47,10 +47,9 @@ const MAX_ZONE_ROUNDS: usize = 200;
 
 /// What the scene asked for.
 ///
-/// The default is `Off` while contact is incomplete: coplanar panels that start with
-/// coincident edges (around the tucks just outside a Resch pattern) can still slide through
-/// each other, and the iterative correction converges slowly in the ballistic regime
-/// (README, "Contact").
+/// The default is `Off` while contact costs several times the step it protects on large
+/// patterns, and the 8-loop Resch unfoldings do not stay D3-symmetric with it (README,
+/// "Contact").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactMode {
