@@ -23,6 +23,48 @@ pub struct Candidate {
     pub panel: u32,
     /// Distance from the vertex to the panel when the list was built, m.
     pub distance: f64,
+    /// Distance bounds carried between steps ([`Bound`]).
+    pub bound: Bound,
+}
+
+/// A lower bound on a pair's distance at the start of step `step`, and one for the start of
+/// the next step: the distance changes by at most the features' relative motion over a step,
+/// so a pair far enough apart is skipped without computing its distance, step after step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bound {
+    /// Step the bounds are for.
+    pub step: u64,
+    /// Lower bound on the distance at the start of `step`, m.
+    pub now: f64,
+    /// Lower bound on the distance at the start of `step + 1`, m.
+    pub next: f64,
+}
+
+impl Bound {
+    /// The exact distance `d` at the start of step `step` (a list build).
+    pub fn exact(step: u64, d: f64) -> Bound {
+        Bound {
+            step,
+            now: d,
+            next: f64::NEG_INFINITY,
+        }
+    }
+
+    /// The lower bound at the start of step `step`, if known.
+    pub fn at(&self, step: u64) -> Option<f64> {
+        if self.step == step {
+            Some(self.now)
+        } else if self.step + 1 == step {
+            Some(self.next)
+        } else {
+            None
+        }
+    }
+
+    /// Records the bounds for step `step`: `now` at its start, `next` at its end.
+    pub fn set(&mut self, step: u64, now: f64, next: f64) {
+        *self = Bound { step, now, next };
+    }
 }
 
 /// An edge–edge pair (no shared particle) that may come into contact.
@@ -32,6 +74,8 @@ pub struct EdgeCandidate {
     pub edges: [u32; 2],
     /// Distance between the segments when the list was built, m.
     pub distance: f64,
+    /// Distance bounds carried between steps ([`Bound`]).
+    pub bound: Bound,
 }
 
 /// The candidate pairs and the positions they were found at.
@@ -48,6 +92,8 @@ pub struct CandidateList {
     pub reach: Vec<f64>,
     /// Number of builds so far.
     pub builds: u64,
+    /// The step being resolved (numbers the distance bounds; a skipped number voids them all).
+    pub step: u64,
     /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
     pub vf_start: Vec<u32>,
     /// Vertex–panel candidate ids by particle (vertex and panel corners).
@@ -136,10 +182,12 @@ impl CandidateList {
                 }
                 let [pa, pb, pc] = model.panel_nodes[panel as usize].map(|p| x0[p as usize]);
                 let (_, closest) = closest_point(&a, &pa, &pb, &pc);
+                let distance = (a - closest).norm();
                 self.candidates.push(Candidate {
                     vertex: v as u32,
                     panel,
-                    distance: (a - closest).norm(),
+                    distance,
+                    bound: Bound::exact(self.step, distance),
                 });
             }
         }
@@ -199,6 +247,7 @@ impl CandidateList {
                 self.edge_candidates.push(EdgeCandidate {
                     edges: [e as u32, f],
                     distance,
+                    bound: Bound::exact(self.step, distance),
                 });
             }
         }

@@ -135,6 +135,10 @@ pub struct ContactWorkspace {
     zones: impact_zones::Zones,
     /// Scratch: the corrections of a solve, applied after it.
     moves: Vec<(u32, Vector3<f64>)>,
+    /// Steps resolved (numbers the candidates' distance bounds), and the positions the last
+    /// one ended at, m: a step that does not start from them voids the bounds.
+    step: u64,
+    last_x1: Vec<Vector3<f64>>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -248,6 +252,10 @@ pub fn resolve(
         cw.is_touched[p as usize] = false;
     }
     cw.touched.clear();
+    // Distance bounds carry over only from a step that ended where this one starts (supports
+    // and ties move particles after contact; a caller may move them between runs).
+    cw.step += if cw.last_x1.as_slice() == x0 { 1 } else { 2 };
+    cw.list.step = cw.step;
     let scan = if cm.vertex_panel {
         cw.list.maintain(model, cm, x0, x1)
     } else {
@@ -308,8 +316,14 @@ pub fn resolve(
             cw.commit(x1, cm.vertex_panel);
         }
     }
+    if !cw.zones.is_empty() {
+        // The last zone round moved particles without a detection pass after it.
+        cw.step += 1;
+    }
     cw.zones.clear();
     cw.clear_dirty();
+    cw.last_x1.clear();
+    cw.last_x1.extend_from_slice(x1);
     out
 }
 
@@ -429,8 +443,10 @@ fn detect_pairs(
         reach,
         vf_start,
         vf_of,
+        step,
         ..
     } = list;
+    let step = *step;
     let n = if *all {
         candidates.partition_point(|c| c.distance <= scan)
     } else {
@@ -441,7 +457,7 @@ fn detect_pairs(
     }
     let near = cm.thickness;
     for k in to_check(*all, n, ids) {
-        let cand = &candidates[k];
+        let cand = candidates[k];
         if cand.distance > scan {
             continue;
         }
@@ -455,13 +471,18 @@ fn detect_pairs(
             p: [x0[v], x1[v]],
             tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
         };
-        let (_, d1) = sweep.closest_at(1.0);
-        let (w0, d0) = sweep.closest_at(0.0);
         let dv = x1[v] - x0[v];
         let motion = [a, b, c]
             .iter()
             .map(|&q| (dv - (x1[q] - x0[q])).norm())
             .fold(0.0, f64::max);
+        if let Some(b) = cand.bound.at(step).filter(|b| b - motion >= near) {
+            candidates[k].bound.set(step, b, b - motion);
+            continue;
+        }
+        let (_, d1) = sweep.closest_at(1.0);
+        let (w0, d0) = sweep.closest_at(0.0);
+        candidates[k].bound.set(step, d0, d1);
         if d1 >= near && d0 + d1 - motion >= 2.0 * near {
             continue;
         }
@@ -588,8 +609,10 @@ fn detect_edges(
         reach,
         ee_start,
         ee_of,
+        step,
         ..
     } = list;
+    let step = *step;
     let n = if *all {
         edge_candidates.partition_point(|c| c.distance <= scan)
     } else {
@@ -600,7 +623,7 @@ fn detect_edges(
     }
     let near = cm.thickness;
     for k in to_check(*all, n, ids) {
-        let cand = &edge_candidates[k];
+        let cand = edge_candidates[k];
         if cand.distance > scan {
             continue;
         }
@@ -611,13 +634,18 @@ fn detect_edges(
         }
         let at = |e: [u32; 2]| e.map(|v| [x0[v as usize], x1[v as usize]]);
         let sweep = EdgeSweep { p: at(p), q: at(q) };
-        let (_, _, d1) = sweep.closest_at(1.0);
-        let (s0, u0, d0) = sweep.closest_at(0.0);
         let d = |v: u32| x1[v as usize] - x0[v as usize];
         let motion = [p0, p1]
             .iter()
             .flat_map(|&i| [q0, q1].map(|j| (d(i as u32) - d(j as u32)).norm()))
             .fold(0.0, f64::max);
+        if let Some(b) = cand.bound.at(step).filter(|b| b - motion >= near) {
+            edge_candidates[k].bound.set(step, b, b - motion);
+            continue;
+        }
+        let (_, _, d1) = sweep.closest_at(1.0);
+        let (s0, u0, d0) = sweep.closest_at(0.0);
+        edge_candidates[k].bound.set(step, d0, d1);
         if d1 >= near && d0 + d1 - motion >= 2.0 * near {
             continue;
         }
