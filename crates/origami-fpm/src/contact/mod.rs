@@ -9,14 +9,16 @@
 //!   rebuilt only when some particle has moved `margin/2` since; each step checks only the
 //!   candidates within reach, with the exact swept narrow phase of [`narrow_phase`].
 //!
-//! Every such pair keeps at least half the contact thickness h (`ContactModel::thickness`,
-//! 1e-6 of the shortest bar) between its features. A pair is an event when it ends the step
-//! closer than h/2, or when, at a moment of the step where its features are coplanar, they are
-//! closer than h/2 (the only way to pass through each other). Since every pair starts a step at
-//! least h/2 apart, the direction from one feature to the other at the start of the step is
-//! well defined, and it is the contact normal: no side has to be remembered or decided, and
-//! the degenerate configurations of the folded Resch state (coincident corners, coplanar
-//! panels) need no special case.
+//! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
+//! 1e-6 of the shortest bar): a pair is an event when it comes closer than h during the step
+//! (conservative advancement, [`first_close`]), when its features pass through each other at a
+//! moment they are coplanar ([`crossing`]), or when it ends closer than h. Since every pair
+//! starts a step (nearly) h apart, the direction from one feature to the other at the start of
+//! the step is well defined, and it is the contact normal: no side has to be remembered or
+//! decided, and the degenerate configurations of the folded Resch state (coincident corners,
+//! coplanar panels) need no special case. Taking events below h and pushing back to h makes the
+//! response continuous in the positions: a pair on the threshold gets a vanishing push, so
+//! rounding differences between symmetric copies stay rounding-sized.
 //!
 //! The response ([`response`]) is eqs. (6)–(9): a virtual particle l″ on the panel (or edge)
 //! at the contact point, and the force pair that moves the features h apart in this step. All
@@ -77,7 +79,7 @@ pub struct ContactModel {
     pub tolerance: f64,
     /// Most detection–correction passes per step before the impact zones.
     pub max_passes: usize,
-    /// Contact thickness h, m: layer (b) pushes a pair that came closer than h/2 back to h.
+    /// Contact thickness h, m: layer (b) pushes a pair that came closer than h back to h.
     pub thickness: f64,
     /// (creases) panel holding (i, j, k) and panel holding (l, k, j).
     pub crease_panels: Vec<[u32; 2]>,
@@ -145,10 +147,10 @@ pub struct ContactWorkspace {
 enum Event {
     /// Crease c closed through 0 (or 2π).
     Hinge(u32),
-    /// Candidate k's vertex came within h/2 of its panel's point with weights w; n is the unit
+    /// Candidate k's vertex came within h of its panel's point with weights w; n is the unit
     /// direction from the panel to the vertex at the start of the step.
     Pair(u32, [f64; 3], Vector3<f64>),
-    /// Edge candidate k's edges came within h/2 at parameters (s, u); n is the unit direction
+    /// Edge candidate k's edges came within h at parameters (s, u); n is the unit direction
     /// from the first edge to the second at the start of the step.
     Edge(u32, f64, f64, Vector3<f64>),
 }
@@ -489,10 +491,10 @@ fn detect_pairs(
         let Some(normal) = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0) else {
             continue;
         };
-        // The first moment they come closer than near/2, against the half-space along their
+        // The first moment they come closer than h, against the half-space along their
         // separation at the start; where that holds at the end of the step but the features
         // passed through each other later in it (sliding past each other), the crossing; and
-        // where they end closer than near/2 elsewhere, that contact.
+        // where they end closer than h elsewhere, that contact.
         let f = |t: f64| sweep.coplanarity(t);
         let deep = |w: [f64; 3], n: Vector3<f64>| {
             let e = Event::Pair(k as u32, w, n);
@@ -582,7 +584,7 @@ fn first_close(distance: impl Fn(f64) -> f64, d0: f64, motion: f64, near: f64) -
 }
 
 /// The unit vector along `r`, the separation of two features at the start of a step (length
-/// `d`, m); none for features that start in touch (the invariant h/2 apart was broken).
+/// `d`, m); none for features that start in touch (the invariant h apart was broken).
 fn start_direction(r: Vector3<f64>, d: f64) -> Option<Vector3<f64>> {
     (d > 0.0).then(|| r / d).filter(|n| n.iter().all(|c| c.is_finite()))
 }
