@@ -516,6 +516,46 @@ fn hinged_panels_never_pass_through_each_other_with_physical_masses() {
     assert!(with >= -1e-9, "with contact a crease reached {with:e} rad");
 }
 
+/// The ballistic unfolding with physical masses, the hard case for contact: mirror-image
+/// boundary top triangles that share a vertex swing into each other, corners meeting their
+/// mirror images within one 5 µs step. No penetration on any checked frame over 0.1 s.
+#[test]
+fn three_and_four_loops_unfold_without_penetration_with_physical_masses() {
+    for loops in [3, 4] {
+        for neutral in [60.0, 104.05, 120.0] {
+            let mut scene = resch(loops);
+            scene.contact.mode = ContactMode::Auto;
+            scene.creases.neutral_angle_deg = neutral;
+            scene.solver.t_end = 0.1;
+            scene.solver.sample_interval = 1e-4;
+            let model = Model::build(&scene).unwrap();
+            let mut state = State::new(&model);
+            let tol = 1e-9 * scene.pattern.side;
+            let mut watch = Watch::new(5, tol);
+            let report = run(&model, &mut state, &mut watch).unwrap();
+            let deepest = watch.deepest.max(deepest_now(&model, &state, tol));
+            eprintln!(
+                "{loops} loops, thetaN {neutral}, physical masses: {} frames, deepest {deepest:.2e} m, {} events, balance {:.2e}",
+                watch.frames,
+                state.contact_events,
+                report.energy.balance_error()
+            );
+            assert!(watch.frames >= 190, "{} frames checked", watch.frames);
+            assert!(state.contact_events > 1000, "contact acted");
+            assert_eq!(
+                deepest, 0.0,
+                "{loops} loops, thetaN {neutral}: penetration {deepest:e} m"
+            );
+            assert_eq!(state.contact_unresolved_steps, 0);
+            assert!(
+                report.energy.balance_error() < 5e-3,
+                "balance {:e}",
+                report.energy.balance_error()
+            );
+        }
+    }
+}
+
 #[test]
 fn auto_follows_its_rule() {
     let mut scene = simple_fold(1.0, 104.05);
