@@ -11,8 +11,8 @@
 //!
 //! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
 //! 1e-6 of the shortest bar): a pair is an event when it comes closer than h during the step
-//! (conservative advancement, [`first_close`]), when its features pass through each other at a
-//! moment they are coplanar ([`crossing`]), or when it ends closer than h. Since every pair
+//! (conservative advancement, `first_close`), when its features pass through each other at a
+//! moment they are coplanar (`crossing`), or when it ends closer than h. Since every pair
 //! starts a step (nearly) h apart, the direction from one feature to the other at the start of
 //! the step is well defined, and it is the contact normal: no side has to be remembered or
 //! decided, and the degenerate configurations of the folded Resch state (coincident corners,
