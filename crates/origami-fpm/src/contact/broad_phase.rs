@@ -2,7 +2,7 @@
 //! boxes, loosened by the margin, yield Verlet-style candidate lists (vertex–panel and
 //! edge–edge pairs) sorted by distance.
 //!
-//! The list is rebuilt only when some particle has moved more than `margin/2` since the last
+//! The list is rebuilt only when some particle has moved more than `(margin − thickness)/2` since the last
 //! build (a pair farther apart than `margin` cannot meet before that), so for most steps the
 //! broad phase costs one pass over the particles. Rebuilding the BVH from scratch at those
 //! moments is cheaper than refitting it every step, since between rebuilds it is not used.
@@ -87,8 +87,9 @@ pub struct CandidateList {
     pub edge_candidates: Vec<EdgeCandidate>,
     /// (particles) positions at the last build, m.
     pub anchor: Vec<Vector3<f64>>,
-    /// (particles) distance moved since the last build, m: a pair farther apart at the build
-    /// than the sum of its particles' reaches cannot touch yet.
+    /// (particles) farthest a particle has been from its build position over this step (start,
+    /// prediction, corrections), m: a pair farther apart at the build than the sum of its
+    /// particles' reaches plus the thickness cannot come within it.
     pub reach: Vec<f64>,
     /// Number of builds so far.
     pub builds: u64,
@@ -129,29 +130,32 @@ impl CandidateList {
         let mut moved = if self.anchor.is_empty() {
             f64::INFINITY
         } else {
-            self.update_reach(x1)
+            self.update_reach(x0, x1)
         };
         if 2.0 * moved > cm.margin - cm.thickness {
             self.build(model, cm, x0, x1);
-            moved = self.update_reach(x1);
+            moved = self.update_reach(x0, x1);
         }
         2.0 * moved + cm.thickness
     }
 
-    /// Recomputes every particle's reach for positions x1; returns the largest.
-    fn update_reach(&mut self, x1: &[Vector3<f64>]) -> f64 {
+    /// Recomputes every particle's reach for the step x0 → x1 (the farther of its two ends from
+    /// the build position: the straight path between them stays within it); returns the largest.
+    fn update_reach(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
         self.reach.resize(x1.len(), 0.0);
         let mut largest: f64 = 0.0;
-        for ((r, a), b) in self.reach.iter_mut().zip(&self.anchor).zip(x1) {
-            *r = (b - a).norm();
+        for (((r, a), b), c) in self.reach.iter_mut().zip(&self.anchor).zip(x1).zip(x0) {
+            *r = (b - a).norm().max((c - a).norm());
             largest = largest.max(*r);
         }
         largest
     }
 
-    /// Updates the reach of particle p after a contact correction moved it to `x`.
+    /// Updates the reach of particle p after a contact correction moved it to `x`. The reach
+    /// never shrinks within a step, so a pair the reach test let through once in a step is let
+    /// through in every later pass (and its distance bound stays current).
     pub fn moved(&mut self, p: usize, x: &Vector3<f64>) {
-        self.reach[p] = (x - self.anchor[p]).norm();
+        self.reach[p] = self.reach[p].max((x - self.anchor[p]).norm());
     }
 
     fn build(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {

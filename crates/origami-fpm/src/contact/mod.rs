@@ -6,7 +6,7 @@
 //!   crease within a quarter turn of closing is checked every step, O(creases).
 //! * **vertex–panel and edge–edge** (pairs that share no crease, no particle): a parry BVH over
 //!   panel and edge boxes builds Verlet-style candidate lists (pairs closer than `margin`),
-//!   rebuilt only when some particle has moved `margin/2` since; each step checks only the
+//!   rebuilt only when some particle has moved `(margin − h)/2` since; each step checks only the
 //!   candidates within reach, with the exact swept narrow phase of [`narrow_phase`].
 //!
 //! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
@@ -93,7 +93,7 @@ pub struct ContactModel {
 /// Per-step contact figures.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepContact {
-    /// Penetrations found in the first pass.
+    /// Events found in the first pass (pairs closer than the thickness, closing hinges).
     pub events: u32,
     /// Deepest penetration left after the correction, m (0 unless the impact zones could not
     /// remove it either).
@@ -319,7 +319,8 @@ pub fn resolve(
         }
     }
     if !cw.zones.is_empty() {
-        // The last zone round moved particles without a detection pass after it.
+        // The zones may have left a residual (the last round moved particles without a
+        // detection pass after it): start the next step from exact distances.
         cw.step += 1;
     }
     cw.zones.clear();
@@ -460,9 +461,6 @@ fn detect_pairs(
     let near = cm.thickness;
     for k in to_check(*all, n, ids) {
         let cand = candidates[k];
-        if cand.distance > scan {
-            continue;
-        }
         let v = cand.vertex as usize;
         let tri = model.panel_nodes[cand.panel as usize];
         let [a, b, c] = tri.map(|p| p as usize);
@@ -566,8 +564,9 @@ const MAX_ADVANCE: usize = 64;
 /// conservative advancement: their distance `distance(t)` (m, `d0` at t = 0) changes at most
 /// by `motion` (m, a bound on their relative displacement over the step) per unit time, so
 /// from a time where it is d the step can advance by (d − near/2)/motion and the features stay
-/// at least near/2 apart meanwhile. Exact for any motion, coplanar or not, which is what the
-/// coplanar layers of the folded state need; none if they stay at least `near` apart.
+/// at least near/2 apart meanwhile. It never misses a moment below near/2 (a dip into
+/// [near/2, near) between two advances may go unseen), for any motion, coplanar or not, which is
+/// what the coplanar layers of the folded state need; none if they stay at least `near` apart.
 fn first_close(distance: impl Fn(f64) -> f64, d0: f64, motion: f64, near: f64) -> Option<f64> {
     let (mut t, mut d) = (0.0, d0);
     for _ in 0..MAX_ADVANCE {
@@ -626,9 +625,6 @@ fn detect_edges(
     let near = cm.thickness;
     for k in to_check(*all, n, ids) {
         let cand = edge_candidates[k];
-        if cand.distance > scan {
-            continue;
-        }
         let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
         let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| v as usize);
         if cand.distance > reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]) + near {
