@@ -692,7 +692,7 @@ fn contact_matrix_report() {
 /// (17 nm).
 #[test]
 fn the_folded_resch_states_closest_separate_features_are_far_beyond_the_contact_thickness() {
-    use origami_fpm::contact::narrow_phase::{closest_point, segment_params};
+    use origami_fpm::contact::narrow_phase::{closest_point, segment_closest};
     for loops in [3u32, 8] {
         let mut scene = resch(loops);
         scene.contact.mode = ContactMode::On;
@@ -718,8 +718,7 @@ fn the_folded_resch_states_closest_separate_features_are_far_beyond_the_contact_
                     continue;
                 }
                 let [p0, p1, q0, q1] = [e[0], e[1], f[0], f[1]].map(|p| x[p as usize]);
-                let (s, u) = segment_params(&p0, &p1, &q0, &q1);
-                ee.push(((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm());
+                ee.push(segment_closest(&p0, &p1, &q0, &q1).2);
             }
         }
         vt.sort_by(f64::total_cmp);

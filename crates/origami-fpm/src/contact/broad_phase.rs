@@ -7,7 +7,7 @@
 //! broad phase costs one pass over the particles. Rebuilding the BVH from scratch at those
 //! moments is cheaper than refitting it every step, since between rebuilds it is not used.
 
-use super::narrow_phase::{closest_point, segment_params};
+use super::narrow_phase::{closest_point, segment_closest};
 use super::ContactModel;
 use crate::model::Model;
 use nalgebra::{Point3, Vector3};
@@ -246,8 +246,7 @@ impl CandidateList {
                 }
                 let [p0, p1] = nodes.map(|v| x0[v as usize]);
                 let [q0, q1] = other.map(|v| x0[v as usize]);
-                let (s, u) = segment_params(&p0, &p1, &q0, &q1);
-                let distance = ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm();
+                let (_, _, distance) = segment_closest(&p0, &p1, &q0, &q1);
                 self.edge_candidates.push(EdgeCandidate {
                     edges: [e as u32, f],
                     distance,

@@ -50,17 +50,6 @@ impl Sweep {
     }
 }
 
-/// Barycentric coordinates (wa, wb, wc) of the projection of p on the plane of (a, b, c).
-pub fn barycentric(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>) -> [f64; 3] {
-    let (v0, v1, v2) = (b - a, c - a, p - a);
-    let (d00, d01, d11) = (v0.dot(&v0), v0.dot(&v1), v1.dot(&v1));
-    let (d20, d21) = (v2.dot(&v0), v2.dot(&v1));
-    let denom = d00 * d11 - d01 * d01;
-    let wb = (d11 * d20 - d01 * d21) / denom;
-    let wc = (d00 * d21 - d01 * d20) / denom;
-    [1.0 - wb - wc, wb, wc]
-}
-
 /// Barycentric coordinates of the point of triangle (a, b, c) closest to p (Ericson,
 /// *Real-Time Collision Detection*, 5.1.5), and that point.
 pub fn closest_point(
@@ -104,11 +93,6 @@ pub fn closest_point(
     ([1.0 - v - w, v, w], a + ab * v + ac * w)
 }
 
-/// Whether barycentric weights lie in the triangle, with a relative slack.
-pub fn inside(w: &[f64; 3], slack: f64) -> bool {
-    w.iter().all(|&x| x >= -slack)
-}
-
 /// Start and end positions of two edges over a step, m.
 #[derive(Clone, Copy, Debug)]
 pub struct EdgeSweep {
@@ -130,11 +114,6 @@ impl EdgeSweep {
         (p1 - p0).cross(&(q1 - q0)).dot(&(q0 - p0))
     }
 
-    /// The times in the step at which the edges are coplanar, ascending.
-    pub fn coplanar_times(&self) -> ([f64; 3], usize) {
-        cubic_roots(|t| self.coplanarity(t))
-    }
-
     /// The edges' common normal (p1 − p0) × (q1 − q0) at time t (not normalised).
     pub fn normal_at(&self, t: f64) -> Vector3<f64> {
         let [p0, p1, q0, q1] = self.at(t);
@@ -145,9 +124,15 @@ impl EdgeSweep {
     /// distance, m.
     pub fn closest_at(&self, t: f64) -> (f64, f64, f64) {
         let [p0, p1, q0, q1] = self.at(t);
-        let (s, u) = segment_params(&p0, &p1, &q0, &q1);
-        (s, u, ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm())
+        segment_closest(&p0, &p1, &q0, &q1)
     }
+}
+
+/// Parameters (s, u) of the closest points of two segments ([`segment_params`]) and their
+/// distance, m.
+pub fn segment_closest(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q1: &Vector3<f64>) -> (f64, f64, f64) {
+    let (s, u) = segment_params(p0, p1, q0, q1);
+    (s, u, ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * u)).norm())
 }
 
 /// Parameters (s, u) ∈ [0, 1]² of the closest points p0 + s·(p1 − p0) and q0 + u·(q1 − q0) of
