@@ -37,7 +37,7 @@ pub mod solve;
 use crate::model::Model;
 use broad_phase::CandidateList;
 use nalgebra::Vector3;
-use narrow_phase::{EdgeSweep, Sweep};
+use narrow_phase::{EdgeSweep, Sweep, Swept};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Re-linearisations of a pass's events before the next detection pass.
@@ -480,44 +480,52 @@ fn detect_pairs(
             candidates[k].bound.set(step, b, b - motion);
             continue;
         }
-        let (_, d1) = sweep.closest_at(1.0);
+        let end = sweep.closest_at(1.0);
         let (w0, d0) = sweep.closest_at(0.0);
-        candidates[k].bound.set(step, d0, d1);
-        if d1 >= near && d0 + d1 - motion >= 2.0 * near {
+        candidates[k].bound.set(step, d0, end.1);
+        if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
             continue;
         }
         let Some(normal) = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0) else {
             continue;
         };
-        // The first moment they come closer than h, against the half-space along their
-        // separation at the start; where that holds at the end of the step but the features
-        // passed through each other later in it (sliding past each other), the crossing; and
-        // where they end closer than h elsewhere, that contact.
-        let f = |t: f64| sweep.coplanarity(t);
         let deep = |w: [f64; 3], n: Vector3<f64>| {
             let e = Event::Pair(k as u32, w, n);
             (pair_depth(model, cm, x1, candidates, &e) > cm.tolerance).then_some(e)
         };
-        let event = first_close(|t| sweep.closest_at(t).1, d0, motion, near)
-            .and_then(|t| deep(sweep.closest_at(t).0, normal))
-            .or_else(|| {
-                if coplanar(f, |t| sweep.normal_at(t), near) {
-                    return None;
-                }
-                crossing(f, |t| sweep.normal_at(t), |t| sweep.closest_at(t).1, near)
-                    .and_then(|(t, n)| deep(sweep.closest_at(t).0, n))
-            })
-            .or_else(|| {
-                if d1 < near {
-                    deep(sweep.closest_at(1.0).0, normal)
-                } else {
-                    None
-                }
-            });
-        if let Some(e) = event {
+        if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
             events.push(e);
         }
     }
+}
+
+/// The event of a vertex–panel or edge–edge pair that may come within `near` (= h, m) in the
+/// step: `start` is the unit normal and the distance at its start, `end` the closest points and
+/// distance at its end, `motion` the bound on the features' relative displacement (m), and
+/// `deep` makes the event at given closest points and normal if its half-space is violated at
+/// the end of the step. In order: the first moment they come closer than h, against the
+/// half-space along their separation at the start; where that holds at the end of the step but
+/// the features passed through each other later in it (sliding past each other), the crossing;
+/// and where they end closer than h elsewhere, that contact.
+fn pair_event<S: Swept>(
+    sweep: &S,
+    (normal, d0): (Vector3<f64>, f64),
+    (at_end, d1): (S::At, f64),
+    motion: f64,
+    near: f64,
+    deep: impl Fn(S::At, Vector3<f64>) -> Option<Event>,
+) -> Option<Event> {
+    let f = |t: f64| sweep.coplanarity(t);
+    first_close(|t| sweep.closest(t).1, d0, motion, near)
+        .and_then(|t| deep(sweep.closest(t).0, normal))
+        .or_else(|| {
+            if coplanar(f, |t| sweep.normal_at(t), near) {
+                return None;
+            }
+            crossing(f, |t| sweep.normal_at(t), |t| sweep.closest(t).1, near)
+                .and_then(|(t, n)| deep(sweep.closest(t).0, n))
+        })
+        .or_else(|| if d1 < near { deep(at_end, normal) } else { None })
 }
 
 /// Whether two features stay within `near` (m) of coplanar over the whole step: their
@@ -641,32 +649,21 @@ fn detect_edges(
             edge_candidates[k].bound.set(step, b, b - motion);
             continue;
         }
-        let (_, _, d1) = sweep.closest_at(1.0);
+        let end = Swept::closest(&sweep, 1.0);
         let (s0, u0, d0) = sweep.closest_at(0.0);
-        edge_candidates[k].bound.set(step, d0, d1);
-        if d1 >= near && d0 + d1 - motion >= 2.0 * near {
+        edge_candidates[k].bound.set(step, d0, end.1);
+        if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
             continue;
         }
         let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
         let Some(normal) = start_direction(r0, d0) else {
             continue;
         };
-        let f = |t: f64| sweep.coplanarity(t);
-        let deep = |t: f64, n: Vector3<f64>| {
-            let (s, u, _) = sweep.closest_at(t);
+        let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
             let e = Event::Edge(k as u32, s, u, n);
             (edge_depth(model, cm, x1, edge_candidates, &e) > cm.tolerance).then_some(e)
         };
-        let event = first_close(|t| sweep.closest_at(t).2, d0, motion, near)
-            .and_then(|t| deep(t, normal))
-            .or_else(|| {
-                if coplanar(f, |t| sweep.normal_at(t), near) {
-                    return None;
-                }
-                crossing(f, |t| sweep.normal_at(t), |t| sweep.closest_at(t).2, near).and_then(|(t, n)| deep(t, n))
-            })
-            .or_else(|| if d1 < near { deep(1.0, normal) } else { None });
-        if let Some(e) = event {
+        if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
             events.push(e);
         }
     }

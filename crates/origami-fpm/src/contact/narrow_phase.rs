@@ -93,6 +93,47 @@ pub fn closest_point(
     ([1.0 - v - w, v, w], a + ab * v + ac * w)
 }
 
+/// Two features moving linearly over a step (a vertex and a triangle, or two edges), as the
+/// detection sees them.
+pub trait Swept {
+    /// Where on the features their closest points lie: barycentric weights on the triangle, or
+    /// the parameters (s, u) along the two edges.
+    type At: Copy;
+    /// The features' coplanarity function at time t (cubic; its sign says which side).
+    fn coplanarity(&self, t: f64) -> f64;
+    /// The normal whose dot product gives the coplanarity function, at time t (not normalised).
+    fn normal_at(&self, t: f64) -> Vector3<f64>;
+    /// The features' closest points and their distance (m) at time t.
+    fn closest(&self, t: f64) -> (Self::At, f64);
+}
+
+impl Swept for Sweep {
+    type At = [f64; 3];
+    fn coplanarity(&self, t: f64) -> f64 {
+        Sweep::coplanarity(self, t)
+    }
+    fn normal_at(&self, t: f64) -> Vector3<f64> {
+        Sweep::normal_at(self, t)
+    }
+    fn closest(&self, t: f64) -> ([f64; 3], f64) {
+        self.closest_at(t)
+    }
+}
+
+impl Swept for EdgeSweep {
+    type At = (f64, f64);
+    fn coplanarity(&self, t: f64) -> f64 {
+        EdgeSweep::coplanarity(self, t)
+    }
+    fn normal_at(&self, t: f64) -> Vector3<f64> {
+        EdgeSweep::normal_at(self, t)
+    }
+    fn closest(&self, t: f64) -> ((f64, f64), f64) {
+        let (s, u, d) = self.closest_at(t);
+        ((s, u), d)
+    }
+}
+
 /// Start and end positions of two edges over a step, m.
 #[derive(Clone, Copy, Debug)]
 pub struct EdgeSweep {
