@@ -27,43 +27,21 @@ pub struct Candidate {
     pub bound: Bound,
 }
 
-/// A lower bound on a pair's distance at the start of step `step`, and one for the start of
-/// the next step: the distance changes by at most the features' relative motion over a step,
-/// so a pair far enough apart is skipped without computing its distance, step after step.
+/// A lower bound on a pair's distance, and the summed travel of its four particles when it held:
+/// the distance changes by at most the sum of the particles' travels since, so a pair far
+/// enough apart is skipped without computing its distance, step after step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bound {
-    /// Step the bounds are for.
-    pub step: u64,
-    /// Lower bound on the distance at the start of `step`, m.
-    pub now: f64,
-    /// Lower bound on the distance at the start of `step + 1`, m.
-    pub next: f64,
+    /// Lower bound on the distance, m.
+    pub distance: f64,
+    /// Sum of the pair's particles' `CandidateList::travel` when it held, m.
+    pub travel: f64,
 }
 
 impl Bound {
-    /// The exact distance `d` at the start of step `step` (a list build).
-    pub fn exact(step: u64, d: f64) -> Bound {
-        Bound {
-            step,
-            now: d,
-            next: f64::NEG_INFINITY,
-        }
-    }
-
-    /// The lower bound at the start of step `step`, if known.
-    pub fn at(&self, step: u64) -> Option<f64> {
-        if self.step == step {
-            Some(self.now)
-        } else if self.step + 1 == step {
-            Some(self.next)
-        } else {
-            None
-        }
-    }
-
-    /// Records the bounds for step `step`: `now` at its start, `next` at its end.
-    pub fn set(&mut self, step: u64, now: f64, next: f64) {
-        *self = Bound { step, now, next };
+    /// The lower bound it gives now, when the pair's particles' travels sum to `travel`, m.
+    pub fn now(&self, travel: f64) -> f64 {
+        self.distance - (travel - self.travel)
     }
 }
 
@@ -93,8 +71,17 @@ pub struct CandidateList {
     pub reach: Vec<f64>,
     /// Number of builds so far.
     pub builds: u64,
-    /// The step being resolved (numbers the distance bounds; a skipped number voids them all).
-    pub step: u64,
+    /// (particles) path length travelled, summed over the steps (start to end of each), m:
+    /// it bounds how far a particle can have come toward any feature since a pair's bound.
+    pub travel: Vec<f64>,
+    /// (particles) travel at which one of a particle's pairs may come within the thickness:
+    /// at most `travel` (when the pair's bound was taken) + (bound − thickness)/2 over its
+    /// pairs. A pair's features move relative to each other by at most the largest travel on
+    /// one side plus the largest on the other, so a step whose travel (start, plus the
+    /// predicted motion) stays below the trigger for all four particles of a pair cannot bring
+    /// that pair within the thickness: the first pass of a step visits only the pairs of the
+    /// particles that reach their trigger.
+    pub trigger: Vec<f64>,
     /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
     pub vf_start: Vec<u32>,
     /// Vertex–panel candidate ids by particle (vertex and panel corners).
@@ -123,20 +110,55 @@ fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]>) -> (Vec<u32>, V
 }
 
 impl CandidateList {
-    /// Rebuilds the list if needed for the step x0 → x1 and returns the distance below which
-    /// candidates must be checked this step (twice the largest displacement since the build,
-    /// plus the thickness).
-    pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
-        let mut moved = if self.anchor.is_empty() {
+    /// Rebuilds the list if needed for the step x0 → x1 (when a particle may have moved by
+    /// half the margin less the thickness since the build) and updates the reaches.
+    pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        let moved = if self.anchor.is_empty() {
             f64::INFINITY
         } else {
             self.update_reach(x0, x1)
         };
         if 2.0 * moved > cm.margin - cm.thickness {
             self.build(model, cm, x0, x1);
-            moved = self.update_reach(x0, x1);
+            self.update_reach(x0, x1);
         }
-        2.0 * moved + cm.thickness
+    }
+
+    /// Forgets every bound (the particles moved in a way `travel` did not see): the next
+    /// first pass visits every pair.
+    pub fn void_bounds(&mut self) {
+        for c in &mut self.candidates {
+            c.bound.distance = f64::NEG_INFINITY;
+        }
+        for c in &mut self.edge_candidates {
+            c.bound.distance = f64::NEG_INFINITY;
+        }
+        self.trigger.iter_mut().for_each(|t| *t = f64::NEG_INFINITY);
+    }
+
+    /// Sums the travel of `particles`, m.
+    pub fn travel_of(&self, particles: [usize; 4]) -> f64 {
+        particles.iter().map(|&p| self.travel[p]).sum()
+    }
+
+    /// Records `distance` (m) as a pair's lower bound at the start of this step and lowers its
+    /// particles' triggers to match.
+    pub fn refer(&mut self, particles: [usize; 4], distance: f64, thickness: f64) -> Bound {
+        let share = 0.5 * (distance - thickness);
+        for &p in &particles {
+            self.trigger[p] = self.trigger[p].min(self.travel[p] + share);
+        }
+        Bound {
+            distance,
+            travel: self.travel_of(particles),
+        }
+    }
+
+    /// Adds each particle's travel over the step x0 → x1 (its final positions), m.
+    pub fn add_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        for ((t, a), b) in self.travel.iter_mut().zip(x0).zip(x1) {
+            *t += (b - a).norm();
+        }
     }
 
     /// Recomputes every particle's reach for the step x0 → x1 (the farther of its two ends from
@@ -191,7 +213,7 @@ impl CandidateList {
                     vertex: v as u32,
                     panel,
                     distance,
-                    bound: Bound::exact(self.step, distance),
+                    bound: Bound { distance, travel: 0.0 },
                 });
             }
         }
@@ -221,6 +243,21 @@ impl CandidateList {
         );
         self.anchor = x0.to_vec();
         self.builds += 1;
+        // Every pair is new: bounds at their exact build distances, every particle fires.
+        self.travel.resize(np, 0.0);
+        self.trigger.clear();
+        self.trigger.resize(np, f64::NEG_INFINITY);
+        for i in 0..self.candidates.len() {
+            let c = self.candidates[i];
+            let t = panels[c.panel as usize];
+            let ps = [c.vertex, t[0], t[1], t[2]].map(|p| p as usize);
+            self.candidates[i].bound.travel = self.travel_of(ps);
+        }
+        for i in 0..self.edge_candidates.len() {
+            let [p, q] = self.edge_candidates[i].edges.map(|e| bars[e as usize]);
+            let ps = [p[0], p[1], q[0], q[1]].map(|p| p as usize);
+            self.edge_candidates[i].bound.travel = self.travel_of(ps);
+        }
     }
 
     fn build_edges(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
@@ -250,7 +287,7 @@ impl CandidateList {
                 self.edge_candidates.push(EdgeCandidate {
                     edges: [e as u32, f],
                     distance,
-                    bound: Bound::exact(self.step, distance),
+                    bound: Bound { distance, travel: 0.0 },
                 });
             }
         }

@@ -128,18 +128,25 @@ pub struct ContactWorkspace {
     all: bool,
     /// Particles moved by the corrections of the current pass.
     moved_now: Vec<u32>,
-    /// Candidate ids to re-check in a later pass, sorted.
+    /// Candidate ids to check in this pass: in the first pass of a step those of the particles
+    /// that reached their trigger (sorted), in later ones those of the particles the last pass
+    /// moved.
     ids: Vec<u32>,
+    /// Edge–edge candidate ids of the particles that reached their trigger, sorted.
+    edge_ids: Vec<u32>,
+    /// Particles that reached their trigger this step.
+    fired: Vec<u32>,
     /// Generation stamps per candidate id, to collect each once.
     stamp: (u32, Vec<u32>),
+    /// A bit per candidate id, to collect the first pass's candidates in id order.
+    bits: Vec<u64>,
     events: Vec<Event>,
     /// The fail-safe's rigid zones ([`impact_zones`]).
     zones: impact_zones::Zones,
     /// Scratch: the corrections of a solve, applied after it.
     moves: Vec<(u32, Vector3<f64>)>,
-    /// Steps resolved (numbers the candidates' distance bounds), and the positions the last
-    /// one ended at, m: a step that does not start from them voids the bounds.
-    step: u64,
+    /// The positions the last step ended at, m: a step that does not start from them voids
+    /// the distance bounds.
     last_x1: Vec<Vector3<f64>>,
 }
 
@@ -254,15 +261,15 @@ pub fn resolve(
         cw.is_touched[p as usize] = false;
     }
     cw.touched.clear();
-    // Distance bounds carry over only from a step that ended where this one starts (supports
-    // and ties move particles after contact; a caller may move them between runs).
-    cw.step += if cw.last_x1.as_slice() == x0 { 1 } else { 2 };
-    cw.list.step = cw.step;
-    let scan = if cm.vertex_panel {
-        cw.list.maintain(model, cm, x0, x1)
-    } else {
-        0.0
-    };
+    if cm.vertex_panel {
+        // Distance bounds carry over only from a step that ended where this one starts
+        // (supports and ties move particles after contact; a caller may move them between runs).
+        if cw.last_x1.as_slice() != x0 {
+            cw.list.void_bounds();
+        }
+        cw.list.maintain(model, cm, x0, x1);
+        cw.fire(x0, x1);
+    }
     let mut out = StepContact::default();
     let last = cm.max_passes + MAX_ZONE_ROUNDS;
     for pass in 0..=last {
@@ -274,8 +281,8 @@ pub fn resolve(
             detect_hinges(model, cm, x1, theta0, cw, &mut events);
         }
         if cm.vertex_panel {
-            detect_pairs(model, cm, x0, x1, scan, cw, &mut events);
-            detect_edges(model, cm, x0, x1, scan, cw, &mut events);
+            detect_pairs(model, cm, x0, x1, cw, &mut events);
+            detect_edges(model, cm, x0, x1, cw, &mut events);
         }
         cw.events = events;
         if cw.events.is_empty() {
@@ -318,10 +325,8 @@ pub fn resolve(
             cw.commit(x1, cm.vertex_panel);
         }
     }
-    if !cw.zones.is_empty() {
-        // The zones may have left a residual (the last round moved particles without a
-        // detection pass after it): start the next step from exact distances.
-        cw.step += 1;
+    if cm.vertex_panel {
+        cw.list.add_travel(x0, x1);
     }
     cw.zones.clear();
     cw.clear_dirty();
@@ -360,11 +365,59 @@ impl ContactWorkspace {
     }
 }
 
-/// Candidate ids a pass checks: the first `n` (those within reach) in the first pass of a
-/// step, else the collected `ids` (all of which involve a particle the last pass moved).
-fn to_check(all: bool, n: usize, ids: &[u32]) -> impl Iterator<Item = usize> + '_ {
-    let later = if all { &ids[..0] } else { ids };
-    (0..if all { n } else { 0 }).chain(later.iter().map(|&k| k as usize))
+impl ContactWorkspace {
+    /// The particles whose travel over the step x0 → x1 (predicted) reaches their trigger, and
+    /// their candidates, in id order (the order of the full list, so the events of a pass come
+    /// in the same order whichever pairs the triggers leave out). Their triggers are reset; the
+    /// first pass lowers them again from every pair it visits.
+    fn fire(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        let list = &mut self.list;
+        self.fired.clear();
+        for (p, (a, b)) in x0.iter().zip(x1).enumerate() {
+            if list.travel[p] + (b - a).norm() >= list.trigger[p] {
+                list.trigger[p] = f64::INFINITY;
+                self.fired.push(p as u32);
+            }
+        }
+        let (vf, ee) = (list.candidates.len(), list.edge_candidates.len());
+        collect_in_order(
+            &self.fired,
+            (&list.vf_start, &list.vf_of, vf),
+            &mut self.bits,
+            &mut self.ids,
+        );
+        collect_in_order(
+            &self.fired,
+            (&list.ee_start, &list.ee_of, ee),
+            &mut self.bits,
+            &mut self.edge_ids,
+        );
+    }
+}
+
+/// The candidates (CSR `start`, `of`, `count` of them) of the `particles`, each once, in id
+/// order (a bit per candidate, read back word by word).
+fn collect_in_order(
+    particles: &[u32],
+    (start, of, count): (&[u32], &[u32], usize),
+    bits: &mut Vec<u64>,
+    ids: &mut Vec<u32>,
+) {
+    bits.clear();
+    bits.resize(count.div_ceil(64), 0);
+    for &p in particles {
+        for &k in &of[start[p as usize] as usize..start[p as usize + 1] as usize] {
+            bits[k as usize / 64] |= 1 << (k % 64);
+        }
+    }
+    ids.clear();
+    for (w, &word) in bits.iter().enumerate() {
+        let mut word = word;
+        while word != 0 {
+            ids.push((w * 64) as u32 + word.trailing_zeros());
+            word &= word - 1;
+        }
+    }
 }
 
 /// The candidates of the dirty particles, each once, in the order of the dirty list (first
@@ -429,7 +482,6 @@ fn detect_pairs(
     cm: &ContactModel,
     x0: &[Vector3<f64>],
     x1: &[Vector3<f64>],
-    scan: f64,
     cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
@@ -441,30 +493,25 @@ fn detect_pairs(
         stamp,
         ..
     } = cw;
-    let CandidateList {
-        candidates,
-        reach,
-        vf_start,
-        vf_of,
-        step,
-        ..
-    } = list;
-    let step = *step;
-    let n = if *all {
-        candidates.partition_point(|c| c.distance <= scan)
-    } else {
-        0
-    };
     if !*all {
-        collect(dirty_list, vf_start, vf_of, stamp, ids);
+        collect(dirty_list, &list.vf_start, &list.vf_of, stamp, ids);
     }
     let near = cm.thickness;
-    for k in to_check(*all, n, ids) {
-        let cand = candidates[k];
+    for &k in ids.iter() {
+        let k = k as usize;
+        let cand = list.candidates[k];
         let v = cand.vertex as usize;
         let tri = model.panel_nodes[cand.panel as usize];
         let [a, b, c] = tri.map(|p| p as usize);
-        if cand.distance > reach[v] + reach[a].max(reach[b]).max(reach[c]) + near {
+        let ps = [v, a, b, c];
+        let lower = cand.bound.now(list.travel_of(ps));
+        let reach = &list.reach;
+        let far = reach[v] + reach[a].max(reach[b]).max(reach[c]);
+        if cand.distance > far + near {
+            // (The first pass re-takes every bound it passes: the triggers it reset need them.)
+            if *all {
+                list.candidates[k].bound = list.refer(ps, lower.max(cand.distance - far), near);
+            }
             continue;
         }
         let sweep = Sweep {
@@ -476,13 +523,15 @@ fn detect_pairs(
             .iter()
             .map(|&q| (dv - (x1[q] - x0[q])).norm())
             .fold(0.0, f64::max);
-        if let Some(b) = cand.bound.at(step).filter(|b| b - motion >= near) {
-            candidates[k].bound.set(step, b, b - motion);
+        if lower - motion >= near {
+            if *all {
+                list.candidates[k].bound = list.refer(ps, lower, near);
+            }
             continue;
         }
         let end = sweep.closest_at(1.0);
         let (w0, d0) = sweep.closest_at(0.0);
-        candidates[k].bound.set(step, d0, end.1);
+        list.candidates[k].bound = list.refer(ps, d0, near);
         if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
             continue;
         }
@@ -491,7 +540,7 @@ fn detect_pairs(
         };
         let deep = |w: [f64; 3], n: Vector3<f64>| {
             let e = Event::Pair(k as u32, w, n);
-            (pair_depth(model, cm, x1, candidates, &e) > cm.tolerance).then_some(e)
+            (pair_depth(model, cm, x1, &list.candidates, &e) > cm.tolerance).then_some(e)
         };
         if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
             events.push(e);
@@ -506,7 +555,9 @@ fn detect_pairs(
 /// the end of the step. In order: the first moment they come closer than h, against the
 /// half-space along their separation at the start; where that holds at the end of the step but
 /// the features passed through each other later in it (sliding past each other), the crossing;
-/// and where they end closer than h elsewhere, that contact.
+/// and where they end closer than h elsewhere, that contact. None of these can happen to a pair
+/// one of whose features stays h beyond the other's plane or line
+/// (`narrow_phase::Cubic::stays_beyond`), which is tested first.
 fn pair_event<S: Swept>(
     sweep: &S,
     (normal, d0): (Vector3<f64>, f64),
@@ -515,15 +566,17 @@ fn pair_event<S: Swept>(
     near: f64,
     deep: impl Fn(S::At, Vector3<f64>) -> Option<Event>,
 ) -> Option<Event> {
-    let f = |t: f64| sweep.coplanarity(t);
+    let cubic = sweep.cubic();
+    if cubic.stays_beyond(near) {
+        return None;
+    }
     first_close(|t| sweep.closest(t).1, d0, motion, near)
         .and_then(|t| deep(sweep.closest(t).0, normal))
         .or_else(|| {
-            if coplanar(f, |t| sweep.normal_at(t), near) {
+            if coplanar(&cubic, near) {
                 return None;
             }
-            crossing(f, |t| sweep.normal_at(t), |t| sweep.closest(t).1, near)
-                .and_then(|(t, n)| deep(sweep.closest(t).0, n))
+            crossing(&cubic, |t| sweep.closest(t).1, near).and_then(|(t, n)| deep(sweep.closest(t).0, n))
         })
         .or_else(|| if d1 < near { deep(at_end, normal) } else { None })
 }
@@ -532,29 +585,24 @@ fn pair_event<S: Swept>(
 /// coplanarity function f (whose sign says which side) over the length of its normal stays
 /// below it at t = 0, ⅓, ⅔ and 1. Their roots then say nothing (rounding decides them), and
 /// the features can only meet by moving within their common plane.
-fn coplanar(f: impl Fn(f64) -> f64, normal_at: impl Fn(f64) -> Vector3<f64>, near: f64) -> bool {
+fn coplanar(cubic: &narrow_phase::Cubic, near: f64) -> bool {
     [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].iter().all(|&t| {
-        let n = normal_at(t).norm();
-        n.is_nan() || n <= 0.0 || f(t).abs() < near * n
+        let n = cubic.normal(t).norm();
+        n.is_nan() || n <= 0.0 || cubic.f(t).abs() < near * n
     })
 }
 
 /// For two features that do not stay coplanar: the first moment of the step at which they are
 /// coplanar (a root of f) and closer than `near` (m) — where they pass through each other —,
 /// and the unit normal there, turned to the side the features were on just before.
-fn crossing(
-    f: impl Fn(f64) -> f64,
-    normal_at: impl Fn(f64) -> Vector3<f64>,
-    distance: impl Fn(f64) -> f64,
-    near: f64,
-) -> Option<(f64, Vector3<f64>)> {
-    let (times, count) = narrow_phase::cubic_roots(&f);
+fn crossing(cubic: &narrow_phase::Cubic, distance: impl Fn(f64) -> f64, near: f64) -> Option<(f64, Vector3<f64>)> {
+    let (times, count) = narrow_phase::cubic_roots(|t| cubic.f(t));
     let mut before = 0.0;
     for &t in &times[..count] {
         if distance(t) < near {
-            let n = normal_at(t);
+            let n = cubic.normal(t);
             let nn = n.norm();
-            let side = f(0.5 * (before + t));
+            let side = cubic.f(0.5 * (before + t));
             if nn > 0.0 && side != 0.0 {
                 return Some((t, n * (side.signum() / nn)));
             }
@@ -601,7 +649,6 @@ fn detect_edges(
     cm: &ContactModel,
     x0: &[Vector3<f64>],
     x1: &[Vector3<f64>],
-    scan: f64,
     cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
@@ -610,32 +657,30 @@ fn detect_edges(
         all,
         dirty_list,
         ids,
+        edge_ids,
         stamp,
         ..
     } = cw;
-    let CandidateList {
-        edge_candidates,
-        reach,
-        ee_start,
-        ee_of,
-        step,
-        ..
-    } = list;
-    let step = *step;
-    let n = if *all {
-        edge_candidates.partition_point(|c| c.distance <= scan)
+    let ids = if *all {
+        edge_ids
     } else {
-        0
+        collect(dirty_list, &list.ee_start, &list.ee_of, stamp, ids);
+        ids
     };
-    if !*all {
-        collect(dirty_list, ee_start, ee_of, stamp, ids);
-    }
     let near = cm.thickness;
-    for k in to_check(*all, n, ids) {
-        let cand = edge_candidates[k];
+    for &k in ids.iter() {
+        let k = k as usize;
+        let cand = list.edge_candidates[k];
         let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
         let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| v as usize);
-        if cand.distance > reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]) + near {
+        let ps = [p0, p1, q0, q1];
+        let lower = cand.bound.now(list.travel_of(ps));
+        let reach = &list.reach;
+        let far = reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]);
+        if cand.distance > far + near {
+            if *all {
+                list.edge_candidates[k].bound = list.refer(ps, lower.max(cand.distance - far), near);
+            }
             continue;
         }
         let at = |e: [u32; 2]| e.map(|v| [x0[v as usize], x1[v as usize]]);
@@ -645,13 +690,15 @@ fn detect_edges(
             .iter()
             .flat_map(|&i| [q0, q1].map(|j| (d(i as u32) - d(j as u32)).norm()))
             .fold(0.0, f64::max);
-        if let Some(b) = cand.bound.at(step).filter(|b| b - motion >= near) {
-            edge_candidates[k].bound.set(step, b, b - motion);
+        if lower - motion >= near {
+            if *all {
+                list.edge_candidates[k].bound = list.refer(ps, lower, near);
+            }
             continue;
         }
         let end = Swept::closest(&sweep, 1.0);
         let (s0, u0, d0) = sweep.closest_at(0.0);
-        edge_candidates[k].bound.set(step, d0, end.1);
+        list.edge_candidates[k].bound = list.refer(ps, d0, near);
         if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
             continue;
         }
@@ -661,7 +708,7 @@ fn detect_edges(
         };
         let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
             let e = Event::Edge(k as u32, s, u, n);
-            (edge_depth(model, cm, x1, edge_candidates, &e) > cm.tolerance).then_some(e)
+            (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.tolerance).then_some(e)
         };
         if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
             events.push(e);

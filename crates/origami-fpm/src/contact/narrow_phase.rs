@@ -23,22 +23,10 @@ impl Sweep {
         )
     }
 
-    /// Coplanarity function f(t) = ((b − a) × (c − a))·(p − a): cubic in t, zero when the vertex
-    /// lies in the triangle's plane.
-    pub fn coplanarity(&self, t: f64) -> f64 {
-        let (p, [a, b, c]) = self.at(t);
-        (b - a).cross(&(c - a)).dot(&(p - a))
-    }
-
     /// The times in the step at which the vertex lies in the triangle's plane, ascending.
     pub fn coplanar_times(&self) -> ([f64; 3], usize) {
-        cubic_roots(|t| self.coplanarity(t))
-    }
-
-    /// The triangle's normal (b − a) × (c − a) at time t (not normalised).
-    pub fn normal_at(&self, t: f64) -> Vector3<f64> {
-        let (_, [a, b, c]) = self.at(t);
-        (b - a).cross(&(c - a))
+        let cubic = self.cubic();
+        cubic_roots(|t| cubic.f(t))
     }
 
     /// Barycentric weights of the triangle's point closest to the vertex at time t, and their
@@ -99,39 +87,123 @@ pub trait Swept {
     /// Where on the features their closest points lie: barycentric weights on the triangle, or
     /// the parameters (s, u) along the two edges.
     type At: Copy;
-    /// The features' coplanarity function at time t (cubic; its sign says which side).
-    fn coplanarity(&self, t: f64) -> f64;
-    /// The normal whose dot product gives the coplanarity function, at time t (not normalised).
-    fn normal_at(&self, t: f64) -> Vector3<f64>;
     /// The features' closest points and their distance (m) at time t.
     fn closest(&self, t: f64) -> (Self::At, f64);
+    /// The two edge vectors whose cross product is the features' normal, and the offset the
+    /// normal is dotted with in their coplanarity function, each as (value at t = 0, change
+    /// over the step), m: (b − a, c − a, p − a) for a vertex p and a triangle (a, b, c),
+    /// (p1 − p0, q1 − q0, q0 − p0) for edges (p0, p1) and (q0, q1).
+    fn frame(&self) -> [[Vector3<f64>; 2]; 3];
+    /// The features' normal and coplanarity function over the step.
+    fn cubic(&self) -> Cubic {
+        Cubic::new(self.frame())
+    }
+}
+
+/// The normal n(t) = e1(t) × e2(t) (quadratic in t) and the coplanarity function
+/// f(t) = n(t)·r(t) (cubic; zero when the features are coplanar, its sign says on which side
+/// they are) of two features moving linearly over a step, as power coefficients.
+#[derive(Clone, Copy, Debug)]
+pub struct Cubic {
+    /// n₀, n₁, n₂ with n(t) = n₀ + n₁·t + n₂·t², m².
+    pub n: [Vector3<f64>; 3],
+    /// f₀ … f₃ with f(t) = Σ fᵢ·tⁱ, m³.
+    pub f: [f64; 4],
+}
+
+impl Cubic {
+    /// From e1, e2 and r, each as (value at t = 0, change over the step) ([`Swept::frame`]).
+    pub fn new([e1, e2, r]: [[Vector3<f64>; 2]; 3]) -> Cubic {
+        let n = [
+            e1[0].cross(&e2[0]),
+            e1[0].cross(&e2[1]) + e1[1].cross(&e2[0]),
+            e1[1].cross(&e2[1]),
+        ];
+        let f = [
+            n[0].dot(&r[0]),
+            n[0].dot(&r[1]) + n[1].dot(&r[0]),
+            n[1].dot(&r[1]) + n[2].dot(&r[0]),
+            n[2].dot(&r[1]),
+        ];
+        Cubic { n, f }
+    }
+
+    /// The coplanarity function at time t, m³.
+    pub fn f(&self, t: f64) -> f64 {
+        let f = &self.f;
+        f[0] + t * (f[1] + t * (f[2] + t * f[3]))
+    }
+
+    /// The normal at time t (not normalised), m².
+    pub fn normal(&self, t: f64) -> Vector3<f64> {
+        self.n[0] + (self.n[1] + self.n[2] * t) * t
+    }
+
+    /// Whether σ·f(t) ≥ near·|n(t)| for all t ∈ [0, 1], σ the sign of f(0): then one feature
+    /// stays at least `near` (m) beyond the other's plane (or line) on its start side, and the
+    /// features stay at least that far apart. A sufficient test: |n(t)| ≤ |n₀| + |n₁|·t + |n₂|·t²,
+    /// and the cubic σ·f minus `near` times that bound is shown nonnegative by its Bernstein
+    /// coefficients on [0, 1] or, failing that, on both halves. It lets pairs that rest h apart
+    /// and slide along each other skip the conservative advancement, whose steps shrink with
+    /// their tangential motion.
+    pub fn stays_beyond(&self, near: f64) -> bool {
+        let (f, n) = (&self.f, &self.n);
+        if !(f[0] != 0.0) {
+            return false;
+        }
+        let sigma = f[0].signum();
+        // Power coefficients of g(t) = σ·f(t) − near·(|n₀| + |n₁|·t + |n₂|·t²).
+        let g = [
+            sigma * f[0] - near * n[0].norm(),
+            sigma * f[1] - near * n[1].norm(),
+            sigma * f[2] - near * n[2].norm(),
+            sigma * f[3],
+        ];
+        let b = [
+            g[0],
+            g[0] + g[1] / 3.0,
+            g[0] + (2.0 * g[1] + g[2]) / 3.0,
+            g[0] + g[1] + g[2] + g[3],
+        ];
+        if b.iter().all(|&c| c >= 0.0) {
+            return true;
+        }
+        if b[0] < 0.0 || b[3] < 0.0 {
+            return false;
+        }
+        // De Casteljau at t = ½: the Bernstein coefficients of the two halves.
+        let (m01, m12, m23) = (0.5 * (b[0] + b[1]), 0.5 * (b[1] + b[2]), 0.5 * (b[2] + b[3]));
+        let (l2, r1) = (0.5 * (m01 + m12), 0.5 * (m12 + m23));
+        [m01, l2, 0.5 * (l2 + r1), r1, m23].iter().all(|&c| c >= 0.0)
+    }
 }
 
 impl Swept for Sweep {
     type At = [f64; 3];
-    fn coplanarity(&self, t: f64) -> f64 {
-        Sweep::coplanarity(self, t)
-    }
-    fn normal_at(&self, t: f64) -> Vector3<f64> {
-        Sweep::normal_at(self, t)
-    }
     fn closest(&self, t: f64) -> ([f64; 3], f64) {
         self.closest_at(t)
+    }
+    fn frame(&self) -> [[Vector3<f64>; 2]; 3] {
+        let [a, b, c] = self.tri;
+        [span(&b, &a), span(&c, &a), span(&self.p, &a)]
     }
 }
 
 impl Swept for EdgeSweep {
     type At = (f64, f64);
-    fn coplanarity(&self, t: f64) -> f64 {
-        EdgeSweep::coplanarity(self, t)
-    }
-    fn normal_at(&self, t: f64) -> Vector3<f64> {
-        EdgeSweep::normal_at(self, t)
-    }
     fn closest(&self, t: f64) -> ((f64, f64), f64) {
         let (s, u, d) = self.closest_at(t);
         ((s, u), d)
     }
+    fn frame(&self) -> [[Vector3<f64>; 2]; 3] {
+        let ([p0, p1], [q0, q1]) = (self.p, self.q);
+        [span(&p1, &p0), span(&q1, &q0), span(&q0, &p0)]
+    }
+}
+
+/// x − o over a step, as (value at t = 0, change over the step).
+fn span(x: &[Vector3<f64>; 2], o: &[Vector3<f64>; 2]) -> [Vector3<f64>; 2] {
+    [x[0] - o[0], (x[1] - x[0]) - (o[1] - o[0])]
 }
 
 /// Start and end positions of two edges over a step, m.
@@ -147,18 +219,6 @@ impl EdgeSweep {
     fn at(&self, t: f64) -> [Vector3<f64>; 4] {
         let lerp = |s: &[Vector3<f64>; 2]| s[0] + (s[1] - s[0]) * t;
         [lerp(&self.p[0]), lerp(&self.p[1]), lerp(&self.q[0]), lerp(&self.q[1])]
-    }
-
-    /// Coplanarity function of the two edges, ((p1 − p0) × (q1 − q0))·(q0 − p0): cubic in t.
-    pub fn coplanarity(&self, t: f64) -> f64 {
-        let [p0, p1, q0, q1] = self.at(t);
-        (p1 - p0).cross(&(q1 - q0)).dot(&(q0 - p0))
-    }
-
-    /// The edges' common normal (p1 − p0) × (q1 − q0) at time t (not normalised).
-    pub fn normal_at(&self, t: f64) -> Vector3<f64> {
-        let [p0, p1, q0, q1] = self.at(t);
-        (p1 - p0).cross(&(q1 - q0))
     }
 
     /// Parameters (s, u) of the closest points of the two segments at time t, and their
