@@ -577,6 +577,70 @@ fn auto_follows_its_rule() {
     assert!(c.hinge && !c.vertex_panel);
 }
 
+/// Locked tucks tie their coincident corners into one point: the contact layer pairs tied
+/// particles as one, so no pair is made of features that meet at a tie (such a pair starts at
+/// distance 0, with no normal, and every pass would find it again: 2000 passes per step before).
+/// 4 loops at 120°, AD axis locked, paper's regime, 1 s.
+#[test]
+fn tied_corners_of_locked_tucks_are_not_paired_and_their_steps_converge() {
+    use origami_fpm::io::scene::CreaseGroup;
+    use origami_fpm::model::selection::{OneOrMany, TuckSelection};
+    let mut scene = resch_paper(4);
+    scene.creases.neutral_angle_deg = 120.0;
+    scene.contact.mode = ContactMode::On;
+    scene.crease_group.push(CreaseGroup {
+        select: TuckSelection {
+            axis: Some(OneOrMany::One("AD".into())),
+            ..TuckSelection::default()
+        },
+        lock: true,
+        ..CreaseGroup::default()
+    });
+    scene.solver.t_end = 1.0;
+    let model = Model::build(&scene).unwrap();
+    let cm = model.contact.as_ref().unwrap();
+    let c = model.constraints.as_ref().unwrap();
+    let tied = c.tied.len();
+    let grouped = (0..model.particles()).filter(|&p| cm.tie_rep[p] as usize != p).count();
+    assert_eq!(
+        grouped,
+        tied - 7,
+        "7 tie groups: all but one particle of each pair as another"
+    );
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut origami_fpm::NoObserver).unwrap();
+    let per_step = state.contact_passes as f64 / report.steps as f64;
+    println!(
+        "locked AD, contact on: {} steps, {per_step:.2} passes per step, {} events, zone steps {}, balance {:.2e}",
+        report.steps,
+        state.contact_events,
+        state.contact_zone_steps,
+        report.energy.balance_error()
+    );
+    assert!(per_step < 10.0, "{per_step} passes per step");
+    assert_eq!(state.contact_zone_steps, 0);
+    assert_eq!(state.contact_unresolved_steps, 0);
+    assert!(report.energy.balance_error() < 5e-3);
+}
+
+/// Contact corrections come after the rigid-bar projection: the scene is told.
+#[test]
+fn contact_with_rigid_bars_warns() {
+    let mut scene = resch_paper(3);
+    scene.contact.mode = ContactMode::On;
+    scene.solver.bars = origami_fpm::io::scene::BarMode::Rigid;
+    let warned = |s: &Scene| {
+        let m = Model::build(s).unwrap();
+        m.warnings
+            .iter()
+            .filter(|w| w.starts_with("contact with rigid bars"))
+            .count()
+    };
+    assert_eq!(warned(&scene), 1);
+    scene.contact.mode = ContactMode::Off;
+    assert_eq!(warned(&scene), 0);
+}
+
 /// Diagnostic, not part of the suite: `CONTACT_CASES="8:paper:60 4:physical:120" cargo test
 /// --release contact_matrix_report -- --ignored --nocapture` prints, per case, the deepest
 /// penetration the independent check finds on sampled frames and at the end, the D3 deviation,

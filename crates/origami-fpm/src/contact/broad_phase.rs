@@ -124,18 +124,6 @@ impl CandidateList {
         }
     }
 
-    /// Forgets every bound (the particles moved in a way `travel` did not see): the next
-    /// first pass visits every pair.
-    pub fn void_bounds(&mut self) {
-        for c in &mut self.candidates {
-            c.bound.distance = f64::NEG_INFINITY;
-        }
-        for c in &mut self.edge_candidates {
-            c.bound.distance = f64::NEG_INFINITY;
-        }
-        self.trigger.iter_mut().for_each(|t| *t = f64::NEG_INFINITY);
-    }
-
     /// Sums the travel of `particles`, m.
     pub fn travel_of(&self, particles: [usize; 4]) -> f64 {
         particles.iter().map(|&p| self.travel[p]).sum()
@@ -154,7 +142,7 @@ impl CandidateList {
         }
     }
 
-    /// Adds each particle's travel over the step x0 → x1 (its final positions), m.
+    /// Adds each particle's travel from x0 to x1, m.
     pub fn add_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         for ((t, a), b) in self.travel.iter_mut().zip(x0).zip(x1) {
             *t += (b - a).norm();
@@ -278,7 +266,8 @@ impl CandidateList {
             let query = swept(nodes, 0.0);
             for f in bvh.intersect_aabb(&query) {
                 let other = model.bar_nodes[f as usize];
-                if f as usize <= e || other.iter().any(|v| nodes.contains(v)) {
+                let rep = |v: &u32| cm.tie_rep[*v as usize];
+                if f as usize <= e || other.iter().any(|v| nodes.iter().any(|u| rep(u) == rep(v))) {
                     continue;
                 }
                 let [p0, p1] = nodes.map(|v| x0[v as usize]);

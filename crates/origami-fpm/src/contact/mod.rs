@@ -50,8 +50,8 @@ const MAX_ZONE_ROUNDS: usize = 200;
 /// What the scene asked for.
 ///
 /// The default is `Off` while contact costs several times the step it protects on large
-/// patterns, and the 8-loop Resch unfoldings do not stay D3-symmetric with it (README,
-/// "Contact").
+/// patterns, does not yet work with rigid bars, and the 8-loop Resch unfoldings do not stay
+/// D3-symmetric with it (README, "Contact").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactMode {
@@ -86,8 +86,13 @@ pub struct ContactModel {
     /// (particles + 1) CSR offsets into `excluded`.
     pub excluded_start: Vec<u32>,
     /// Panels never paired with each particle in layer (b): its own panels and the panels it
-    /// faces across a crease (those are layer (a)'s), sorted per particle.
+    /// faces across a crease (those are layer (a)'s), and those of the particles tied to it,
+    /// sorted per particle.
     pub excluded: Vec<u32>,
+    /// (particles) the particle each one pairs as in layer (b): the smallest of its tie group
+    /// (tied particles sit at one point while the tie holds, and meet there like the corners
+    /// of one vertex), else itself.
+    pub tie_rep: Vec<u32>,
 }
 
 /// Per-step contact figures.
@@ -145,8 +150,8 @@ pub struct ContactWorkspace {
     zones: impact_zones::Zones,
     /// Scratch: the corrections of a solve, applied after it.
     moves: Vec<(u32, Vector3<f64>)>,
-    /// The positions the last step ended at, m: a step that does not start from them voids
-    /// the distance bounds.
+    /// The positions the last step's contact resolution ended at, m: the motion from them to
+    /// the next step's start is added to the particles' travel.
     last_x1: Vec<Vector3<f64>>,
 }
 
@@ -262,10 +267,11 @@ pub fn resolve(
     }
     cw.touched.clear();
     if cm.vertex_panel {
-        // Distance bounds carry over only from a step that ended where this one starts
-        // (supports and ties move particles after contact; a caller may move them between runs).
-        if cw.last_x1.as_slice() != x0 {
-            cw.list.void_bounds();
+        // Supports, ties and the rigid-bar projection move particles after contact, and a
+        // caller may move them between runs: that motion counts as travel too, so the
+        // distance bounds stay valid.
+        if cw.last_x1.len() == x0.len() {
+            cw.list.add_travel(&cw.last_x1, x0);
         }
         cw.list.maintain(model, cm, x0, x1);
         cw.fire(x0, x1);

@@ -331,6 +331,11 @@ impl Model {
             opt,
         };
         model.contact = contact_model(&model, scene, pattern, crease_panels)?;
+        if model.contact.is_some() && !model.elastic_bars() {
+            model.warnings.push(
+                "contact with rigid bars: the bar projection runs before contact, so contact corrections stretch bars beyond solver.rigid_tolerance and the energy balance can miss by several per cent (README, Contact); use solver.bars = \"elastic\" with contact".into(),
+            );
+        }
         pick_time_step(&mut model, &scene.solver)?;
         Ok(model)
     }
@@ -528,6 +533,20 @@ fn contact_model(
         excluded[n[3] as usize].push(panels[0]);
         excluded[n[0] as usize].push(panels[1]);
     }
+    // Tied particles sit at one point while their tie holds: they pair as one particle (the
+    // smallest of the group), so no pair is made of features that meet at a tie.
+    let mut tie_rep: Vec<u32> = (0..np as u32).collect();
+    if let Some(c) = &model.constraints {
+        for g in c.tie_start.windows(2) {
+            let group = &c.tied[g[0] as usize..g[1] as usize];
+            let Some(&rep) = group.iter().min() else { continue };
+            let union: Vec<u32> = group.iter().flat_map(|&p| excluded[p as usize].clone()).collect();
+            for &p in group {
+                tie_rep[p as usize] = rep;
+                excluded[p as usize].clone_from(&union);
+            }
+        }
+    }
     let mut excluded_start = vec![0u32];
     let mut flat = Vec::new();
     let mut any_pair = false;
@@ -579,5 +598,6 @@ fn contact_model(
         crease_panels,
         excluded_start,
         excluded: flat,
+        tie_rep,
     }))
 }
