@@ -6,8 +6,10 @@
 //!   crease within a quarter turn of closing is checked every step, O(creases).
 //! * **vertex–panel and edge–edge** (pairs that share no crease, no particle): a parry BVH over
 //!   panel and edge boxes builds Verlet-style candidate lists (pairs closer than `margin`),
-//!   rebuilt only when some particle has moved `(margin − h)/2` since; each step checks only the
-//!   candidates within reach, with the exact swept narrow phase of [`narrow_phase`].
+//!   rebuilt only when some particle has moved `(margin − h)/2` since. Each pair's distance
+//!   bound and each particle's trigger (`broad_phase::CandidateList::trigger`) let the first
+//!   pass of a step visit only the pairs of particles that travelled far enough to matter; those
+//!   get the exact swept narrow phase of [`narrow_phase`].
 //!
 //! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
 //! 1e-6 of the shortest bar): a pair is an event when it comes closer than h during the step
