@@ -577,6 +577,38 @@ fn auto_follows_its_rule() {
     assert!(c.hinge && !c.vertex_panel);
 }
 
+/// The triggers only skip pairs that provably stay h apart: visiting every pair in every first
+/// pass gives bitwise the same trajectory (4 loops at 104.05°, physical masses, 2000 steps of
+/// the contact-heavy start).
+#[test]
+fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
+    use origami_fpm::forces::Workspace;
+    use origami_fpm::integrator::step;
+    let mut scene = resch(4);
+    scene.creases.neutral_angle_deg = 104.05;
+    scene.contact.mode = ContactMode::On;
+    let model = Model::build(&scene).unwrap();
+    let go = |exhaustive: bool| {
+        let mut ws = Workspace::new(&model);
+        ws.contact.as_mut().unwrap().exhaustive = exhaustive;
+        let mut state = State::new(&model);
+        for _ in 0..2000 {
+            step(&model, &mut state, &mut ws);
+        }
+        state
+    };
+    let (gated, all) = (go(false), go(true));
+    assert!(gated.contact_events > 1000, "{} events", gated.contact_events);
+    assert_eq!(gated.contact_events, all.contact_events);
+    assert_eq!(gated.contact_passes, all.contact_passes);
+    let same = gated
+        .position
+        .iter()
+        .zip(&all.position)
+        .all(|(a, b)| a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(same, "positions differ");
+}
+
 /// Locked tucks tie their coincident corners into one point: the contact layer pairs tied
 /// particles as one, so no pair is made of features that meet at a tie (such a pair starts at
 /// distance 0, with no normal, and every pass would find it again: 2000 passes per step before).

@@ -114,6 +114,9 @@ pub struct StepContact {
 /// Scratch and history of the contact solver, owned by the stepper.
 #[derive(Clone, Debug, Default)]
 pub struct ContactWorkspace {
+    /// Visit every pair in the first pass of each step, ignoring the triggers (slower; the
+    /// result must be bitwise the same, which a test checks).
+    pub exhaustive: bool,
     /// Layer (b) candidates.
     pub list: CandidateList,
     /// (particles) correction applied to each particle's predicted position this step, m.
@@ -382,7 +385,7 @@ impl ContactWorkspace {
         let list = &mut self.list;
         self.fired.clear();
         for (p, (a, b)) in x0.iter().zip(x1).enumerate() {
-            if list.travel[p] + (b - a).norm() >= list.trigger[p] {
+            if self.exhaustive || list.travel[p] + (b - a).norm() >= list.trigger[p] {
                 list.trigger[p] = f64::INFINITY;
                 self.fired.push(p as u32);
             }
