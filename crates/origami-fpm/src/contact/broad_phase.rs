@@ -27,10 +27,18 @@ pub struct Candidate {
     pub bound: Bound,
 }
 
+impl Candidate {
+    /// Its particles: the vertex, then the panel's corners.
+    pub fn particles(&self, model: &Model) -> [u32; 4] {
+        let [a, b, c] = model.panel_nodes[self.panel as usize];
+        [self.vertex, a, b, c]
+    }
+}
+
 /// A lower bound on a pair's distance, and the summed travel of its four particles when it held:
 /// the distance changes by at most the sum of the particles' travels since, so a pair far
 /// enough apart is skipped without computing its distance, step after step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Bound {
     /// Lower bound on the distance, m.
     pub distance: f64,
@@ -54,6 +62,14 @@ pub struct EdgeCandidate {
     pub distance: f64,
     /// Distance bounds carried between steps ([`Bound`]).
     pub bound: Bound,
+}
+
+impl EdgeCandidate {
+    /// Its particles: the first edge's ends, then the second's.
+    pub fn particles(&self, model: &Model) -> [u32; 4] {
+        let [p, q] = self.edges.map(|e| model.bar_nodes[e as usize]);
+        [p[0], p[1], q[0], q[1]]
+    }
 }
 
 /// The candidate pairs and the positions they were found at.
@@ -129,6 +145,14 @@ impl CandidateList {
         particles.iter().map(|&p| self.travel[p]).sum()
     }
 
+    /// A bound at `distance` (m) for a pair of `particles` found now (a list build).
+    fn exact(&self, particles: [u32; 4], distance: f64) -> Bound {
+        Bound {
+            distance,
+            travel: self.travel_of(particles.map(|p| p as usize)),
+        }
+    }
+
     /// Records `distance` (m) as a pair's lower bound at the start of this step and lowers its
     /// particles' triggers to match.
     pub fn refer(&mut self, particles: [usize; 4], distance: f64, thickness: f64) -> Bound {
@@ -169,6 +193,8 @@ impl CandidateList {
     }
 
     fn build(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        let np = model.particles();
+        self.travel.resize(np, 0.0);
         let boxes: Vec<Aabb> = model
             .panel_nodes
             .iter()
@@ -196,13 +222,14 @@ impl CandidateList {
                 }
                 let [pa, pb, pc] = model.panel_nodes[panel as usize].map(|p| x0[p as usize]);
                 let (_, closest) = closest_point(&a, &pa, &pb, &pc);
-                let distance = (a - closest).norm();
-                self.candidates.push(Candidate {
+                let mut cand = Candidate {
                     vertex: v as u32,
                     panel,
-                    distance,
-                    bound: Bound { distance, travel: 0.0 },
-                });
+                    distance: (a - closest).norm(),
+                    bound: Bound::default(),
+                };
+                cand.bound = self.exact(cand.particles(model), cand.distance);
+                self.candidates.push(cand);
             }
         }
         self.candidates.sort_by(|p, q| {
@@ -212,40 +239,13 @@ impl CandidateList {
                 .then(p.panel.cmp(&q.panel))
         });
         self.build_edges(model, cm, x0, x1);
-        let np = model.particles();
-        let panels = &model.panel_nodes;
-        (self.vf_start, self.vf_of) = by_particle(
-            np,
-            self.candidates.iter().map(|c| {
-                let t = panels[c.panel as usize];
-                [c.vertex, t[0], t[1], t[2]]
-            }),
-        );
-        let bars = &model.bar_nodes;
-        (self.ee_start, self.ee_of) = by_particle(
-            np,
-            self.edge_candidates.iter().map(|c| {
-                let [p, q] = c.edges.map(|e| bars[e as usize]);
-                [p[0], p[1], q[0], q[1]]
-            }),
-        );
+        (self.vf_start, self.vf_of) = by_particle(np, self.candidates.iter().map(|c| c.particles(model)));
+        (self.ee_start, self.ee_of) = by_particle(np, self.edge_candidates.iter().map(|c| c.particles(model)));
         self.anchor = x0.to_vec();
         self.builds += 1;
-        // Every pair is new: bounds at their exact build distances, every particle fires.
-        self.travel.resize(np, 0.0);
+        // Every pair is new (its bound at its build distance): every particle fires.
         self.trigger.clear();
         self.trigger.resize(np, f64::NEG_INFINITY);
-        for i in 0..self.candidates.len() {
-            let c = self.candidates[i];
-            let t = panels[c.panel as usize];
-            let ps = [c.vertex, t[0], t[1], t[2]].map(|p| p as usize);
-            self.candidates[i].bound.travel = self.travel_of(ps);
-        }
-        for i in 0..self.edge_candidates.len() {
-            let [p, q] = self.edge_candidates[i].edges.map(|e| bars[e as usize]);
-            let ps = [p[0], p[1], q[0], q[1]].map(|p| p as usize);
-            self.edge_candidates[i].bound.travel = self.travel_of(ps);
-        }
     }
 
     fn build_edges(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
@@ -272,12 +272,13 @@ impl CandidateList {
                 }
                 let [p0, p1] = nodes.map(|v| x0[v as usize]);
                 let [q0, q1] = other.map(|v| x0[v as usize]);
-                let (_, _, distance) = segment_closest(&p0, &p1, &q0, &q1);
-                self.edge_candidates.push(EdgeCandidate {
+                let mut cand = EdgeCandidate {
                     edges: [e as u32, f],
-                    distance,
-                    bound: Bound { distance, travel: 0.0 },
-                });
+                    distance: segment_closest(&p0, &p1, &q0, &q1).2,
+                    bound: Bound::default(),
+                };
+                cand.bound = self.exact(cand.particles(model), cand.distance);
+                self.edge_candidates.push(cand);
             }
         }
         self.edge_candidates

@@ -242,17 +242,8 @@ impl ContactWorkspace {
 fn event_particles(model: &Model, list: &CandidateList, e: &Event) -> [u32; 4] {
     match *e {
         Event::Hinge(c) => model.crease_nodes[c as usize],
-        Event::Pair(k, _, _) => {
-            let cand = &list.candidates[k as usize];
-            let [a, b, c] = model.panel_nodes[cand.panel as usize];
-            [cand.vertex, a, b, c]
-        }
-        Event::Edge(k, _, _, _) => {
-            let [p, q] = list.edge_candidates[k as usize]
-                .edges
-                .map(|e| model.bar_nodes[e as usize]);
-            [p[0], p[1], q[0], q[1]]
-        }
+        Event::Pair(k, _, _) => list.candidates[k as usize].particles(model),
+        Event::Edge(k, _, _, _) => list.edge_candidates[k as usize].particles(model),
     }
 }
 
@@ -511,10 +502,8 @@ fn detect_pairs(
     for &k in ids.iter() {
         let k = k as usize;
         let cand = list.candidates[k];
-        let v = cand.vertex as usize;
-        let tri = model.panel_nodes[cand.panel as usize];
-        let [a, b, c] = tri.map(|p| p as usize);
-        let ps = [v, a, b, c];
+        let ps = cand.particles(model).map(|p| p as usize);
+        let [v, a, b, c] = ps;
         let lower = cand.bound.now(list.travel_of(ps));
         let reach = &list.reach;
         let far = reach[v] + reach[a].max(reach[b]).max(reach[c]);
@@ -682,9 +671,8 @@ fn detect_edges(
     for &k in ids.iter() {
         let k = k as usize;
         let cand = list.edge_candidates[k];
-        let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
-        let [p0, p1, q0, q1] = [p[0], p[1], q[0], q[1]].map(|v| v as usize);
-        let ps = [p0, p1, q0, q1];
+        let ps = cand.particles(model).map(|p| p as usize);
+        let [p0, p1, q0, q1] = ps;
         let lower = cand.bound.now(list.travel_of(ps));
         let reach = &list.reach;
         let far = reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]);
@@ -694,12 +682,15 @@ fn detect_edges(
             }
             continue;
         }
-        let at = |e: [u32; 2]| e.map(|v| [x0[v as usize], x1[v as usize]]);
-        let sweep = EdgeSweep { p: at(p), q: at(q) };
-        let d = |v: u32| x1[v as usize] - x0[v as usize];
+        let at = |v: usize| [x0[v], x1[v]];
+        let sweep = EdgeSweep {
+            p: [at(p0), at(p1)],
+            q: [at(q0), at(q1)],
+        };
+        let d = |v: usize| x1[v] - x0[v];
         let motion = [p0, p1]
             .iter()
-            .flat_map(|&i| [q0, q1].map(|j| (d(i as u32) - d(j as u32)).norm()))
+            .flat_map(|&i| [q0, q1].map(|j| (d(i) - d(j)).norm()))
             .fold(0.0, f64::max);
         if lower - motion >= near {
             if *all {
