@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 use origami_fpm::analysis::energy::EnergySample;
 use origami_fpm::analysis::{crease_angles, symmetry::symmetry_deviation};
 use origami_fpm::contact::ContactMode;
+use origami_fpm::io::scene::BarMode;
 use origami_fpm::pattern::{CreaseKind, Pattern};
 use origami_fpm::{run, Flow, Model, Observer, Scene, State, StopReason};
 use std::collections::BTreeMap;
@@ -655,22 +656,66 @@ fn tied_corners_of_locked_tucks_are_not_paired_and_their_steps_converge() {
     assert!(report.energy.balance_error() < 5e-3);
 }
 
-/// Contact corrections come after the rigid-bar projection: the scene is told.
+/// Rigid bars with contact: each pass is solved with the bars' mobility (a push moves the
+/// particles only as the bars let them) and alternates with the projection, so both hold. 3
+/// loops at 104.05°, in the paper's regime at Δt = 20 ms (rigid bars only) and with physical
+/// masses at 10 µs (ballistic): no penetration on checked frames or at the end, every step's
+/// projection converged (the run would stop otherwise) and none ended with bars strained by
+/// contact, the energy balance holds, and in the paper's regime the shape is that of elastic
+/// bars with contact at Δt = 1 ms.
 #[test]
-fn contact_with_rigid_bars_warns() {
-    let mut scene = resch_paper(3);
-    scene.contact.mode = ContactMode::On;
-    scene.solver.bars = origami_fpm::io::scene::BarMode::Rigid;
-    let warned = |s: &Scene| {
-        let m = Model::build(s).unwrap();
-        m.warnings
-            .iter()
-            .filter(|w| w.starts_with("contact with rigid bars"))
-            .count()
+fn rigid_bars_and_contact_hold_together() {
+    let go = |mut scene: Scene, every: u64| {
+        scene.contact.mode = ContactMode::On;
+        scene.creases.neutral_angle_deg = 104.05;
+        let model = Model::build(&scene).unwrap();
+        let mut state = State::new(&model);
+        let tol = 1e-9 * scene.pattern.side;
+        let mut watch = Watch::new(every, tol);
+        let report = run(&model, &mut state, &mut watch).unwrap();
+        let deepest = watch.deepest.max(deepest_now(&model, &state, tol));
+        let theta = crease_angles(&model, &state);
+        (model, state, report, deepest, theta, watch.frames)
     };
-    assert_eq!(warned(&scene), 1);
-    scene.contact.mode = ContactMode::Off;
-    assert_eq!(warned(&scene), 0);
+    let mut paper = resch_paper(3);
+    paper.solver.t_end = 30.0;
+    let elastic = go(paper.clone(), 10).4;
+    paper.solver.bars = BarMode::Rigid;
+    paper.solver.dt = 2e-2.into();
+    let mut physical = resch(3);
+    physical.solver.bars = BarMode::Rigid;
+    physical.solver.dt = 1e-5.into();
+    physical.solver.t_end = 0.1;
+    physical.solver.sample_interval = 1e-4;
+    for (name, scene) in [("paper's regime, 20 ms", paper), ("physical masses, 10 µs", physical)] {
+        let (model, state, report, deepest, theta, frames) = go(scene, 5);
+        let rigid = report.rigid.unwrap();
+        let balance = report.energy.balance_error();
+        let sym = symmetry_deviation(&model, &theta);
+        let off = (0..model.creases())
+            .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
+            .map(|c| (theta[c] - elastic[c]).abs().to_degrees())
+            .fold(0.0, f64::max);
+        println!(
+            "rigid bars with contact, {name}: {} steps, {} events, {} projections after contact, \
+             {} strained steps, {frames} frames, deepest {deepest:.1e} m, balance {balance:.2e}, \
+             D3 {sym:.1e} rad, Y within {off:.2e}° of elastic bars at 1 ms",
+            report.steps, state.contact_events, rigid.contact_projections, rigid.contact_strained_steps
+        );
+        assert!(report.instability.is_none(), "{:?}", report.instability);
+        assert!(
+            state.contact_events > 0 && rigid.contact_projections > 0,
+            "contact acted"
+        );
+        assert_eq!(rigid.contact_strained_steps, 0);
+        assert!(frames >= 100, "{frames} frames checked");
+        assert_eq!(deepest, 0.0, "penetration {deepest:e} m");
+        assert!(balance < 5e-3, "balance {balance:e}");
+        if name.starts_with("paper") {
+            assert!(sym < 1e-6, "D3 {sym:e} rad");
+            assert!(off < 0.5, "{off}°");
+        }
+    }
 }
 
 /// Diagnostic, not part of the suite: `CONTACT_CASES="8:paper:60 4:physical:120" cargo test

@@ -146,6 +146,13 @@ pub struct RigidStats {
     pub split_steps: u64,
     /// Sub-steps of those steps.
     pub substeps: u64,
+    /// Projections after contact corrections (contact with rigid bars).
+    pub contact_projections: u64,
+    /// Steps that ended on contact with bars strained (rigid bars and contact could not both
+    /// hold within the rounds of a step).
+    pub contact_strained_steps: u64,
+    /// Largest relative bar length error those steps left.
+    pub contact_strain: f64,
 }
 
 /// What made the solver stop a run (NaN/Inf, energy growth, bar strain, rigid bars that do not
@@ -300,6 +307,9 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
             fallbacks: r.fallbacks,
             split_steps: r.split_steps,
             substeps: r.substeps,
+            contact_projections: r.contact_projections,
+            contact_strained_steps: r.contact_strained_steps,
+            contact_strain: r.contact_strain,
         }),
         instability,
     })

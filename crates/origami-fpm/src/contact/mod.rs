@@ -40,10 +40,15 @@ use crate::model::Model;
 use broad_phase::CandidateList;
 use nalgebra::Vector3;
 use narrow_phase::{EdgeSweep, Sweep, Swept};
+use solve::Mobility;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Re-linearisations of a pass's events before the next detection pass.
 const REFINE: usize = 4;
+
+/// Most detection–correction passes of a round solved with a mobility (rigid bars) before
+/// the impact zones.
+const CONSTRAINED_PASSES: usize = 20;
 
 /// Most rounds of impact-zone merging after the passes ran out (each round that finds events
 /// merges zones, so the particles bound it; this only bounds a pathological step).
@@ -52,8 +57,8 @@ const MAX_ZONE_ROUNDS: usize = 200;
 /// What the scene asked for.
 ///
 /// The default is `Off` while contact costs several times the step it protects on large
-/// patterns, does not yet work with rigid bars, and the 8-loop Resch unfoldings do not stay
-/// D3-symmetric with it (README, "Contact").
+/// patterns, fails with rigid bars near flat-folded stacks, and the 8-loop Resch unfoldings do
+/// not stay D3-symmetric with it (README, "Contact").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactMode {
@@ -121,14 +126,31 @@ pub struct ContactWorkspace {
     pub list: CandidateList,
     /// (particles) correction applied to each particle's predicted position this step, m.
     pub correction: Vec<Vector3<f64>>,
+    /// (particles) the contact forces on each particle this step times c1 (kg·m; eq. 2's
+    /// c1 = 2Δt²/(2 + μΔt)), from which the integrator books their work: M·correction for
+    /// free particles; for a tie group, all on its first particle; with rigid bars, only the
+    /// rows' own forces (the bars' response to them is not contact).
+    pub impulse: Vec<Vector3<f64>>,
     /// Particles corrected this step, in first-touch order.
     pub touched: Vec<u32>,
     /// (particles) whether a particle is in `touched`.
     pub is_touched: Vec<bool>,
     /// The corrections of this pass, solved together ([`solve`]).
     pub rows: solve::Rows,
-    /// (particles) 1/m, 1/kg.
+    /// (particles) inverse mass a correction meets, 1/kg: 1/m, the group's 1/Σm for the first
+    /// particle of a held tie group (its row entries stand for the whole group), 0 for a
+    /// held particle (a support puts it back, so contact must move the other side).
     inv_mass: Vec<f64>,
+    /// (particles) the particle whose row entry stands for each one: the first of its held
+    /// tie group, else itself.
+    group_first: Vec<u32>,
+    /// (particles + 1) CSR offsets into `followers`.
+    followers_start: Vec<u32>,
+    /// The other members of each held tie group, under its first particle: a correction of
+    /// the group moves them with it.
+    followers: Vec<u32>,
+    /// Tie groups released when `inv_mass` and the groups were set (`usize::MAX`: not yet).
+    released: usize,
     /// (particles) moved by the last pass's corrections: later passes re-check only pairs
     /// that involve one.
     dirty: Vec<bool>,
@@ -153,8 +175,8 @@ pub struct ContactWorkspace {
     events: Vec<Event>,
     /// The fail-safe's rigid zones ([`impact_zones`]).
     zones: impact_zones::Zones,
-    /// Scratch: the corrections of a solve, applied after it.
-    moves: Vec<(u32, Vector3<f64>)>,
+    /// Scratch: the corrections of a solve (particle, Δx, Jᵀ·μ), applied after it.
+    moves: Vec<(u32, Vector3<f64>, Vector3<f64>)>,
     /// The positions the last step's contact resolution ended at, m: the motion from them to
     /// the next step's start is added to the particles' travel.
     last_x1: Vec<Vector3<f64>>,
@@ -177,11 +199,67 @@ impl ContactWorkspace {
     pub fn new(model: &Model) -> ContactWorkspace {
         ContactWorkspace {
             correction: vec![Vector3::zeros(); model.particles()],
+            impulse: vec![Vector3::zeros(); model.particles()],
             is_touched: vec![false; model.particles()],
-            inv_mass: model.particle_mass.iter().map(|m| 1.0 / m).collect(),
             dirty: vec![false; model.particles()],
+            released: usize::MAX,
             zones: impact_zones::Zones::new(model.particles()),
             ..Default::default()
+        }
+    }
+
+    /// The masses corrections meet and the tie groups they move as one, for the ties held at
+    /// time `t` (s); rebuilt only when a tie was released since.
+    fn set_groups(&mut self, model: &Model, t: f64) {
+        let c = model.constraints.as_ref();
+        let released = c.map_or(0, |c| c.released_by(t));
+        if released == self.released {
+            return;
+        }
+        self.released = released;
+        let np = model.particles();
+        self.inv_mass = model.particle_mass.iter().map(|m| 1.0 / m).collect();
+        self.group_first = (0..np as u32).collect();
+        let mut followers: Vec<Vec<u32>> = vec![Vec::new(); np];
+        if let Some(c) = c {
+            for &p in &c.fixed {
+                self.inv_mass[p as usize] = 0.0;
+            }
+            for (g, _) in c.tie_start.windows(2).zip(&c.tie_release).filter(|(_, &r)| r > t) {
+                let group = &c.tied[g[0] as usize..g[1] as usize];
+                let first = group[0] as usize;
+                let held = group.iter().any(|&p| self.inv_mass[p as usize] == 0.0);
+                let mass: f64 = group.iter().map(|&p| model.particle_mass[p as usize]).sum();
+                self.inv_mass[first] = if held { 0.0 } else { 1.0 / mass };
+                for &p in &group[1..] {
+                    self.group_first[p as usize] = first as u32;
+                    followers[first].push(p);
+                }
+            }
+        }
+        self.followers_start = vec![0];
+        self.followers.clear();
+        for list in followers {
+            self.followers.extend(list);
+            self.followers_start.push(self.followers.len() as u32);
+        }
+    }
+
+    /// The particle whose row entry stands for particle p (the first of its held tie group).
+    pub(super) fn group_first(&self, p: u32) -> u32 {
+        self.group_first[p as usize]
+    }
+
+    /// Moves particle p's prediction by dx and records it (correction, touched, moved), and
+    /// with it the followers of its tie group.
+    fn displace_group(&mut self, p: u32, dx: Vector3<f64>, x1: &mut [Vector3<f64>], track_reach: bool) {
+        self.displace(p, dx, x1, track_reach);
+        let (a, b) = (
+            self.followers_start[p as usize] as usize,
+            self.followers_start[p as usize + 1] as usize,
+        );
+        for i in a..b {
+            self.displace(self.followers[i], dx, x1, track_reach);
         }
     }
 
@@ -202,12 +280,14 @@ impl ContactWorkspace {
 
     /// Solves the pass's rows together and moves the particles (an order-independent
     /// result: a symmetric unfolding stays symmetric).
-    fn commit(&mut self, x1: &mut [Vector3<f64>], track_reach: bool) {
+    fn commit(&mut self, x1: &mut [Vector3<f64>], track_reach: bool, mobility: Option<&mut dyn Mobility>) {
         let mut moves = std::mem::take(&mut self.moves);
         moves.clear();
-        self.rows.solve(&self.inv_mass, |p, dx| moves.push((p, dx)));
-        for &(p, dx) in &moves {
-            self.displace(p, dx, x1, track_reach);
+        self.rows
+            .solve(&self.inv_mass, mobility, |p, dx, f| moves.push((p, dx, f)));
+        for &(p, dx, f) in &moves {
+            self.displace_group(p, dx, x1, track_reach);
+            self.impulse[p as usize] += f;
         }
         self.moves = moves;
     }
@@ -225,12 +305,13 @@ impl ContactWorkspace {
         self.events = events;
         let mut moves = std::mem::take(&mut self.moves);
         moves.clear();
-        let moved = self
-            .zones
-            .move_rigidly(&model.particle_mass, x0, x1, |p, x| moves.push((p, x - x1[p as usize])));
-        for &(p, dx) in &moves {
+        let moved = self.zones.move_rigidly(&model.particle_mass, x0, x1, |p, x| {
+            moves.push((p, x - x1[p as usize], Vector3::zeros()))
+        });
+        for &(p, dx, _) in &moves {
             if dx != Vector3::zeros() {
                 self.displace(p, dx, x1, track_reach);
+                self.impulse[p as usize] += dx * model.particle_mass[p as usize];
             }
         }
         self.moves = moves;
@@ -248,32 +329,34 @@ fn event_particles(model: &Model, list: &CandidateList, e: &Event) -> [u32; 4] {
 }
 
 /// Removes every penetration from the predicted positions `x1` (step n+1) of a step that
-/// starts at `x0` (step n), where `theta0` are the crease angles at `x0`.
-pub fn resolve(
+/// starts at `x0` (step n), where `theta0` are the crease angles at `x0`: one round of
+/// detection and correction on the sweep x0 → `x1`, between [`ContactWorkspace::begin`] and
+/// [`ContactWorkspace::finish`] of the step. A step may run
+/// several rounds when something else moves `x1` between them (the rigid-bar projection): each
+/// round sees the step's whole sweep, and the corrections add up in `correction`.
+pub fn resolve_round(
     model: &Model,
     cm: &ContactModel,
     x0: &[Vector3<f64>],
     x1: &mut [Vector3<f64>],
     theta0: &[f64],
     cw: &mut ContactWorkspace,
+    mut mobility: Option<&mut dyn Mobility>,
 ) -> StepContact {
-    for &p in &cw.touched {
-        cw.correction[p as usize] = Vector3::zeros();
-        cw.is_touched[p as usize] = false;
-    }
-    cw.touched.clear();
     if cm.vertex_panel {
-        // Supports, ties and the rigid-bar projection move particles after contact, and a
-        // caller may move them between runs: that motion counts as travel too, so the
-        // distance bounds stay valid.
-        if cw.last_x1.len() == x0.len() {
-            cw.list.add_travel(&cw.last_x1, x0);
-        }
         cw.list.maintain(model, cm, x0, x1);
         cw.fire(x0, x1);
     }
     let mut out = StepContact::default();
-    let last = cm.max_passes + MAX_ZONE_ROUNDS;
+    // A pass with a mobility costs a bar solve per iteration, and a contact the bars can
+    // hardly make room for converges slowly: the impact zones (rigid, like the bars) take over
+    // sooner.
+    let max_passes = if mobility.is_some() {
+        cm.max_passes.min(CONSTRAINED_PASSES)
+    } else {
+        cm.max_passes
+    };
+    let last = max_passes + MAX_ZONE_ROUNDS;
     for pass in 0..=last {
         out.passes += 1;
         cw.start_pass(pass == 0);
@@ -293,7 +376,7 @@ pub fn resolve(
         if pass == 0 {
             out.events = cw.events.len() as u32;
         }
-        if pass >= cm.max_passes {
+        if pass >= max_passes {
             // The passes ran out: rigid impact zones, until no event is left.
             out.zone_rounds += 1;
             if pass == last || !cw.zone_round(model, x0, x1, cm.vertex_panel) {
@@ -309,7 +392,7 @@ pub fn resolve(
         for k in 0..cw.events.len() {
             apply(model, cm, x0, x1, theta0, cw, k);
         }
-        cw.commit(x1, cm.vertex_panel);
+        cw.commit(x1, cm.vertex_panel, reborrow(&mut mobility));
         // The same events, linearised again where they still penetrate (the solve is linear,
         // the geometry is not; the regularisation leaves a few per cent): cheaper than
         // detecting afresh.
@@ -324,17 +407,48 @@ pub fn resolve(
             if !again {
                 break;
             }
-            cw.commit(x1, cm.vertex_panel);
+            cw.commit(x1, cm.vertex_panel, reborrow(&mut mobility));
         }
-    }
-    if cm.vertex_panel {
-        cw.list.add_travel(x0, x1);
     }
     cw.zones.clear();
     cw.clear_dirty();
-    cw.last_x1.clear();
-    cw.last_x1.extend_from_slice(x1);
     out
+}
+
+/// The mobility for one more solve of the round.
+fn reborrow<'b>(m: &'b mut Option<&mut dyn Mobility>) -> Option<&'b mut dyn Mobility> {
+    match m {
+        Some(m) => Some(&mut **m),
+        None => None,
+    }
+}
+
+impl ContactWorkspace {
+    /// Starts a step at `x0`: clears the last step's corrections, and adds the motion since
+    /// the last step's contact ended (supports, ties and the rigid-bar projection move
+    /// particles after contact; a caller may move them between runs) to the particles' travel,
+    /// so the distance bounds stay valid.
+    pub fn begin(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], t: f64) {
+        self.set_groups(model, t);
+        for &p in &self.touched {
+            self.correction[p as usize] = Vector3::zeros();
+            self.impulse[p as usize] = Vector3::zeros();
+            self.is_touched[p as usize] = false;
+        }
+        self.touched.clear();
+        if cm.vertex_panel && self.last_x1.len() == x0.len() {
+            self.list.add_travel(&self.last_x1, x0);
+        }
+    }
+
+    /// Ends a step whose contact left `x1`: its motion from `x0` joins the particles' travel.
+    pub fn finish(&mut self, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        if cm.vertex_panel {
+            self.list.add_travel(x0, x1);
+        }
+        self.last_x1.clear();
+        self.last_x1.extend_from_slice(x1);
+    }
 }
 
 impl ContactWorkspace {

@@ -24,6 +24,16 @@ use nalgebra::Vector3;
 /// (barycentric weights), or two edge points. Alone, A moves by −g·(Σα²/m)/M⁻¹ and B by
 /// +g·(Σβ²/m)/M⁻¹ with M⁻¹ = Σα²/m + Σβ²/m, shared over the particles in proportion to w/m;
 /// the rows of a pass are solved together ([`super::solve`]).
+/// A particle of a held tie group enters the row as the group's first particle, which carries
+/// the group's mass and moves the group.
 pub fn push(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], gap: Vector3<f64>) {
-    cw.rows.add(a, b, gap);
+    let first = |side: &[(u32, f64)]| {
+        let mut out = [(0u32, 0.0); 3];
+        for (o, &(p, w)) in out.iter_mut().zip(side) {
+            *o = (cw.group_first(p), w);
+        }
+        out
+    };
+    let (fa, fb) = (first(a), first(b));
+    cw.rows.add(&fa[..a.len()], &fb[..b.len()], gap);
 }

@@ -15,6 +15,15 @@
 
 use nalgebra::Vector3;
 
+/// How particles respond to a push when something else constrains their motion (rigid bars):
+/// it turns the free response u = M⁻¹·f (m per unit multiplier, every particle) into the
+/// constrained one in place. Solving the rows with it corrects contact and that constraint
+/// together, where alternating the two converges slowly on nearly conflicting contacts.
+pub trait Mobility {
+    /// u ← the constrained response to the forces whose free response is u.
+    fn constrain(&mut self, u: &mut [Vector3<f64>]);
+}
+
 /// Most conjugate-gradient iterations per pass (the next pass continues from the result).
 const MAX_ITERATIONS: usize = 200;
 
@@ -49,6 +58,8 @@ pub struct Rows {
     entries: Vec<(u32, f64)>,
     /// (particles) M⁻¹·Jᵀ·v for the current vector v, m per unit multiplier.
     u: Vec<Vector3<f64>>,
+    /// (particles) Jᵀ·μ of the solution on the rows' particles, kg·m.
+    force: Vec<Vector3<f64>>,
     /// Particles that appear in some row, each once, in first-seen order.
     particles: Vec<u32>,
     /// (particles) whether a particle is in `particles`.
@@ -81,12 +92,20 @@ impl Rows {
         });
     }
 
-    /// Solves the rows with inverse masses `inv_mass` (1/kg, per particle) and calls
-    /// `apply(particle, Δx)` once per moved particle, in a fixed order. Clears the rows.
-    pub fn solve(&mut self, inv_mass: &[f64], mut apply: impl FnMut(u32, Vector3<f64>)) {
+    /// Solves the rows with inverse masses `inv_mass` (1/kg, per particle), constrained by
+    /// `mobility` if given, and calls `apply(particle, Δx, Jᵀ·μ)` once per moved particle, in
+    /// a fixed order (rows' particles first, then, with a mobility, the others by id); Jᵀ·μ
+    /// (kg·m) is the row forces' share of the particle, c1·f_con. Clears the rows.
+    pub fn solve(
+        &mut self,
+        inv_mass: &[f64],
+        mut mobility: Option<&mut dyn Mobility>,
+        mut apply: impl FnMut(u32, Vector3<f64>, Vector3<f64>),
+    ) {
         let n = inv_mass.len();
         if self.u.len() != n {
             self.u = vec![Vector3::zeros(); n];
+            self.force = vec![Vector3::zeros(); n];
             self.seen = vec![false; n];
         }
         for &(p, _) in &self.entries {
@@ -103,10 +122,11 @@ impl Rows {
         self.mu.clear();
         self.mu.resize(m, 0.0);
         self.active.clear();
-        self.active.resize(m, true);
+        // A row whose particles are all held cannot move (the other rows can still).
+        self.active.extend(self.rows.iter().map(|r| r.diag > 0.0));
         // Active set: solve the active rows, drop those that come out pulling, solve again.
         for _ in 0..MAX_ROUNDS {
-            self.conjugate_gradients(inv_mass);
+            self.conjugate_gradients(inv_mass, &mut mobility);
             let mut dropped = false;
             for k in 0..m {
                 if self.active[k] && self.mu[k] > 0.0 {
@@ -129,13 +149,42 @@ impl Rows {
             u,
             particles,
             mu,
+            seen,
+            force,
             ..
         } = self;
-        scatter(rows, entries, inv_mass, particles, u, mu);
-        for &q in particles.iter() {
-            let dx = u[q as usize];
-            if dx != Vector3::zeros() && dx.iter().all(|c| c.is_finite()) {
-                apply(q, dx);
+        scatter(rows, entries, inv_mass, particles, u, mu, &mut mobility);
+        let ok = |dx: &Vector3<f64>| *dx != Vector3::zeros() && dx.iter().all(|c| c.is_finite());
+        match mobility {
+            None => {
+                for &q in particles.iter() {
+                    let dx = u[q as usize];
+                    if ok(&dx) {
+                        let w = inv_mass[q as usize];
+                        apply(q, dx, if w > 0.0 { dx / w } else { Vector3::zeros() });
+                    }
+                }
+            }
+            Some(_) => {
+                // The row forces Jᵀ·μ on the rows' particles; the others only follow the bars.
+                for &q in particles.iter() {
+                    force[q as usize] = Vector3::zeros();
+                }
+                for (row, &m) in rows.iter().zip(mu.iter()) {
+                    for &(q, c) in &entries[row.first as usize..(row.first + row.len) as usize] {
+                        force[q as usize] += row.n * (c * m);
+                    }
+                }
+                for &q in particles.iter() {
+                    if ok(&u[q as usize]) {
+                        apply(q, u[q as usize], force[q as usize]);
+                    }
+                }
+                for q in 0..u.len() {
+                    if !seen[q] && ok(&u[q]) {
+                        apply(q as u32, u[q], Vector3::zeros());
+                    }
+                }
             }
         }
         for &q in particles.iter() {
@@ -149,7 +198,7 @@ impl Rows {
 
 impl Rows {
     /// μ for the active rows by conjugate gradients (inactive rows: μ = 0).
-    fn conjugate_gradients(&mut self, inv_mass: &[f64]) {
+    fn conjugate_gradients(&mut self, inv_mass: &[f64], mobility: &mut Option<&mut dyn Mobility>) {
         let m = self.rows.len();
         self.r.clear();
         for (row, &on) in self.rows.iter().zip(&self.active) {
@@ -176,7 +225,7 @@ impl Rows {
                 active,
                 ..
             } = self;
-            multiply(rows, entries, inv_mass, particles, active, u, p, ap);
+            multiply(rows, entries, inv_mass, particles, active, u, p, ap, mobility);
             let pap: f64 = p.iter().zip(ap.iter()).map(|(x, y)| x * y).sum();
             if pap.is_nan() || pap <= 0.0 {
                 break;
@@ -196,7 +245,8 @@ impl Rows {
     }
 }
 
-/// u = M⁻¹·Jᵀ·v over the rows' particles.
+/// u = M⁻¹·Jᵀ·v over the rows' particles; with a mobility, its constrained response over all
+/// particles.
 fn scatter(
     rows: &[Row],
     entries: &[(u32, f64)],
@@ -204,15 +254,23 @@ fn scatter(
     particles: &[u32],
     u: &mut [Vector3<f64>],
     v: &[f64],
+    mobility: &mut Option<&mut dyn Mobility>,
 ) {
-    for &q in particles {
-        u[q as usize] = Vector3::zeros();
+    if mobility.is_some() {
+        u.fill(Vector3::zeros());
+    } else {
+        for &q in particles {
+            u[q as usize] = Vector3::zeros();
+        }
     }
     for (row, &vk) in rows.iter().zip(v) {
         let f = row.n * vk;
         for &(q, c) in &entries[row.first as usize..(row.first + row.len) as usize] {
             u[q as usize] += f * (c * inv_mass[q as usize]);
         }
+    }
+    if let Some(m) = mobility {
+        m.constrain(u);
     }
 }
 
@@ -227,8 +285,9 @@ fn multiply(
     u: &mut [Vector3<f64>],
     v: &[f64],
     out: &mut [f64],
+    mobility: &mut Option<&mut dyn Mobility>,
 ) {
-    scatter(rows, entries, inv_mass, particles, u, v);
+    scatter(rows, entries, inv_mass, particles, u, v, mobility);
     for (k, (row, o)) in rows.iter().zip(out.iter_mut()).enumerate() {
         if !active[k] {
             *o = 0.0;

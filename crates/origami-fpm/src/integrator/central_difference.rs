@@ -8,12 +8,17 @@
 //! then corrects it; a correction δx of particle q is the effect of a contact force
 //! f_con = m_q·δx/c1 in the same formula.
 
+use super::rigid_bars::{BarMobility, Projection, RigidBars};
 use crate::contact;
 use crate::forces::{self, Workspace, CHUNK};
 use crate::model::Model;
 use crate::state::State;
 use nalgebra::Vector3;
 use rayon::prelude::*;
+
+/// Most rounds of projection and contact in one step with rigid bars
+/// ([`contact_with_rigid_bars`]).
+const CONTACT_ROUNDS: u32 = 16;
 
 /// Advances `state` by one step of Δt = `model.opt.dt`.
 ///
@@ -187,14 +192,28 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     let finite = || ws.next_position.iter().all(|x| x.iter().all(|c| c.is_finite()));
     let contact = match (&model.contact, ws.contact.as_mut()) {
         (Some(cm), Some(cw)) if finite() => {
-            let sc = contact::resolve(
-                model,
-                cm,
-                &state.position,
-                &mut ws.next_position,
-                &state.crease_theta,
-                cw,
-            );
+            let (x0, x1) = (&state.position, &mut ws.next_position);
+            cw.begin(model, cm, x0, t);
+            let rigid = ws.rigid.as_mut().filter(|_| !model.elastic_bars());
+            let sc = match rigid {
+                None => contact::resolve_round(model, cm, x0, x1, &state.crease_theta, cw, None),
+                Some(rigid) => {
+                    let theta0 = &state.crease_theta;
+                    let lambda = &mut state.bar_lambda;
+                    contact_with_rigid_bars(
+                        model,
+                        cm,
+                        (x0, t + dt),
+                        x1,
+                        theta0,
+                        cw,
+                        rigid,
+                        lambda,
+                        &mut ws.projection,
+                    )
+                }
+            };
+            cw.finish(cm, x0, x1);
             state.contact_events += sc.events as u64;
             state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
             state.contact_passes += sc.passes as u64;
@@ -232,7 +251,7 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     if let Some(cw) = contact {
         for &p in &cw.touched {
             let p = p as usize;
-            let force = cw.correction[p] * (model.particle_mass[p] / c1);
+            let force = cw.impulse[p] / c1;
             contact_power -= force.dot(&state.velocity[p]);
         }
     }
@@ -251,6 +270,70 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     state.damping_power = power;
     state.contact_power = contact_power;
     state.prev_dt = dt;
+}
+
+/// Contact with rigid bars: rounds of contact solved with the bars' mobility (so a push moves
+/// the particles only as the bars let them, [`BarMobility`]) and of projection back onto the
+/// bar lengths, until a round finds no event or leaves the bars within `opt.rigid_tolerance`.
+/// Near a flat-folded stack the bars can hardly make room for a contact; if the rounds run out
+/// ([`CONTACT_ROUNDS`]), the step ends on contact (no penetration) with the bars strained,
+/// which `RigidBars::contact_strained_steps` and `contact_strain` report and the next step's
+/// projection removes. `x0` is the start of the step and `t1` its end (s).
+#[allow(clippy::too_many_arguments)]
+fn contact_with_rigid_bars(
+    model: &Model,
+    cm: &contact::ContactModel,
+    (x0, t1): (&[Vector3<f64>], f64),
+    x1: &mut [Vector3<f64>],
+    theta0: &[f64],
+    cw: &mut contact::ContactWorkspace,
+    rigid: &mut RigidBars,
+    lambda: &mut [f64],
+    projection: &mut Option<Projection>,
+) -> contact::StepContact {
+    let mut round = |rigid: &mut RigidBars, x1: &mut [Vector3<f64>]| {
+        let mut m = BarMobility { rigid, model };
+        contact::resolve_round(model, cm, x0, x1, theta0, cw, Some(&mut m))
+    };
+    let mut sc = round(rigid, x1);
+    // A round that found events moved particles (it needed 2 passes or more).
+    let mut moved = sc.passes > 1;
+    let mut rounds = 0;
+    while moved {
+        // Contact moved particles with their own masses: hold the supports and ties again,
+        // then the bar lengths.
+        if let Some(c) = &model.constraints {
+            super::constraints::apply(model, c, x1, t1);
+        }
+        let pr = rigid.project_again(model, x0, x1, lambda);
+        let before = projection.take();
+        *projection = Some(Projection {
+            iterations: pr.iterations + before.map_or(0, |b| b.iterations),
+            fallback: pr.fallback || before.is_some_and(|b| b.fallback),
+            ..pr
+        });
+        if pr.iterations == 0 || !pr.converged {
+            break;
+        }
+        let again = round(rigid, x1);
+        sc.passes += again.passes;
+        sc.zone_rounds += again.zone_rounds;
+        sc.residual = again.residual;
+        moved = again.passes > 1;
+        if moved {
+            rounds += 1;
+            let (strain, _) = rigid.worst_strain(model, x1);
+            if strain <= model.opt.rigid_tolerance {
+                break;
+            }
+            if rounds == CONTACT_ROUNDS {
+                rigid.contact_strained_steps += 1;
+                rigid.contact_strain = rigid.contact_strain.max(strain);
+                break;
+            }
+        }
+    }
+    sc
 }
 
 /// One work item of particles: next positions, velocities, and the chunk's damping power.

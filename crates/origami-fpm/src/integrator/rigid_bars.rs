@@ -50,6 +50,12 @@ pub struct RigidBars {
     particle_bars: Vec<(u32, f64)>,
     /// Ordering and factor of A.
     envelope: Envelope,
+    /// Factor of the symmetric B = ∇C·M⁻¹·∇Cᵀ (+ a small ridge) at the last projection's
+    /// result, for the contact mobility ([`BarMobility`]); built on first use after each
+    /// projection.
+    mobility: Envelope,
+    /// Whether `mobility` holds the factor for the current projection.
+    mobility_fresh: bool,
     /// Whether `envelope` holds a factor.
     factored: bool,
     /// Iterations the last step needed: many mean the factor is stale.
@@ -84,6 +90,13 @@ pub struct RigidBars {
     pub split_steps: u64,
     /// Sub-steps of the split steps.
     pub substeps: u64,
+    /// Projections after a contact correction ([`Self::project_again`]).
+    pub contact_projections: u64,
+    /// Steps whose rounds of contact and projection ran out, ending on contact with bars
+    /// strained (`super::central_difference`).
+    pub contact_strained_steps: u64,
+    /// Largest relative bar length error such a step left, removed by the next projection.
+    pub contact_strain: f64,
 }
 
 impl RigidBars {
@@ -141,6 +154,8 @@ impl RigidBars {
             particle_start,
             particle_bars,
             envelope: Envelope::new(&adj_start, &flat),
+            mobility: Envelope::new(&adj_start, &flat),
+            mobility_fresh: false,
             factored: false,
             last_iterations: 0,
             grad0: vec![Vector3::zeros(); model.bars()],
@@ -158,6 +173,9 @@ impl RigidBars {
             fallbacks: 0,
             split_steps: 0,
             substeps: 0,
+            contact_projections: 0,
+            contact_strained_steps: 0,
+            contact_strain: 0.0,
         }
     }
 
@@ -212,9 +230,42 @@ impl RigidBars {
         x1: &mut [Vector3<f64>],
         lambda: &mut [f64],
     ) -> Projection {
+        self.project_from(model, x0, x1, lambda, true)
+    }
+
+    /// Projects `x1` back onto the bar lengths after something else moved it in the same step
+    /// (contact): SHAKE from a zero increment of the multipliers `lambda`, which already hold
+    /// this step's constraint forces (applying them again would move the particles twice), and
+    /// which it updates. Counted in `contact_projections`.
+    pub fn project_again(
+        &mut self,
+        model: &Model,
+        x0: &[Vector3<f64>],
+        x1: &mut [Vector3<f64>],
+        lambda: &mut [f64],
+    ) -> Projection {
+        self.contact_projections += 1;
+        self.project_from(model, x0, x1, lambda, false)
+    }
+
+    /// The relative length error of the worst bar at `x1` and the bar.
+    pub fn worst_strain(&mut self, model: &Model, x1: &[Vector3<f64>]) -> (f64, u32) {
+        self.residual(model, x1)
+    }
+
+    /// [`Self::project`], applying `lambda` first as a warm start if `warm`.
+    fn project_from(
+        &mut self,
+        model: &Model,
+        x0: &[Vector3<f64>],
+        x1: &mut [Vector3<f64>],
+        lambda: &mut [f64],
+        warm: bool,
+    ) -> Projection {
+        self.mobility_fresh = false;
         self.predicted.clear();
         self.predicted.extend_from_slice(x1);
-        let out = self.shake(model, x0, x1, lambda);
+        let out = self.shake(model, x0, x1, lambda, warm);
         if out.converged || !out.worst_strain.is_finite() {
             return out;
         }
@@ -255,17 +306,26 @@ impl RigidBars {
     }
 
     /// SHAKE: along the directions at `x0` (step n), starting from the multipliers `lambda`
-    /// (bars, kg·m) of the last step, which it updates.
-    fn shake(&mut self, model: &Model, x0: &[Vector3<f64>], x1: &mut [Vector3<f64>], lambda: &mut [f64]) -> Projection {
+    /// (bars, kg·m) of the last step (applied first if `warm`), which it updates.
+    fn shake(
+        &mut self,
+        model: &Model,
+        x0: &[Vector3<f64>],
+        x1: &mut [Vector3<f64>],
+        lambda: &mut [f64],
+        warm: bool,
+    ) -> Projection {
         let tol = model.opt.rigid_tolerance;
         let inv_mass = std::mem::take(&mut self.inv_mass);
         let w = |p: u32| inv_mass[p as usize];
         // Warm start: last step's constraint forces, x = x̃ + M⁻¹·Gᵀ·λ.
         for (b, &[p, q]) in self.node.iter().enumerate() {
             self.grad0[b] = (x0[p as usize] - x0[q as usize]) / model.bar_rest_length[b];
-            let f = self.grad0[b] * lambda[b];
-            x1[p as usize] += f * w(p);
-            x1[q as usize] -= f * w(q);
+            if warm {
+                let f = self.grad0[b] * lambda[b];
+                x1[p as usize] += f * w(p);
+                x1[q as usize] -= f * w(q);
+            }
         }
         let mut out = Projection {
             iterations: 0,
@@ -359,5 +419,69 @@ impl RigidBars {
             }
         }
         worst
+    }
+}
+
+/// The rigid bars as the contact solve's mobility: a contact push moves the particles only as
+/// the bars let them, to first order (the Newton step of [`RigidBars`] applied to the push:
+/// u ← u − M⁻¹·G⁰ᵀ·B⁻¹·∇C·u), so contact and bar lengths are corrected together. The
+/// projection after contact ([`RigidBars::project_again`]) then removes the second-order rest.
+pub struct BarMobility<'a> {
+    /// The solver whose factor and bar directions are used.
+    pub rigid: &'a mut RigidBars,
+    /// The model the solver was built for.
+    pub model: &'a Model,
+}
+
+/// Ridge added to the mobility's B, relative to its largest diagonal entry: coincident
+/// vertices make bars dependent (B singular), and the ridge keeps the constrained response
+/// bounded by the free one (the projector stays a contraction) where a floored pivot would
+/// amplify rounding by its inverse.
+const MOBILITY_RIDGE: f64 = 1e-9;
+
+impl RigidBars {
+    /// Assembles and factors the symmetric B = ∇C·M⁻¹·∇Cᵀ + ridge at the current `grad`.
+    fn refactor_mobility(&mut self, model: &Model) {
+        let env = &mut self.mobility;
+        env.clear();
+        let mut largest: f64 = 0.0;
+        for p in 0..model.particles() {
+            let w = self.inv_mass[p];
+            let bars = &self.particle_bars[self.particle_start[p] as usize..self.particle_start[p + 1] as usize];
+            for (a, &(b, sb)) in bars.iter().enumerate() {
+                let gb = self.grad[b as usize];
+                env.add(b, b, w * gb.norm_squared());
+                largest = largest.max(w * gb.norm_squared());
+                for &(c, sc) in &bars[a + 1..] {
+                    let v = w * sb * sc * gb.dot(&self.grad[c as usize]);
+                    env.add(b, c, v);
+                    env.add(c, b, v);
+                }
+            }
+        }
+        for b in 0..model.bars() as u32 {
+            env.add(b, b, MOBILITY_RIDGE * largest);
+        }
+        env.factor(1e-12);
+        self.mobility_fresh = true;
+        self.factorisations += 1;
+    }
+}
+
+impl crate::contact::solve::Mobility for BarMobility<'_> {
+    fn constrain(&mut self, u: &mut [Vector3<f64>]) {
+        let r = &mut *self.rigid;
+        if !r.mobility_fresh {
+            r.refactor_mobility(self.model);
+        }
+        for (b, &[p, q]) in r.node.iter().enumerate() {
+            r.rhs[b] = r.grad[b].dot(&(u[p as usize] - u[q as usize]));
+        }
+        r.mobility.solve(&mut r.rhs, &mut r.work);
+        for (b, &[p, q]) in r.node.iter().enumerate() {
+            let f = r.grad[b] * r.rhs[b];
+            u[p as usize] -= f * r.inv_mass[p as usize];
+            u[q as usize] += f * r.inv_mass[q as usize];
+        }
     }
 }

@@ -331,11 +331,6 @@ impl Model {
             opt,
         };
         model.contact = contact_model(&model, scene, pattern, crease_panels)?;
-        if model.contact.is_some() && !model.elastic_bars() {
-            model.warnings.push(
-                "contact with rigid bars: the bar projection runs before contact, so contact corrections stretch bars beyond solver.rigid_tolerance and the energy balance can miss by several per cent (README, Contact); use solver.bars = \"elastic\" with contact".into(),
-            );
-        }
         pick_time_step(&mut model, &scene.solver)?;
         Ok(model)
     }
