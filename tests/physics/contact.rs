@@ -258,6 +258,38 @@ fn a_moving_panel_is_stopped_by_a_vertex() {
     assert!(drift < 1e-6, "momentum drift {drift:e}"); // rounding of absolute positions
 }
 
+/// A held panel (a support) does not move under contact: the vertex alone gives way, by the
+/// whole depth. (Contact that moved the held panel by its share, which the support then put
+/// back, left the vertex 2 mm inside it.)
+#[test]
+fn a_vertex_thrown_at_a_held_panel_is_stopped_by_it_alone() {
+    let (pattern, mut scene) = vertex_and_panel();
+    scene.support.push(origami_fpm::io::scene::Support {
+        particles: vec![0, 1, 2],
+    });
+    let model = Model::from_pattern(&pattern, &scene).unwrap();
+    let mut state = State::new(&model);
+    for p in [3, 4, 5] {
+        state.prev_position[p] -= Vector3::new(0.0, 0.0, -10.0) * model.opt.dt;
+    }
+    let mut watch = Watch::new(1, 1e-9 * 0.03);
+    run(&model, &mut state, &mut watch).unwrap();
+    println!(
+        "held panel: {} events, deepest {:.1e} m, tip at z = {:.3e} m",
+        state.contact_events, watch.deepest, state.position[3].z
+    );
+    assert!(state.contact_events >= 1);
+    assert!(watch.deepest <= 1e-9 * 0.03, "penetration {:e} m", watch.deepest);
+    assert!(
+        state.position[3].z >= -1e-9 * 0.03,
+        "tip at z = {:e}",
+        state.position[3].z
+    );
+    for p in 0..3 {
+        assert_eq!(state.position[p], model.particle_initial[p], "held particle {p} moved");
+    }
+}
+
 #[test]
 fn a_panel_sliding_into_a_coplanar_panel_within_their_plane_is_stopped_at_its_edge() {
     // The folded Resch state's top triangles are coplanar: a vertex moving within the plane of
