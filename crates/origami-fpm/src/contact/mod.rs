@@ -124,12 +124,10 @@ pub struct ContactWorkspace {
     pub exhaustive: bool,
     /// Layer (b) candidates.
     pub list: CandidateList,
-    /// (particles) correction applied to each particle's predicted position this step, m.
-    pub correction: Vec<Vector3<f64>>,
     /// (particles) the contact forces on each particle this step times c1 (kg·m; eq. 2's
-    /// c1 = 2Δt²/(2 + μΔt)), from which the integrator books their work: M·correction for
-    /// free particles; for a tie group, all on its first particle; with rigid bars, only the
-    /// rows' own forces (the bars' response to them is not contact).
+    /// c1 = 2Δt²/(2 + μΔt)), from which the integrator books their work: m·Δx for a free
+    /// particle; for a tie group, all on its first particle; with rigid bars, only the rows'
+    /// own forces (the bars' response to them is not contact).
     pub impulse: Vec<Vector3<f64>>,
     /// Particles corrected this step, in first-touch order.
     pub touched: Vec<u32>,
@@ -198,7 +196,6 @@ impl ContactWorkspace {
     /// Buffers for `model`.
     pub fn new(model: &Model) -> ContactWorkspace {
         ContactWorkspace {
-            correction: vec![Vector3::zeros(); model.particles()],
             impulse: vec![Vector3::zeros(); model.particles()],
             is_touched: vec![false; model.particles()],
             dirty: vec![false; model.particles()],
@@ -217,26 +214,12 @@ impl ContactWorkspace {
             return;
         }
         self.released = released;
-        let np = model.particles();
-        self.inv_mass = model.particle_mass.iter().map(|m| 1.0 / m).collect();
-        self.group_first = (0..np as u32).collect();
-        let mut followers: Vec<Vec<u32>> = vec![Vec::new(); np];
-        if let Some(c) = c {
-            for &p in &c.fixed {
-                self.inv_mass[p as usize] = 0.0;
-            }
-            for (g, _) in c.tie_start.windows(2).zip(&c.tie_release).filter(|(_, &r)| r > t) {
-                let group = &c.tied[g[0] as usize..g[1] as usize];
-                let first = group[0] as usize;
-                let held = group.iter().any(|&p| self.inv_mass[p as usize] == 0.0);
-                let mass: f64 = group.iter().map(|&p| model.particle_mass[p as usize]).sum();
-                self.inv_mass[first] = if held { 0.0 } else { 1.0 / mass };
-                for &p in &group[1..] {
-                    self.group_first[p as usize] = first as u32;
-                    followers[first].push(p);
-                }
-            }
+        let groups = crate::integrator::constraints::groups(model, t);
+        let mut followers: Vec<Vec<u32>> = vec![Vec::new(); model.particles()];
+        for &(p, first) in &groups.followers {
+            followers[first as usize].push(p);
         }
+        (self.group_first, self.inv_mass) = (groups.first, groups.inv_mass);
         self.followers_start = vec![0];
         self.followers.clear();
         for list in followers {
@@ -250,7 +233,7 @@ impl ContactWorkspace {
         self.group_first[p as usize]
     }
 
-    /// Moves particle p's prediction by dx and records it (correction, touched, moved), and
+    /// Moves particle p's prediction by dx and records it (touched, moved), and
     /// with it the followers of its tie group.
     fn displace_group(&mut self, p: u32, dx: Vector3<f64>, x1: &mut [Vector3<f64>], track_reach: bool) {
         self.displace(p, dx, x1, track_reach);
@@ -263,11 +246,10 @@ impl ContactWorkspace {
         }
     }
 
-    /// Moves particle p's prediction by dx and records it (correction, touched, moved).
+    /// Moves particle p's prediction by dx and records it (touched, moved).
     fn displace(&mut self, p: u32, dx: Vector3<f64>, x1: &mut [Vector3<f64>], track_reach: bool) {
         let q = p as usize;
         x1[q] += dx;
-        self.correction[q] += dx;
         if track_reach {
             self.list.moved(q, &x1[q]);
         }
@@ -333,7 +315,7 @@ fn event_particles(model: &Model, list: &CandidateList, e: &Event) -> [u32; 4] {
 /// detection and correction on the sweep x0 → `x1`, between [`ContactWorkspace::begin`] and
 /// [`ContactWorkspace::finish`] of the step. A step may run
 /// several rounds when something else moves `x1` between them (the rigid-bar projection): each
-/// round sees the step's whole sweep, and the corrections add up in `correction`.
+/// round sees the step's whole sweep, and the contact forces add up in `impulse`.
 pub fn resolve_round(
     model: &Model,
     cm: &ContactModel,
@@ -431,7 +413,6 @@ impl ContactWorkspace {
     pub fn begin(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], t: f64) {
         self.set_groups(model, t);
         for &p in &self.touched {
-            self.correction[p as usize] = Vector3::zeros();
             self.impulse[p as usize] = Vector3::zeros();
             self.is_touched[p as usize] = false;
         }

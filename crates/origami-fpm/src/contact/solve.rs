@@ -155,35 +155,24 @@ impl Rows {
         } = self;
         scatter(rows, entries, inv_mass, particles, u, mu, &mut mobility);
         let ok = |dx: &Vector3<f64>| *dx != Vector3::zeros() && dx.iter().all(|c| c.is_finite());
-        match mobility {
-            None => {
-                for &q in particles.iter() {
-                    let dx = u[q as usize];
-                    if ok(&dx) {
-                        let w = inv_mass[q as usize];
-                        apply(q, dx, if w > 0.0 { dx / w } else { Vector3::zeros() });
-                    }
-                }
+        // The row forces Jᵀ·μ on the rows' particles; with a mobility the others only follow.
+        for &q in particles.iter() {
+            force[q as usize] = Vector3::zeros();
+        }
+        for (row, &m) in rows.iter().zip(mu.iter()) {
+            for &(q, c) in &entries[row.first as usize..(row.first + row.len) as usize] {
+                force[q as usize] += row.n * (c * m);
             }
-            Some(_) => {
-                // The row forces Jᵀ·μ on the rows' particles; the others only follow the bars.
-                for &q in particles.iter() {
-                    force[q as usize] = Vector3::zeros();
-                }
-                for (row, &m) in rows.iter().zip(mu.iter()) {
-                    for &(q, c) in &entries[row.first as usize..(row.first + row.len) as usize] {
-                        force[q as usize] += row.n * (c * m);
-                    }
-                }
-                for &q in particles.iter() {
-                    if ok(&u[q as usize]) {
-                        apply(q, u[q as usize], force[q as usize]);
-                    }
-                }
-                for q in 0..u.len() {
-                    if !seen[q] && ok(&u[q]) {
-                        apply(q as u32, u[q], Vector3::zeros());
-                    }
+        }
+        for &q in particles.iter() {
+            if ok(&u[q as usize]) {
+                apply(q, u[q as usize], force[q as usize]);
+            }
+        }
+        if mobility.is_some() {
+            for q in 0..u.len() {
+                if !seen[q] && ok(&u[q]) {
+                    apply(q as u32, u[q], Vector3::zeros());
                 }
             }
         }

@@ -5,8 +5,8 @@
 //! (Eq. 2 lists f_dmp inside the bracket as well; with the damping already in the
 //! coefficients it must not be added again.) Stable for ω_max·Δt ≤ 2 and μ·Δt < 2.
 //! Rigid bars ([`super::rigid_bars`]) project the predicted x⁺ onto the bar lengths; contact (§3.3)
-//! then corrects it; a correction δx of particle q is the effect of a contact force
-//! f_con = m_q·δx/c1 in the same formula.
+//! then corrects it; a contact force f_con moves a free particle q by δx = c1·f_con/m_q in the
+//! same formula (the contact solve reports c1·f_con per particle, `ContactWorkspace::impulse`).
 
 use super::rigid_bars::{BarMobility, Projection, RigidBars};
 use crate::contact;
@@ -223,13 +223,13 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
         }
         _ => None,
     };
-    // Contact moved particles with their own masses: hold the supports and ties again.
+    // Impact zones move particles with their own masses: hold the supports and ties again.
     if let (Some(c), Some(_)) = (&model.constraints, contact) {
         super::constraints::apply(model, c, &mut ws.next_position, t + dt);
     }
 
     // 5. Velocities of the corrected prediction, and the power of the contact forces
-    //    f_con = m·δx/c1.
+    //    f_con = impulse/c1.
     let mut contact_power = 0.0;
     if !final_prediction {
         let next = &ws.next_position;
@@ -300,8 +300,8 @@ fn contact_with_rigid_bars(
     let mut moved = sc.passes > 1;
     let mut rounds = 0;
     while moved {
-        // Contact moved particles with their own masses: hold the supports and ties again,
-        // then the bar lengths.
+        // Impact zones move particles with their own masses: hold the supports and ties
+        // again, then the bar lengths.
         if let Some(c) = &model.constraints {
             super::constraints::apply(model, c, x1, t1);
         }

@@ -105,25 +105,12 @@ impl RigidBars {
     /// summed mass, fixed ones as infinitely heavy.
     pub fn new(model: &Model, t: f64) -> RigidBars {
         let np = model.particles();
-        let mut first: Vec<u32> = (0..np as u32).collect();
-        let mut inv_mass: Vec<f64> = model.particle_mass.iter().map(|m| 1.0 / m).collect();
-        let mut followers = Vec::new();
-        let mut released = 0;
-        if let Some(c) = &model.constraints {
-            released = c.released_by(t);
-            for (g, _) in c.tie_start.windows(2).zip(&c.tie_release).filter(|(_, &r)| r > t) {
-                let group = &c.tied[g[0] as usize..g[1] as usize];
-                let mass: f64 = group.iter().map(|&p| model.particle_mass[p as usize]).sum();
-                inv_mass[group[0] as usize] = 1.0 / mass;
-                for &p in &group[1..] {
-                    first[p as usize] = group[0];
-                    followers.push((p, group[0]));
-                }
-            }
-            for &p in &c.fixed {
-                inv_mass[first[p as usize] as usize] = 0.0;
-            }
-        }
+        let super::constraints::Groups {
+            first,
+            inv_mass,
+            followers,
+        } = super::constraints::groups(model, t);
+        let released = model.constraints.as_ref().map_or(0, |c| c.released_by(t));
         let node: Vec<[u32; 2]> = model.bar_nodes.iter().map(|n| n.map(|p| first[p as usize])).collect();
         let mut per: Vec<Vec<(u32, f64)>> = vec![Vec::new(); np];
         for (b, &[p, q]) in node.iter().enumerate() {
@@ -190,22 +177,15 @@ impl RigidBars {
     }
 
     /// Assembles B = ∇C(x)·M⁻¹·Gᵀ from `grad` and `grad0` and factorises it.
-    fn refactor(&mut self, model: &Model) {
+    fn refactor(&mut self) {
         let env = &mut self.envelope;
-        env.clear();
-        for p in 0..model.particles() {
-            let w = self.inv_mass[p];
-            let bars = &self.particle_bars[self.particle_start[p] as usize..self.particle_start[p + 1] as usize];
-            for (a, &(b, sb)) in bars.iter().enumerate() {
-                let (gb, hb) = (self.grad[b as usize], self.grad0[b as usize]);
-                env.add(b, b, w * gb.dot(&hb));
-                for &(c, sc) in &bars[a + 1..] {
-                    let s = w * sb * sc;
-                    env.add(b, c, s * gb.dot(&self.grad0[c as usize]));
-                    env.add(c, b, s * self.grad[c as usize].dot(&hb));
-                }
-            }
-        }
+        assemble(
+            env,
+            (&self.particle_start, &self.particle_bars),
+            &self.inv_mass,
+            &self.grad,
+            &self.grad0,
+        );
         env.factor(1e-12);
         self.factored = true;
         self.factorisations += 1;
@@ -298,7 +278,7 @@ impl RigidBars {
                 return out;
             }
             self.grad0.copy_from_slice(&self.grad);
-            self.refactor(model);
+            self.refactor();
             self.newton_step(model, x1, &mut out);
             out.iterations += 1;
             self.solves += 1;
@@ -351,7 +331,7 @@ impl RigidBars {
             // Refresh a factor that no longer contracts the error fast (quasi-Newton → Newton).
             stale |= !self.factored || since_refresh >= REFRESH_AFTER || out.worst_strain > 0.7 * previous;
             if stale {
-                self.refactor(model);
+                self.refactor();
                 since_refresh = 0;
                 stale = false;
             }
@@ -422,9 +402,39 @@ impl RigidBars {
     }
 }
 
+/// Clears `env` and assembles A = L·M⁻¹·Rᵀ into it, where bar b's rows of L and R hold
+/// ±`left[b]` and ±`right[b]` at its two ends (CSR `bars` of each particle's bars with the
+/// sign of ∂C_b/∂x_p, inverse masses `inv_mass`); returns the largest diagonal entry.
+fn assemble(
+    env: &mut Envelope,
+    (start, bars_of): (&[u32], &[(u32, f64)]),
+    inv_mass: &[f64],
+    left: &[Vector3<f64>],
+    right: &[Vector3<f64>],
+) -> f64 {
+    env.clear();
+    let mut largest: f64 = 0.0;
+    for (p, &w) in inv_mass.iter().enumerate() {
+        let bars = &bars_of[start[p] as usize..start[p + 1] as usize];
+        for (a, &(b, sb)) in bars.iter().enumerate() {
+            let (lb, rb) = (left[b as usize], right[b as usize]);
+            let d = w * lb.dot(&rb);
+            env.add(b, b, d);
+            largest = largest.max(d);
+            for &(c, sc) in &bars[a + 1..] {
+                let s = w * sb * sc;
+                env.add(b, c, s * lb.dot(&right[c as usize]));
+                env.add(c, b, s * left[c as usize].dot(&rb));
+            }
+        }
+    }
+    largest
+}
+
 /// The rigid bars as the contact solve's mobility: a contact push moves the particles only as
-/// the bars let them, to first order (the Newton step of [`RigidBars`] applied to the push:
-/// u ← u − M⁻¹·G⁰ᵀ·B⁻¹·∇C·u), so contact and bar lengths are corrected together. The
+/// the bars let them, to first order (u ← u − M⁻¹·∇Cᵀ·B⁻¹·∇C·u with the symmetric
+/// B = ∇C·M⁻¹·∇Cᵀ at the last projection's result), so contact and bar lengths are corrected
+/// together. The
 /// projection after contact ([`RigidBars::project_again`]) then removes the second-order rest.
 pub struct BarMobility<'a> {
     /// The solver whose factor and bar directions are used.
@@ -443,22 +453,8 @@ impl RigidBars {
     /// Assembles and factors the symmetric B = ∇C·M⁻¹·∇Cᵀ + ridge at the current `grad`.
     fn refactor_mobility(&mut self, model: &Model) {
         let env = &mut self.mobility;
-        env.clear();
-        let mut largest: f64 = 0.0;
-        for p in 0..model.particles() {
-            let w = self.inv_mass[p];
-            let bars = &self.particle_bars[self.particle_start[p] as usize..self.particle_start[p + 1] as usize];
-            for (a, &(b, sb)) in bars.iter().enumerate() {
-                let gb = self.grad[b as usize];
-                env.add(b, b, w * gb.norm_squared());
-                largest = largest.max(w * gb.norm_squared());
-                for &(c, sc) in &bars[a + 1..] {
-                    let v = w * sb * sc * gb.dot(&self.grad[c as usize]);
-                    env.add(b, c, v);
-                    env.add(c, b, v);
-                }
-            }
-        }
+        let bars = (&self.particle_start[..], &self.particle_bars[..]);
+        let largest = assemble(env, bars, &self.inv_mass, &self.grad, &self.grad);
         for b in 0..model.bars() as u32 {
             env.add(b, b, MOBILITY_RIDGE * largest);
         }
