@@ -222,10 +222,16 @@ impl CandidateList {
                 }
                 let [pa, pb, pc] = model.panel_nodes[panel as usize].map(|p| x0[p as usize]);
                 let (_, closest) = closest_point(&a, &pa, &pb, &pc);
+                let distance = (a - closest).norm();
+                // The boxes let through pairs up to √3 margins apart; those beyond one margin
+                // cannot come within h before the next build, so they are not kept.
+                if distance > cm.margin {
+                    continue;
+                }
                 let mut cand = Candidate {
                     vertex: v as u32,
                     panel,
-                    distance: (a - closest).norm(),
+                    distance,
                     bound: Bound::default(),
                 };
                 cand.bound = self.exact(cand.particles(model), cand.distance);
@@ -272,9 +278,13 @@ impl CandidateList {
                 }
                 let [p0, p1] = nodes.map(|v| x0[v as usize]);
                 let [q0, q1] = other.map(|v| x0[v as usize]);
+                let distance = segment_closest(&p0, &p1, &q0, &q1).2;
+                if distance > cm.margin {
+                    continue;
+                }
                 let mut cand = EdgeCandidate {
                     edges: [e as u32, f],
-                    distance: segment_closest(&p0, &p1, &q0, &q1).2,
+                    distance,
                     bound: Bound::default(),
                 };
                 cand.bound = self.exact(cand.particles(model), cand.distance);

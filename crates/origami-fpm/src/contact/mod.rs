@@ -14,7 +14,9 @@
 //! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
 //! 1e-6 of the shortest bar): a pair is an event when it comes closer than h during the step
 //! (conservative advancement, `first_close`), when its features pass through each other at a
-//! moment they are coplanar (`crossing`), or when it ends closer than h. Since every pair
+//! moment they are coplanar (`crossing`), or when it ends closer than h — provided it ends the
+//! step more than `ContactModel::slack` (1e-3·h) inside h along the event's normal; it is then
+//! pushed back to h. Since every pair
 //! starts a step (nearly) h apart, the direction from one feature to the other at the start of
 //! the step is well defined, and it is the contact normal: no side has to be remembered or
 //! decided, and the degenerate configurations of the folded Resch state (coincident corners,
@@ -88,6 +90,10 @@ pub struct ContactModel {
     pub max_passes: usize,
     /// Contact thickness h, m: layer (b) pushes a pair that came closer than h back to h.
     pub thickness: f64,
+    /// How far a pair of layer (b) may end a step inside h before it is an event, m (1e-3·h):
+    /// a corrected pair is re-detected at slightly different closest points, a rounding-sized
+    /// depth that the corrections chase for dozens of passes if every such depth is an event.
+    pub slack: f64,
     /// (creases) panel holding (i, j, k) and panel holding (l, k, j).
     pub crease_panels: Vec<[u32; 2]>,
     /// (particles + 1) CSR offsets into `excluded`.
@@ -635,7 +641,7 @@ fn detect_pairs(
         };
         let deep = |w: [f64; 3], n: Vector3<f64>| {
             let e = Event::Pair(k as u32, w, n);
-            (pair_depth(model, cm, x1, &list.candidates, &e) > cm.tolerance).then_some(e)
+            (pair_depth(model, cm, x1, &list.candidates, &e) > cm.slack).then_some(e)
         };
         if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
             events.push(e);
@@ -805,7 +811,7 @@ fn detect_edges(
         };
         let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
             let e = Event::Edge(k as u32, s, u, n);
-            (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.tolerance).then_some(e)
+            (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.slack).then_some(e)
         };
         if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
             events.push(e);

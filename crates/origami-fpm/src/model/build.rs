@@ -587,6 +587,7 @@ fn contact_model(
         hinge,
         vertex_panel,
         thickness,
+        slack: (1e-3 * thickness).max(1e-12 * longest),
         margin,
         tolerance: 1e-12 * longest,
         max_passes: cfg.max_passes.unwrap_or(2000) as usize,
