@@ -494,18 +494,21 @@ impl Observer for LowestAngle {
 #[test]
 fn with_one_pass_per_step_impact_zones_take_over_and_leave_no_penetration() {
     // contact.max_passes = 1: every step whose first correction leaves a contact falls back on
-    // rigid impact zones, which must still leave no penetration, keep the unfolding
-    // symmetric and book their (inelastic) work in the energy balance. (4 loops: on 3 loops a
-    // single pass is almost always enough since the slack of the shell, 1 zone step in 5 s.)
-    let mut scene = resch_paper(4);
+    // rigid impact zones, which must still leave no penetration and book their (inelastic)
+    // work in the energy balance. The ballistic 3-loop unfolding at 120°: in the paper's
+    // regime one pass nearly always suffices (1 zone step in 5 s on 3 and 4 loops). Its shape
+    // 20 ms in is not D3-symmetric with any number of passes (0.12 rad with the default
+    // 2000, scratch run), so symmetry is not asserted here.
+    let mut scene = resch(3);
     scene.contact.mode = ContactMode::Auto;
     scene.contact.max_passes = Some(1);
-    scene.creases.neutral_angle_deg = 60.0;
-    scene.solver.t_end = 5.0;
+    scene.creases.neutral_angle_deg = 120.0;
+    scene.solver.t_end = 0.02;
+    scene.solver.sample_interval = 1e-4;
     let model = Model::build(&scene).unwrap();
     let mut state = State::new(&model);
     let tol = 1e-9 * scene.pattern.side;
-    let mut watch = Watch::new(5, tol);
+    let mut watch = Watch::new(2, tol);
     let report = run(&model, &mut state, &mut watch).unwrap();
     let sym = symmetry_deviation(&model, &crease_angles(&model, &state));
     eprintln!(
@@ -516,11 +519,14 @@ fn with_one_pass_per_step_impact_zones_take_over_and_leave_no_penetration() {
         watch.deepest,
         report.energy.balance_error()
     );
-    assert!(state.contact_zone_steps >= 5, "{} zone steps", state.contact_zone_steps);
+    assert!(
+        state.contact_zone_steps > 100,
+        "{} zone steps",
+        state.contact_zone_steps
+    );
     assert_eq!(state.contact_unresolved_steps, 0);
     assert!(watch.frames >= 100);
     assert_eq!(watch.deepest.max(deepest_now(&model, &state, tol)), 0.0);
-    assert!(sym < 1e-6, "D3 deviation {sym:e} rad");
     assert!(report.energy.balance_error() < 5e-3);
 }
 

@@ -25,7 +25,8 @@
 //! rounding differences between symmetric copies stay rounding-sized.
 //!
 //! The response ([`response`]) is eqs. (6)–(9): a virtual particle l″ on the panel (or edge)
-//! at the contact point, and the force pair that moves the features h apart in this step. All
+//! at the contact point, and the force pair that moves the features h apart in this step; a
+//! closing hinge is one row on its dihedral (`hinge_row`). All
 //! events of a pass are corrected together ([`solve`]: conjugate gradients on the coupled rows
 //! with an active set, order-independent), and detection and correction repeat until no event
 //! is left. So a vertex touching several panels, a panel touched by several vertices, and a
@@ -164,6 +165,14 @@ pub struct ContactWorkspace {
     all: bool,
     /// Particles moved by the corrections of the current pass.
     moved_now: Vec<u32>,
+    /// Rounds of detection begun (a step has one, more with rigid bars).
+    round: u32,
+    /// (particles) how far this round's corrections moved each particle, summed, m.
+    corrected: Vec<f64>,
+    /// Particles with a nonzero `corrected`.
+    corrected_list: Vec<u32>,
+    /// Vertex–panel and edge–edge pairs found clear in this round's first pass.
+    clear: [Clearances; 2],
     /// Candidate ids to check in this pass: in the first pass of a step those of the particles
     /// that reached their trigger (sorted), in later ones those of the particles the last pass
     /// moved.
@@ -186,6 +195,39 @@ pub struct ContactWorkspace {
     last_x1: Vec<Vector3<f64>>,
 }
 
+/// What a round's first pass learnt about each pair it visited and found clear: how far the
+/// corrections of its four particles may move them (summed, m) before the pair can become an
+/// event. Later passes of the round skip such a pair without computing anything.
+///
+/// Each bound of the first pass (distance at the build less the reaches, distance bound less
+/// the relative motion, the distances at the ends of the step) is 1-Lipschitz in the
+/// particles' positions, so a correction of |δ| at a particle shrinks it by at most |δ|.
+#[derive(Clone, Debug, Default)]
+struct Clearances {
+    /// (candidates) the round each value was taken in.
+    round: Vec<u32>,
+    /// (candidates) the clearance, m.
+    value: Vec<f64>,
+}
+
+impl Clearances {
+    /// Records clearance c (m) of pair k in round r.
+    fn set(&mut self, k: usize, r: u32, c: f64) {
+        if self.round.len() <= k {
+            self.round.resize(k + 1, u32::MAX);
+            self.value.resize(k + 1, 0.0);
+        }
+        self.round[k] = r;
+        self.value[k] = c;
+    }
+
+    /// Whether pair k, found clear in round r, stays clear after corrections that moved its
+    /// particles by `moved` in all (m).
+    fn holds(&self, k: usize, r: u32, moved: f64) -> bool {
+        self.round.get(k) == Some(&r) && moved < self.value[k]
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 enum Event {
     /// Crease c closed through 0 (or 2π).
@@ -205,6 +247,7 @@ impl ContactWorkspace {
             impulse: vec![Vector3::zeros(); model.particles()],
             is_touched: vec![false; model.particles()],
             dirty: vec![false; model.particles()],
+            corrected: vec![0.0; model.particles()],
             released: usize::MAX,
             zones: impact_zones::Zones::new(model.particles()),
             ..Default::default()
@@ -260,6 +303,10 @@ impl ContactWorkspace {
             self.list.moved(q, &x1[q]);
         }
         self.moved_now.push(p);
+        if self.corrected[q] == 0.0 {
+            self.corrected_list.push(p);
+        }
+        self.corrected[q] += dx.norm();
         if !self.is_touched[q] {
             self.is_touched[q] = true;
             self.touched.push(p);
@@ -335,6 +382,7 @@ pub fn resolve_round(
         cw.list.maintain(model, cm, x0, x1);
         cw.fire(x0, x1);
     }
+    cw.start_round();
     let mut out = StepContact::default();
     // A pass with a mobility costs a bar solve per iteration, and a contact the bars can
     // hardly make room for converges slowly: the impact zones (rigid, like the bars) take over
@@ -378,7 +426,7 @@ pub fn resolve_round(
             continue;
         }
         for k in 0..cw.events.len() {
-            apply(model, cm, x0, x1, theta0, cw, k);
+            apply(model, cm, x1, theta0, cw, k);
         }
         cw.commit(x1, cm.vertex_panel, reborrow(&mut mobility));
         // The same events, linearised again where they still penetrate (the solve is linear,
@@ -388,7 +436,7 @@ pub fn resolve_round(
             let mut again = false;
             for k in 0..cw.events.len() {
                 if depth(model, cm, x1, theta0, &cw.list, &cw.events[k]) > cm.tolerance {
-                    apply(model, cm, x0, x1, theta0, cw, k);
+                    apply(model, cm, x1, theta0, cw, k);
                     again = true;
                 }
             }
@@ -439,6 +487,15 @@ impl ContactWorkspace {
 }
 
 impl ContactWorkspace {
+    /// Starts a round of detection: no pair is known clear, no particle corrected.
+    fn start_round(&mut self) {
+        self.round = self.round.wrapping_add(1);
+        for &p in &self.corrected_list {
+            self.corrected[p as usize] = 0.0;
+        }
+        self.corrected_list.clear();
+    }
+
     /// Whether a pair with these particles must be checked in this pass.
     fn check(&self, particles: &[usize]) -> bool {
         self.all || particles.iter().any(|&p| self.dirty[p])
@@ -594,24 +651,32 @@ fn detect_pairs(
         dirty_list,
         ids,
         stamp,
+        round,
+        corrected,
+        clear,
         ..
     } = cw;
     if !*all {
         collect(dirty_list, &list.vf_start, &list.vf_of, stamp, ids);
     }
+    let (all, round, clear) = (*all, *round, &mut clear[0]);
     let near = cm.thickness;
     for &k in ids.iter() {
         let k = k as usize;
         let cand = list.candidates[k];
         let ps = cand.particles(model).map(|p| p as usize);
+        if !all && clear.holds(k, round, ps.iter().map(|&p| corrected[p]).sum()) {
+            continue;
+        }
         let [v, a, b, c] = ps;
         let lower = cand.bound.now(list.travel_of(ps));
         let reach = &list.reach;
         let far = reach[v] + reach[a].max(reach[b]).max(reach[c]);
         if cand.distance > far + near {
             // (The first pass re-takes every bound it passes: the triggers it reset need them.)
-            if *all {
+            if all {
                 list.candidates[k].bound = list.refer(ps, lower.max(cand.distance - far), near);
+                clear.set(k, round, cand.distance - far - near);
             }
             continue;
         }
@@ -625,8 +690,9 @@ fn detect_pairs(
             .map(|&q| (dv - (x1[q] - x0[q])).norm())
             .fold(0.0, f64::max);
         if lower - motion >= near {
-            if *all {
+            if all {
                 list.candidates[k].bound = list.refer(ps, lower, near);
+                clear.set(k, round, lower - motion - near);
             }
             continue;
         }
@@ -634,6 +700,9 @@ fn detect_pairs(
         let (w0, d0) = sweep.closest_at(0.0);
         list.candidates[k].bound = list.refer(ps, d0, near);
         if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
+            if all {
+                clear.set(k, round, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
+            }
             continue;
         }
         let Some(normal) = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0) else {
@@ -760,6 +829,9 @@ fn detect_edges(
         ids,
         edge_ids,
         stamp,
+        round,
+        corrected,
+        clear,
         ..
     } = cw;
     let ids = if *all {
@@ -768,18 +840,23 @@ fn detect_edges(
         collect(dirty_list, &list.ee_start, &list.ee_of, stamp, ids);
         ids
     };
+    let (all, round, clear) = (*all, *round, &mut clear[1]);
     let near = cm.thickness;
     for &k in ids.iter() {
         let k = k as usize;
         let cand = list.edge_candidates[k];
         let ps = cand.particles(model).map(|p| p as usize);
+        if !all && clear.holds(k, round, ps.iter().map(|&p| corrected[p]).sum()) {
+            continue;
+        }
         let [p0, p1, q0, q1] = ps;
         let lower = cand.bound.now(list.travel_of(ps));
         let reach = &list.reach;
         let far = reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]);
         if cand.distance > far + near {
-            if *all {
+            if all {
                 list.edge_candidates[k].bound = list.refer(ps, lower.max(cand.distance - far), near);
+                clear.set(k, round, cand.distance - far - near);
             }
             continue;
         }
@@ -794,8 +871,9 @@ fn detect_edges(
             .flat_map(|&i| [q0, q1].map(|j| (d(i) - d(j)).norm()))
             .fold(0.0, f64::max);
         if lower - motion >= near {
-            if *all {
+            if all {
                 list.edge_candidates[k].bound = list.refer(ps, lower, near);
+                clear.set(k, round, lower - motion - near);
             }
             continue;
         }
@@ -803,6 +881,9 @@ fn detect_edges(
         let (s0, u0, d0) = sweep.closest_at(0.0);
         list.edge_candidates[k].bound = list.refer(ps, d0, near);
         if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
+            if all {
+                clear.set(k, round, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
+            }
             continue;
         }
         let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
@@ -866,15 +947,7 @@ fn depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], theta0: &[f64], l
 }
 
 /// Applies the correction of event k (eqs. 6–9).
-fn apply(
-    model: &Model,
-    cm: &ContactModel,
-    x0: &[Vector3<f64>],
-    x1: &[Vector3<f64>],
-    theta0: &[f64],
-    cw: &mut ContactWorkspace,
-    k: usize,
-) {
+fn apply(model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], cw: &mut ContactWorkspace, k: usize) {
     let e = cw.events[k];
     match e {
         Event::Pair(cand, w, n) => {
@@ -885,30 +958,8 @@ fn apply(
             response::push(cw, &[(cand.vertex, 1.0)], &panel, gap);
         }
         Event::Hinge(c) => {
-            // Both wing tips against the opposite panel, half the penetration each: the pair
-            // of corrections is symmetric in (i, l), so a symmetric fold stays symmetric.
-            let [i, j, k, l] = model.crease_nodes[c as usize];
-            let side = if theta0[c as usize] < FRAC_PI_2 { 1.0 } else { -1.0 };
-            let mut planned = [(0u32, [0u32; 3], [0.0; 3], Vector3::zeros()); 2];
-            for (s, (tip, tri)) in [(l, [i, j, k]), (i, [l, k, j])].into_iter().enumerate() {
-                let [a, b, cc] = tri.map(|p| p as usize);
-                let t = tip as usize;
-                let sweep = Sweep {
-                    p: [x0[t], x1[t]],
-                    tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[cc], x1[cc]]],
-                };
-                // l″ where the tip crossed the panel's plane, clamped into the panel.
-                let (times, count) = sweep.coplanar_times();
-                let w = sweep.closest_at(if count > 0 { times[0] } else { 1.0 }).0;
-                // Tip l lies on the +normal side of (i, j, k) for θ ∈ (0, π); the same holds
-                // for tip i and (l, k, j).
-                let gap = normal_gap(x1, tip, tri, side, cm.tolerance);
-                planned[s] = (tip, tri, w, gap * 0.5);
-            }
-            for (tip, tri, w, gap) in planned {
-                let panel = [(tri[0], w[0]), (tri[1], w[1]), (tri[2], w[2])];
-                response::push(cw, &[(tip, 1.0)], &panel, gap);
-            }
+            let (gradient, delta) = hinge_row(model, cm, x1, theta0, c as usize);
+            response::push_gradient(cw, &gradient, delta);
         }
         Event::Edge(k, s, u, n) => {
             let cand = cw.list.edge_candidates[k as usize];
@@ -920,17 +971,37 @@ fn apply(
     }
 }
 
-/// The penetration vector of `vertex` below the plane of `tri` on the wrong side of `side`
-/// (normal part of eq. 8's g_n), plus a push of 2·tolerance so rounding cannot leave it
-/// inside: removing it leaves the vertex just on its own side of the plane.
-fn normal_gap(x: &[Vector3<f64>], vertex: u32, tri: [u32; 3], side: f64, tolerance: f64) -> Vector3<f64> {
-    let (n, d) = plane_distance(x, vertex as usize, tri);
-    n * (d - 2.0 * tolerance * side)
-}
-
-/// Unit normal of panel `tri` and the signed distance of `vertex` from its plane, m.
-fn plane_distance(x: &[Vector3<f64>], vertex: usize, tri: [u32; 3]) -> (Vector3<f64>, f64) {
-    let [a, b, c] = tri.map(|p| x[p as usize]);
-    let n = (b - a).cross(&(c - a)).normalize();
-    (n, n.dot(&(x[vertex] - a)))
+/// The row of a closing hinge: the crease's dihedral θ (tracked from `theta0`), times the mean
+/// distance L of the wing tips from the axis so the row is a length, must move back past 0 (or
+/// 2π) by the angle that puts the nearer tip 2·tolerance on its side of the other panel. Its
+/// gradient is app. B's ∂θ/∂x on all four particles: one row for the one constraint, where a
+/// row per wing tip gives two nearly dependent rows that each remove only part of it.
+/// Returns (particle, ∂g/∂x) and δ (m).
+fn hinge_row(
+    model: &Model,
+    cm: &ContactModel,
+    x: &[Vector3<f64>],
+    theta0: &[f64],
+    c: usize,
+) -> ([(u32, Vector3<f64>); 4], f64) {
+    let nodes = model.crease_nodes[c];
+    let [xi, xj, xk, xl] = nodes.map(|p| x[p as usize]);
+    let (raw, grad) = crate::forces::dihedral::dihedral_and_gradient(&xi, &xj, &xk, &xl);
+    let theta = crate::forces::dihedral::unwrap_near(raw, theta0[c]);
+    let axis = (xk - xj).normalize();
+    let lever = |p: Vector3<f64>| (p - xj).cross(&axis).norm();
+    let (li, ll) = (lever(xi), lever(xl));
+    let length = 0.5 * (li + ll);
+    let margin = 2.0 * cm.tolerance / li.min(ll);
+    // g = ±L·θ, increasing away from the closed side.
+    let (sign, excess) = if theta0[c] < FRAC_PI_2 {
+        (1.0, margin - theta)
+    } else {
+        (-1.0, theta - (TAU - margin))
+    };
+    let mut out = [(0u32, Vector3::zeros()); 4];
+    for (o, (&p, g)) in out.iter_mut().zip(nodes.iter().zip(grad)) {
+        *o = (p, g * (sign * length));
+    }
+    (out, length * excess)
 }

@@ -23,12 +23,6 @@ impl Sweep {
         )
     }
 
-    /// The times in the step at which the vertex lies in the triangle's plane, ascending.
-    pub fn coplanar_times(&self) -> ([f64; 3], usize) {
-        let cubic = self.cubic();
-        cubic_roots(|t| cubic.f(t))
-    }
-
     /// Barycentric weights of the triangle's point closest to the vertex at time t, and their
     /// distance, m.
     pub fn closest_at(&self, t: f64) -> ([f64; 3], f64) {

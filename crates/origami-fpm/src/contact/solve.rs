@@ -39,14 +39,13 @@ const RELATIVE_TOLERANCE: f64 = 1e-10;
 /// fraction per pass; the next pass removes the rest.
 const REGULARISATION: f64 = 0.05;
 
-/// One row: `len` entries from `first`, normal `n` (unit), depth δ > 0 to remove, m.
+/// One row: `len` entries from `first`, depth δ > 0 to remove, m.
 #[derive(Clone, Copy, Debug)]
 struct Row {
     first: u32,
     len: u32,
-    n: Vector3<f64>,
     delta: f64,
-    /// Σ c²/m of the row (its diagonal entry), 1/kg.
+    /// Σ |j|²/m of the row (its diagonal entry), 1/kg.
     diag: f64,
 }
 
@@ -54,8 +53,9 @@ struct Row {
 #[derive(Clone, Debug, Default)]
 pub struct Rows {
     rows: Vec<Row>,
-    /// (entries) particle and coefficient c (α, or −β).
-    entries: Vec<(u32, f64)>,
+    /// (entries) particle and its block j of the row (c·n for a pair row, c = α or −β;
+    /// dimensionless).
+    entries: Vec<(u32, Vector3<f64>)>,
     /// (particles) M⁻¹·Jᵀ·v for the current vector v, m per unit multiplier.
     u: Vec<Vector3<f64>>,
     /// (particles) Jᵀ·μ of the solution on the rows' particles, kg·m.
@@ -80,13 +80,31 @@ impl Rows {
         if !(delta > 0.0 && delta.is_finite()) {
             return;
         }
+        let n = gap / delta;
         let first = self.entries.len() as u32;
-        self.entries.extend(a.iter().copied());
-        self.entries.extend(b.iter().map(|&(p, w)| (p, -w)));
+        self.entries.extend(a.iter().map(|&(p, w)| (p, n * w)));
+        self.entries.extend(b.iter().map(|&(p, w)| (p, n * -w)));
         self.rows.push(Row {
             first,
             len: (a.len() + b.len()) as u32,
-            n: gap / delta,
+            delta,
+            diag: 0.0,
+        });
+    }
+
+    /// Adds the row "raise g by δ" (δ > 0, m) for a constraint g ≥ target whose gradient
+    /// ∂g/∂x (dimensionless) is given per particle: one row for a constraint that moves every
+    /// particle in its own direction (a closing hinge's dihedral, scaled to a length).
+    pub fn add_gradient(&mut self, gradient: &[(u32, Vector3<f64>)], delta: f64) {
+        if !(delta > 0.0 && delta.is_finite()) || gradient.iter().any(|(_, g)| !g.iter().all(|c| c.is_finite())) {
+            return;
+        }
+        let first = self.entries.len() as u32;
+        // J·Δx = −δ with J = −∂g/∂x: the same sign convention as a pair row.
+        self.entries.extend(gradient.iter().map(|&(p, g)| (p, -g)));
+        self.rows.push(Row {
+            first,
+            len: gradient.len() as u32,
             delta,
             diag: 0.0,
         });
@@ -116,7 +134,7 @@ impl Rows {
         }
         for row in self.rows.iter_mut() {
             let e = &self.entries[row.first as usize..(row.first + row.len) as usize];
-            row.diag = e.iter().map(|&(q, c)| c * c * inv_mass[q as usize]).sum();
+            row.diag = e.iter().map(|&(q, j)| j.norm_squared() * inv_mass[q as usize]).sum();
         }
         let m = self.rows.len();
         self.mu.clear();
@@ -160,8 +178,8 @@ impl Rows {
             force[q as usize] = Vector3::zeros();
         }
         for (row, &m) in rows.iter().zip(mu.iter()) {
-            for &(q, c) in &entries[row.first as usize..(row.first + row.len) as usize] {
-                force[q as usize] += row.n * (c * m);
+            for &(q, j) in &entries[row.first as usize..(row.first + row.len) as usize] {
+                force[q as usize] += j * m;
             }
         }
         for &q in particles.iter() {
@@ -238,7 +256,7 @@ impl Rows {
 /// particles.
 fn scatter(
     rows: &[Row],
-    entries: &[(u32, f64)],
+    entries: &[(u32, Vector3<f64>)],
     inv_mass: &[f64],
     particles: &[u32],
     u: &mut [Vector3<f64>],
@@ -253,9 +271,8 @@ fn scatter(
         }
     }
     for (row, &vk) in rows.iter().zip(v) {
-        let f = row.n * vk;
-        for &(q, c) in &entries[row.first as usize..(row.first + row.len) as usize] {
-            u[q as usize] += f * (c * inv_mass[q as usize]);
+        for &(q, j) in &entries[row.first as usize..(row.first + row.len) as usize] {
+            u[q as usize] += j * (vk * inv_mass[q as usize]);
         }
     }
     if let Some(m) = mobility {
@@ -267,7 +284,7 @@ fn scatter(
 #[allow(clippy::too_many_arguments)]
 fn multiply(
     rows: &[Row],
-    entries: &[(u32, f64)],
+    entries: &[(u32, Vector3<f64>)],
     inv_mass: &[f64],
     particles: &[u32],
     active: &[bool],
@@ -283,8 +300,8 @@ fn multiply(
             continue;
         }
         let mut s = 0.0;
-        for &(q, c) in &entries[row.first as usize..(row.first + row.len) as usize] {
-            s += c * row.n.dot(&u[q as usize]);
+        for &(q, j) in &entries[row.first as usize..(row.first + row.len) as usize] {
+            s += j.dot(&u[q as usize]);
         }
         *o = s + REGULARISATION * row.diag * v[k];
     }
