@@ -2,7 +2,8 @@
 //! the Resch pattern, stepping on from the fully folded start: with physical masses at
 //! Δt = 5 µs (the ballistic, contact-heavy phase) without contact for 1, 3 and 8 loops (8 also
 //! on one core) and with contact for 4, 8 and 16 loops; and rigid bars in the paper's regime
-//! (masses ×4e4) at Δt = 20 ms for 3 and 8 loops, next to elastic bars there at 1 ms.
+//! (masses ×4e4) at Δt = 20 ms for 3 and 8 loops, next to elastic bars there at 1 ms (8 loops
+//! also with contact: the contact-heavy first seconds of the paper's unfolding).
 //! Targets: 8 loops ≤ 100 µs on 2 cores; contact ≤ +30% on 8 loops.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -20,6 +21,8 @@ enum Case {
     Physical(ContactMode),
     /// Paper's regime (masses ×4e4), elastic bars, Δt = 1 ms.
     PaperElastic,
+    /// The same with contact (`auto`).
+    PaperContact,
     /// Paper's regime, rigid bars, Δt = 20 ms.
     PaperRigid,
 }
@@ -32,7 +35,10 @@ fn resch(loops: u32, case: Case) -> Model {
             scene.solver.dt = 5e-6.into();
             scene.contact.mode = contact;
         }
-        Case::PaperElastic | Case::PaperRigid => {
+        Case::PaperElastic | Case::PaperContact | Case::PaperRigid => {
+            if case == Case::PaperContact {
+                scene.contact.mode = ContactMode::Auto;
+            }
             scene.solver.mass_scaling = 4e4.into();
             scene.solver.dt = 1e-3.into();
             if case == Case::PaperRigid {
@@ -59,6 +65,7 @@ fn bench_step(c: &mut Criterion) {
         (3, 0, elastic),
         (3, 0, rigid),
         (8, 0, elastic),
+        (8, 0, Case::PaperContact),
         (8, 0, rigid),
     ];
     for (loops, threads, case) in cases {
@@ -71,6 +78,7 @@ fn bench_step(c: &mut Criterion) {
             Case::Physical(ContactMode::Off) => "no-contact",
             Case::Physical(_) => "contact",
             Case::PaperElastic => "paper-elastic-1ms",
+            Case::PaperContact => "paper-contact-1ms",
             Case::PaperRigid => "paper-rigid-20ms",
         };
         let label = format!("{loops}-loop/{}-threads/{with}", pool.current_num_threads());
