@@ -164,6 +164,19 @@ fn a_fold_driven_past_zero_stops_at_contact_and_settles() {
     let theta = crease_angles(&model, &state)[0];
     assert!(theta.abs() < 1e-9, "rests pressed flat: theta = {theta:e} rad");
     assert!(state.contact_events > 100, "{} contact events", state.contact_events);
+    // One row on the crease's angle resolves a closing hinge in one solve: a step with the
+    // (single) event takes one more pass, the one that finds nothing left (2 of 1.86 million
+    // needed a third). With a row per wing tip, each asking for half its depth, the rows
+    // removed half the depth per solve and a hinge took 4-5 passes.
+    eprintln!(
+        "fold past zero: {} steps, {} events, {} passes",
+        report.steps, state.contact_events, state.contact_passes
+    );
+    let extra = state.contact_passes - report.steps - state.contact_events;
+    assert!(
+        extra <= state.contact_events / 1000,
+        "{extra} passes beyond one per event step"
+    );
     let err = report.energy.balance_error();
     assert!(err < 5e-3, "balance error {err:e}");
     // The spring still holds the energy of its last 30°: ½·k·ℓ·θN².
