@@ -260,6 +260,30 @@ fn a_vertex_thrown_at_a_panel_is_stopped() {
 }
 
 #[test]
+fn a_vertex_that_crosses_the_margin_in_one_step_is_stopped() {
+    // contact.margin 0.8 µm against 2 µm per step: the pair is farther than the margin when the
+    // list is built, and this step's own motion brings it into contact (a list that kept only
+    // pairs within the margin at the start of the step lost it: the tip ended 1 mm below).
+    let (pattern, mut scene) = vertex_and_panel();
+    scene.contact.margin = Some(8e-7);
+    scene.solver.t_end = 3e-4;
+    let mut pattern = pattern;
+    for x in [&mut pattern.initial, &mut pattern.folded, &mut pattern.flat] {
+        x[3].z += 1e-6;
+    }
+    let model = Model::from_pattern(&pattern, &scene).unwrap();
+    let mut state = State::new(&model);
+    for p in 3..6 {
+        state.prev_position[p].z += 10.0 * model.opt.dt;
+    }
+    let mut watch = Watch::new(1, 1e-9 * 0.03);
+    run(&model, &mut state, &mut watch).unwrap();
+    assert!(state.contact_events >= 1, "no contact event");
+    assert!(watch.deepest <= 1e-9 * 0.03, "penetration {:e} m", watch.deepest);
+    assert!(state.position[3].z >= 0.0, "tip at z = {:e}", state.position[3].z);
+}
+
+#[test]
 fn a_moving_panel_is_stopped_by_a_vertex() {
     let (deepest, drift, events, _, state) = throw(&[0, 1, 2], Vector3::new(0.0, 0.0, 10.0));
     assert!(events >= 1);

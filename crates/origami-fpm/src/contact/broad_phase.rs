@@ -220,12 +220,17 @@ impl CandidateList {
                 if excluded.binary_search(&panel).is_ok() {
                     continue;
                 }
-                let [pa, pb, pc] = model.panel_nodes[panel as usize].map(|p| x0[p as usize]);
+                let corners = model.panel_nodes[panel as usize];
+                let [pa, pb, pc] = corners.map(|p| x0[p as usize]);
                 let (_, closest) = closest_point(&a, &pa, &pb, &pc);
                 let distance = (a - closest).norm();
-                // The boxes let through pairs up to √3 margins apart; those beyond one margin
-                // cannot come within h before the next build, so they are not kept.
-                if distance > cm.margin {
+                // The boxes let through pairs up to √3 margins apart. A pair farther than a
+                // margin plus its relative motion over this step cannot come within h before
+                // the next build (the step's motion counts: a step may move a particle by more
+                // than the rebuild threshold, and the next build is only at the next step).
+                let step = |p: u32| (x1[p as usize] - x0[p as usize]).norm();
+                let motion = (b - a).norm() + corners.iter().map(|&p| step(p)).fold(0.0, f64::max);
+                if distance > cm.margin + motion {
                     continue;
                 }
                 let mut cand = Candidate {
@@ -279,7 +284,12 @@ impl CandidateList {
                 let [p0, p1] = nodes.map(|v| x0[v as usize]);
                 let [q0, q1] = other.map(|v| x0[v as usize]);
                 let distance = segment_closest(&p0, &p1, &q0, &q1).2;
-                if distance > cm.margin {
+                let step = |e: &[u32; 2]| {
+                    e.iter()
+                        .map(|&p| (x1[p as usize] - x0[p as usize]).norm())
+                        .fold(0.0, f64::max)
+                };
+                if distance > cm.margin + step(nodes) + step(&other) {
                     continue;
                 }
                 let mut cand = EdgeCandidate {
