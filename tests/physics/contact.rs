@@ -227,11 +227,17 @@ fn momentum(model: &Model, state: &State) -> Vector3<f64> {
         .sum()
 }
 
-/// Throws particles `moving` with velocity `v` and returns the run's deepest penetration of
-/// vertex 3 below panel 0 (independent check), the momentum drift, and the contact events.
+/// Throws particles `moving` of [`vertex_and_panel`] with velocity `v` and returns the run's
+/// deepest penetration of vertex 3 below panel 0 (independent check), the momentum drift, and
+/// the contact events.
 fn throw(moving: &[usize], v: Vector3<f64>) -> (f64, f64, u64, Model, State) {
     let (pattern, scene) = vertex_and_panel();
-    let model = Model::from_pattern(&pattern, &scene).unwrap();
+    throw_in(&pattern, &scene, moving, v)
+}
+
+/// [`throw`] with a given two-panel pattern and scene.
+fn throw_in(pattern: &Pattern, scene: &Scene, moving: &[usize], v: Vector3<f64>) -> (f64, f64, u64, Model, State) {
+    let model = Model::from_pattern(pattern, scene).unwrap();
     let cm = model.contact.as_ref().expect("auto turns contact on");
     assert!(cm.vertex_panel && !cm.hinge);
     let mut state = State::new(&model);
@@ -264,22 +270,15 @@ fn a_vertex_that_crosses_the_margin_in_one_step_is_stopped() {
     // contact.margin 0.8 µm against 2 µm per step: the pair is farther than the margin when the
     // list is built, and this step's own motion brings it into contact (a list that kept only
     // pairs within the margin at the start of the step lost it: the tip ended 1 mm below).
-    let (pattern, mut scene) = vertex_and_panel();
+    let (mut pattern, mut scene) = vertex_and_panel();
     scene.contact.margin = Some(8e-7);
     scene.solver.t_end = 3e-4;
-    let mut pattern = pattern;
     for x in [&mut pattern.initial, &mut pattern.folded, &mut pattern.flat] {
         x[3].z += 1e-6;
     }
-    let model = Model::from_pattern(&pattern, &scene).unwrap();
-    let mut state = State::new(&model);
-    for p in 3..6 {
-        state.prev_position[p].z += 10.0 * model.opt.dt;
-    }
-    let mut watch = Watch::new(1, 1e-9 * 0.03);
-    run(&model, &mut state, &mut watch).unwrap();
-    assert!(state.contact_events >= 1, "no contact event");
-    assert!(watch.deepest <= 1e-9 * 0.03, "penetration {:e} m", watch.deepest);
+    let (deepest, _, events, _, state) = throw_in(&pattern, &scene, &[3, 4, 5], Vector3::new(0.0, 0.0, -10.0));
+    assert!(events >= 1, "no contact event");
+    assert!(deepest <= 1e-9 * 0.03, "penetration {deepest:e} m");
     assert!(state.position[3].z >= 0.0, "tip at z = {:e}", state.position[3].z);
 }
 
@@ -379,14 +378,8 @@ fn a_panel_falling_flat_touches_with_three_vertices_at_once() {
     pattern.flat[5].z = 0.0020027;
     pattern.initial = pattern.flat.clone();
     pattern.folded = pattern.flat.clone();
-    let model = Model::from_pattern(&pattern, &scene).unwrap();
-    let mut state = State::new(&model);
-    for p in 3..6 {
-        state.prev_position[p].z += 10.0 * model.opt.dt;
-    }
-    let mut watch = Watch::new(1, 1e-9 * 0.03);
-    run(&model, &mut state, &mut watch).unwrap();
-    assert!(watch.deepest <= 1e-9 * 0.03, "penetration {:e}", watch.deepest);
+    let (deepest, _, _, _, state) = throw_in(&pattern, &scene, &[3, 4, 5], Vector3::new(0.0, 0.0, -10.0));
+    assert!(deepest <= 1e-9 * 0.03, "penetration {deepest:e}");
     let big = [0, 1, 2].map(|p| state.position[p]);
     let n = (big[1] - big[0]).cross(&(big[2] - big[0])).normalize();
     for p in 3..6 {

@@ -959,7 +959,7 @@ fn apply(model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], 
         }
         Event::Hinge(c) => {
             let (gradient, delta) = hinge_row(model, cm, x1, theta0, c as usize);
-            response::push_gradient(cw, &gradient, delta);
+            response::push_gradient(cw, gradient, delta);
         }
         Event::Edge(k, s, u, n) => {
             let cand = cw.list.edge_candidates[k as usize];

@@ -38,12 +38,10 @@ pub fn push(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], gap: 
     cw.rows.add(&fa[..a.len()], &fb[..b.len()], gap);
 }
 
-/// Adds the row "raise g by δ (m)" for a constraint given by its gradient per particle
-/// ([`super::solve::Rows::add_gradient`]), with tie groups entering as their first particle.
-pub fn push_gradient(cw: &mut ContactWorkspace, gradient: &[(u32, Vector3<f64>)], delta: f64) {
-    let mut mapped = [(0u32, Vector3::zeros()); 4];
-    for (o, &(p, g)) in mapped.iter_mut().zip(gradient) {
-        *o = (cw.group_first(p), g);
-    }
-    cw.rows.add_gradient(&mapped[..gradient.len().min(4)], delta);
+/// Adds the row "raise g by δ (m)" for a constraint on a crease's four particles given by its
+/// gradient per particle ([`super::solve::Rows::add_gradient`]), with tie groups entering as
+/// their first particle.
+pub fn push_gradient(cw: &mut ContactWorkspace, gradient: [(u32, Vector3<f64>); 4], delta: f64) {
+    let mapped = gradient.map(|(p, g)| (cw.group_first(p), g));
+    cw.rows.add_gradient(&mapped, delta);
 }
