@@ -1,6 +1,7 @@
 //! Broad phase of the vertex–panel layer: parry BVHs over the panels' and the edges' swept
 //! boxes, loosened by the margin, yield Verlet-style candidate lists (vertex–panel and
-//! edge–edge pairs) sorted by distance.
+//! edge–edge pairs) sorted by distance. Vertex–panel pairs come from a query per vertex;
+//! edge–edge pairs from one traversal of the edge tree against itself (each pair once).
 //!
 //! The list is rebuilt only when some particle has moved more than `(margin − thickness)/2` since the last
 //! build (a pair farther apart than `margin` cannot meet before that), so for most steps the
@@ -12,7 +13,7 @@ use super::ContactModel;
 use crate::model::Model;
 use nalgebra::{Point3, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
-use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
 
 /// A vertex–panel pair that may come into contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,19 +109,36 @@ pub struct CandidateList {
     pub ee_of: Vec<u32>,
 }
 
-/// CSR index from particles to the candidates that involve them.
-fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]>) -> (Vec<u32>, Vec<u32>) {
-    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); np];
-    for (k, ps) in items.enumerate() {
+/// The smallest box holding `points`: (lower, upper) corners, m.
+fn span(points: impl Iterator<Item = Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for q in points {
+        lo = lo.inf(&q);
+        hi = hi.sup(&q);
+    }
+    (lo, hi)
+}
+
+/// CSR index from particles to the candidates that involve them (a counting sort: each
+/// particle's ids in increasing order).
+fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]> + Clone) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; np + 1];
+    for ps in items.clone() {
         for p in ps {
-            lists[p as usize].push(k as u32);
+            start[p as usize + 1] += 1;
         }
     }
-    let mut start = vec![0u32];
-    let mut flat = Vec::new();
-    for l in lists {
-        flat.extend(l);
-        start.push(flat.len() as u32);
+    for p in 0..np {
+        start[p + 1] += start[p];
+    }
+    let mut next = start.clone();
+    let mut flat = vec![0u32; start[np] as usize];
+    for (k, ps) in items.enumerate() {
+        for p in ps {
+            flat[next[p as usize] as usize] = k as u32;
+            next[p as usize] += 1;
+        }
     }
     (start, flat)
 }
@@ -199,13 +217,7 @@ impl CandidateList {
             .panel_nodes
             .iter()
             .map(|tri| {
-                let pts = tri.iter().flat_map(|&p| [x0[p as usize], x1[p as usize]]);
-                let mut lo = Vector3::repeat(f64::INFINITY);
-                let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-                for q in pts {
-                    lo = lo.inf(&q);
-                    hi = hi.sup(&q);
-                }
+                let (lo, hi) = span(tri.iter().flat_map(|&p| [x0[p as usize], x1[p as usize]]));
                 let m = Vector3::repeat(cm.margin);
                 Aabb::new(Point3::from(lo - m), Point3::from(hi + m))
             })
@@ -260,47 +272,70 @@ impl CandidateList {
     }
 
     fn build_edges(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
-        let swept = |e: &[u32; 2], grow: f64| {
-            let mut lo = Vector3::repeat(f64::INFINITY);
-            let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-            for q in e.iter().flat_map(|&p| [x0[p as usize], x1[p as usize]]) {
-                lo = lo.inf(&q);
-                hi = hi.sup(&q);
-            }
-            let g = Vector3::repeat(grow);
-            Aabb::new(Point3::from(lo - g), Point3::from(hi + g))
-        };
-        let boxes: Vec<Aabb> = model.bar_nodes.iter().map(|e| swept(e, cm.margin)).collect();
+        // Each edge's swept box grown by half the margin: two boxes overlap where the edges'
+        // sweeps come within the margin along every axis. One traversal of the tree against
+        // itself yields each such pair once.
+        let half = Vector3::repeat(0.5 * cm.margin);
+        let boxes: Vec<Aabb> = model
+            .bar_nodes
+            .iter()
+            .map(|e| {
+                let (lo, hi) = span(e.iter().flat_map(|&p| [x0[p as usize], x1[p as usize]]));
+                Aabb::new(Point3::from(lo - half), Point3::from(hi + half))
+            })
+            .collect();
+        // (bars) each edge's box at the start of the step, and the larger step of its ends, m.
+        let start: Vec<(Vector3<f64>, Vector3<f64>)> = model
+            .bar_nodes
+            .iter()
+            .map(|e| span(e.iter().map(|&p| x0[p as usize])))
+            .collect();
+        let step: Vec<f64> = model
+            .bar_nodes
+            .iter()
+            .map(|e| {
+                e.iter()
+                    .map(|&p| (x1[p as usize] - x0[p as usize]).norm())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
         self.edge_candidates.clear();
-        for (e, nodes) in model.bar_nodes.iter().enumerate() {
-            let query = swept(nodes, 0.0);
-            for f in bvh.intersect_aabb(&query) {
-                let other = model.bar_nodes[f as usize];
-                let rep = |v: &u32| cm.tie_rep[*v as usize];
-                if f as usize <= e || other.iter().any(|v| nodes.iter().any(|u| rep(u) == rep(v))) {
-                    continue;
-                }
-                let [p0, p1] = nodes.map(|v| x0[v as usize]);
-                let [q0, q1] = other.map(|v| x0[v as usize]);
-                let distance = segment_closest(&p0, &p1, &q0, &q1).2;
-                let step = |e: &[u32; 2]| {
-                    e.iter()
-                        .map(|&p| (x1[p as usize] - x0[p as usize]).norm())
-                        .fold(0.0, f64::max)
-                };
-                if distance > cm.margin + step(nodes) + step(&other) {
-                    continue;
-                }
-                let mut cand = EdgeCandidate {
-                    edges: [e as u32, f],
-                    distance,
-                    bound: Bound::default(),
-                };
-                cand.bound = self.exact(cand.particles(model), cand.distance);
-                self.edge_candidates.push(cand);
+        let list = &mut self.edge_candidates;
+        let travel = &self.travel;
+        let rep = |v: u32| cm.tie_rep[v as usize];
+        let mut visit = |a: u32, b: u32| {
+            let (e, f) = (a.min(b), a.max(b));
+            let (p, q) = (model.bar_nodes[e as usize], model.bar_nodes[f as usize]);
+            if q.iter().any(|&v| p.iter().any(|&u| rep(u) == rep(v))) {
+                return;
             }
-        }
+            // A pair farther apart at the start than the margin plus its motion over this
+            // step cannot come within h before the next build (see `build`); the distance
+            // between the start boxes bounds the segments' distance from below.
+            let reach = cm.margin + step[e as usize] + step[f as usize];
+            let ((lo_p, hi_p), (lo_q, hi_q)) = (start[e as usize], start[f as usize]);
+            let gap = (lo_q - hi_p).sup(&(lo_p - hi_q)).sup(&Vector3::zeros());
+            if gap.norm() > reach {
+                return;
+            }
+            let [p0, p1] = p.map(|v| x0[v as usize]);
+            let [q0, q1] = q.map(|v| x0[v as usize]);
+            let distance = segment_closest(&p0, &p1, &q0, &q1).2;
+            if distance > reach {
+                return;
+            }
+            let particles = [p[0], p[1], q[0], q[1]];
+            list.push(EdgeCandidate {
+                edges: [e, f],
+                distance,
+                bound: Bound {
+                    distance,
+                    travel: particles.iter().map(|&v| travel[v as usize]).sum(),
+                },
+            });
+        };
+        bvh.traverse_bvtt_single_tree::<false>(&mut BvhWorkspace::default(), &mut visit);
         self.edge_candidates
             .sort_by(|p, q| p.distance.total_cmp(&q.distance).then(p.edges.cmp(&q.edges)));
     }
