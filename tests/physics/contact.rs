@@ -283,6 +283,56 @@ fn a_vertex_that_crosses_the_margin_in_one_step_is_stopped() {
 }
 
 #[test]
+fn a_panel_pushed_past_the_margin_by_a_correction_is_stopped_by_the_panel_below() {
+    // A heavy panel's tip (6) falls at 20 m/s (4 µm per step) onto a small light panel (3–5)
+    // 1 µm below it, which lies 1.5 µm above a big panel (0–2) with one corner (3) over it and
+    // its centre, where the tip lands, beside it; contact.margin 0.8 µm. The small panel is at
+    // rest and farther than the margin from the big one when the list is built, so their pairs
+    // are not candidates; the tip's correction then pushes it about 3 µm down within the step,
+    // corner 3 through the big panel. The list must be rebuilt inside the step for that push to
+    // meet the big panel (without, corner 3 ends 1.1 µm below it). Five steps: the corner is
+    // still over the big panel.
+    let a = 0.03;
+    let lift = 1.5e-6;
+    let flat = vec![
+        Vector3::new(0.0, 0.0, 0.0),
+        Vector3::new(a, 0.0, 0.0),
+        Vector3::new(0.5 * a, 0.8 * a, 0.0),
+        Vector3::new(0.5 * a, 0.02 * a, lift),
+        Vector3::new(0.4 * a, -0.1 * a, lift),
+        Vector3::new(0.6 * a, -0.1 * a, lift),
+        Vector3::new(0.5 * a, -0.06 * a, lift + 1e-6),
+        Vector3::new(0.1 * a, -0.06 * a, 0.02),
+        Vector3::new(0.9 * a, -0.05 * a, 0.02),
+    ];
+    let pattern = Pattern {
+        initial: flat.clone(),
+        folded: flat.clone(),
+        flat,
+        panels: vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]],
+        creases: BTreeMap::new(),
+        tucks: Vec::new(),
+        symmetries: Vec::new(),
+    };
+    let (_, mut scene) = vertex_and_panel();
+    scene.contact.margin = Some(8e-7);
+    scene.solver.t_end = 1e-6;
+    let (deepest, _, events, _, state) = throw_in(&pattern, &scene, &[6, 7, 8], Vector3::new(0.0, 0.0, -20.0));
+    assert!(events >= 1, "no contact event");
+    assert!(deepest <= 1e-9 * a, "penetration {deepest:e} m");
+    // Signed distance of particle p above the plane of panel (a, b, c) (upward normal), m.
+    let above = |p: usize, [a, b, c]: [usize; 3]| {
+        let x = &state.position;
+        let n = (x[b] - x[a]).cross(&(x[c] - x[a])).normalize();
+        n.dot(&(x[p] - x[a]))
+    };
+    let d = above(3, [0, 1, 2]);
+    assert!(d > 0.0, "small panel's corner 3 {d:e} m above the big panel");
+    let d = above(6, [3, 4, 5]);
+    assert!(d > 0.0, "tip {d:e} m above the small panel");
+}
+
+#[test]
 fn a_moving_panel_is_stopped_by_a_vertex() {
     let (deepest, drift, events, _, state) = throw(&[0, 1, 2], Vector3::new(0.0, 0.0, 10.0));
     assert!(events >= 1);

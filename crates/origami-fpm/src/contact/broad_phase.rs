@@ -145,17 +145,32 @@ fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]> + Clone) -> (Vec
 
 impl CandidateList {
     /// Rebuilds the list if needed for the step x0 → x1 (when a particle may have moved by
-    /// half the margin less the thickness since the build) and updates the reaches.
-    pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+    /// half the margin less the thickness since the build) and updates the reaches. True if it
+    /// rebuilt.
+    pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> bool {
         let moved = if self.anchor.is_empty() {
             f64::INFINITY
         } else {
             self.update_reach(x0, x1)
         };
-        if 2.0 * moved > cm.margin - cm.thickness {
-            self.build(model, cm, x0, x1);
-            self.update_reach(x0, x1);
+        let rebuild = moved > Self::limit(cm);
+        if rebuild {
+            self.rebuild(model, cm, x0, x1);
         }
+        rebuild
+    }
+
+    /// Rebuilds the list for the step x0 → x1 and updates the reaches.
+    pub fn rebuild(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        self.build(model, cm, x0, x1);
+        self.update_reach(x0, x1);
+    }
+
+    /// How far a particle may move from its build position (or, in the step of a build, from
+    /// the end of the step it was built for) before pairs left out of the list could meet, m:
+    /// (margin − thickness)/2.
+    pub fn limit(cm: &ContactModel) -> f64 {
+        0.5 * (cm.margin - cm.thickness)
     }
 
     /// Sums the travel of `particles`, m.

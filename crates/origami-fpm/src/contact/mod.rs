@@ -6,7 +6,8 @@
 //!   crease within a quarter turn of closing is checked every step, O(creases).
 //! * **vertex–panel and edge–edge** (pairs that share no crease, no particle): a parry BVH over
 //!   panel and edge boxes builds Verlet-style candidate lists (pairs closer than `margin`),
-//!   rebuilt only when some particle has moved `(margin − h)/2` since. Each pair's distance
+//!   rebuilt only when some particle has moved `(margin − h)/2` since (checked at the start
+//!   of a step and after each pass's corrections). Each pair's distance
 //!   bound and each particle's trigger (`broad_phase::CandidateList::trigger`) let the first
 //!   pass of a step visit only the pairs of particles that travelled far enough to matter; those
 //!   get the exact swept narrow phase of [`narrow_phase`].
@@ -378,11 +379,13 @@ pub fn resolve_round(
     cw: &mut ContactWorkspace,
     mut mobility: Option<&mut dyn Mobility>,
 ) -> StepContact {
+    let mut built = false;
     if cm.vertex_panel {
-        cw.list.maintain(model, cm, x0, x1);
+        built = cw.list.maintain(model, cm, x0, x1);
         cw.fire(x0, x1);
     }
     cw.start_round();
+    let mut restart = false;
     let mut out = StepContact::default();
     // A pass with a mobility costs a bar solve per iteration, and a contact the bars can
     // hardly make room for converges slowly: the impact zones (rigid, like the bars) take over
@@ -395,7 +398,7 @@ pub fn resolve_round(
     let last = max_passes + MAX_ZONE_ROUNDS;
     for pass in 0..=last {
         out.passes += 1;
-        cw.start_pass(pass == 0);
+        cw.start_pass(pass == 0 || restart);
         let mut events = std::mem::take(&mut cw.events);
         events.clear();
         if cm.hinge {
@@ -423,6 +426,7 @@ pub fn resolve_round(
                     .fold(0.0, f64::max);
                 break;
             }
+            restart = cm.vertex_panel && cw.rebuild_if_overreached(model, cm, x0, x1, &mut built);
             continue;
         }
         for k in 0..cw.events.len() {
@@ -445,6 +449,7 @@ pub fn resolve_round(
             }
             cw.commit(x1, cm.vertex_panel, reborrow(&mut mobility));
         }
+        restart = cm.vertex_panel && cw.rebuild_if_overreached(model, cm, x0, x1, &mut built);
     }
     cw.zones.clear();
     cw.clear_dirty();
@@ -487,6 +492,38 @@ impl ContactWorkspace {
 }
 
 impl ContactWorkspace {
+    /// Rebuilds the candidate list inside a round when this round's corrections moved a particle
+    /// so far that pairs left out of the list could meet: beyond `CandidateList::limit` from its
+    /// build position, or, if the list was built for this step (`built`), that far from where
+    /// the build took it to end the step. The round then starts afresh with the new list (its
+    /// next pass visits every pair of the particles that fire). True if it rebuilt.
+    fn rebuild_if_overreached(
+        &mut self,
+        model: &Model,
+        cm: &ContactModel,
+        x0: &[Vector3<f64>],
+        x1: &[Vector3<f64>],
+        built: &mut bool,
+    ) -> bool {
+        let limit = CandidateList::limit(cm);
+        let over = |p: &u32| {
+            let p = *p as usize;
+            if *built {
+                self.corrected[p] > limit
+            } else {
+                self.list.reach[p] > limit
+            }
+        };
+        if !self.corrected_list.iter().any(over) {
+            return false;
+        }
+        self.list.rebuild(model, cm, x0, x1);
+        self.fire(x0, x1);
+        self.start_round();
+        *built = true;
+        true
+    }
+
     /// Starts a round of detection: no pair is known clear, no particle corrected.
     fn start_round(&mut self) {
         self.round = self.round.wrapping_add(1);
