@@ -290,8 +290,8 @@ fn a_panel_pushed_past_the_margin_by_a_correction_is_stopped_by_the_panel_below(
     // rest and farther than the margin from the big one when the list is built, so their pairs
     // are not candidates; the tip's correction then pushes it about 3 µm down within the step,
     // corner 3 through the big panel. The list must be rebuilt inside the step for that push to
-    // meet the big panel (without, corner 3 ends 1.1 µm below it). Five steps: the corner is
-    // still over the big panel.
+    // meet the big panel (without, corner 3 ends the five steps 15 µm below it). Five steps: the
+    // corner is still over the big panel.
     let a = 0.03;
     let lift = 1.5e-6;
     let flat = vec![

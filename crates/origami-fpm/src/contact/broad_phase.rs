@@ -1,10 +1,11 @@
 //! Broad phase of the vertex–panel layer: parry BVHs over the panels' and the edges' swept
-//! boxes, loosened by the margin, yield Verlet-style candidate lists (vertex–panel and
+//! boxes, loosened by the margin (the panels' by all of it, the edges' by half each), yield Verlet-style candidate lists (vertex–panel and
 //! edge–edge pairs) sorted by distance. Vertex–panel pairs come from a query per vertex;
 //! edge–edge pairs from one traversal of the edge tree against itself (each pair once).
 //!
 //! The list is rebuilt only when some particle has moved more than `(margin − thickness)/2` since the last
-//! build (a pair farther apart than `margin` cannot meet before that), so for most steps the
+//! build (a pair farther apart than `margin` cannot meet before that; checked at the start of
+//! each step and, by the contact solver, after each pass's corrections), so for most steps the
 //! broad phase costs one pass over the particles. Rebuilding the BVH from scratch at those
 //! moments is cheaper than refitting it every step, since between rebuilds it is not used.
 
@@ -145,7 +146,7 @@ fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]> + Clone) -> (Vec
 
 impl CandidateList {
     /// Rebuilds the list if needed for the step x0 → x1 (when a particle may have moved by
-    /// half the margin less the thickness since the build) and updates the reaches. True if it
+    /// `limit` = (margin − thickness)/2 since the build) and updates the reaches. True if it
     /// rebuilt.
     pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> bool {
         let moved = if self.anchor.is_empty() {

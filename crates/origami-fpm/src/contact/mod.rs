@@ -113,7 +113,8 @@ pub struct ContactModel {
 /// Per-step contact figures.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepContact {
-    /// Events found in the first pass (pairs closer than the thickness, closing hinges).
+    /// Events found in the first pass (pairs closer than the thickness, closing hinges); those
+    /// a restarted round finds after an in-step list rebuild are not counted.
     pub events: u32,
     /// Deepest penetration left after the correction, m (0 unless the impact zones could not
     /// remove it either).
