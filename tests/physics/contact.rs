@@ -561,6 +561,24 @@ fn six_loops_unfold_without_penetration_in_the_papers_regime() {
     larger_patterns_unfold_symmetric_without_penetration(6, 20);
 }
 
+/// 8 loops in the paper's regime: no penetration on any checked frame. D3 symmetry is not
+/// asserted: at 8 loops it holds to 1e-6 rad in some runs and not in others that differ only by
+/// rounding (README, "How robust the D3 figures are"). Nor that every Y crease opened: at 60°
+/// 399 of the 507 stay below 0.5 rad at 30 s, with contact or without (scratch run).
+#[test]
+fn eight_loops_unfold_without_penetration_in_the_papers_regime() {
+    for neutral in [60.0, 104.05, 120.0] {
+        let u = unfold_papers_regime(8, neutral, 25);
+        eprintln!(
+            "8 loops, thetaN {neutral}, paper's regime: {} frames, deepest {:.2e} m, {} contact events, D3 {:.2e} rad",
+            u.frames, u.deepest, u.events, u.sym
+        );
+        assert!(u.frames >= 100, "{} frames checked", u.frames);
+        assert!(u.events > 1000, "contact acted");
+        assert_eq!(u.deepest, 0.0, "thetaN {neutral}: penetration {:e} m", u.deepest);
+    }
+}
+
 /// Smallest tracked crease angle seen over a run, rad.
 struct LowestAngle(f64);
 
@@ -638,10 +656,10 @@ fn hinged_panels_never_pass_through_each_other_with_physical_masses() {
 
 /// The ballistic unfolding with physical masses, the hard case for contact: mirror-image
 /// boundary top triangles that share a vertex swing into each other, corners meeting their
-/// mirror images within one 5 µs step. No penetration on any checked frame over 0.1 s.
-#[test]
-fn three_and_four_loops_unfold_without_penetration_with_physical_masses() {
-    for loops in [3, 4] {
+/// mirror images within one 5 µs step. No penetration on any checked frame or at the end over
+/// 0.1 s, no step left unresolved, the energy balance holds.
+fn unfold_with_physical_masses(loop_counts: &[u32]) {
+    for &loops in loop_counts {
         for neutral in [60.0, 104.05, 120.0] {
             let mut scene = resch(loops);
             scene.contact.mode = ContactMode::Auto;
@@ -674,6 +692,16 @@ fn three_and_four_loops_unfold_without_penetration_with_physical_masses() {
             );
         }
     }
+}
+
+#[test]
+fn three_and_four_loops_unfold_without_penetration_with_physical_masses() {
+    unfold_with_physical_masses(&[3, 4]);
+}
+
+#[test]
+fn six_and_eight_loops_unfold_without_penetration_with_physical_masses() {
+    unfold_with_physical_masses(&[6, 8]);
 }
 
 #[test]
