@@ -141,9 +141,12 @@ def run(
     result = Result(raw, scene)
     instability = result.summary["solver"].get("instability")
     if instability is not None:
+        what = instability["what"]
+        # As the core's message: a detector that names the fix is not given the generic one.
+        remedy = "" if "; use " in what else f"; try solver.dt = {instability['suggested_dt']:.3e} s"
         raise UnstableError(
             f"unstable at step {instability['step']} (t = {instability['time']:.6e} s), "
-            f"{instability['element']}: {instability['what']}; try solver.dt = {instability['suggested_dt']:.3e} s",
+            f"{instability['element']}: {what}{remedy}",
             step=instability["step"],
             time=instability["time"],
             element=instability["element"],

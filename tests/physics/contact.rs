@@ -1020,3 +1020,39 @@ fn the_folded_resch_states_closest_separate_features_are_far_beyond_the_contact_
         assert!((vt[0] - 5.236e-6).abs() < 1e-9, "{}", vt[0]);
     }
 }
+
+/// Rigid bars that cannot make room for a contact (4 loops at 120°, Δt = 20 ms, the AD locks
+/// released at t = 0, which leaves creases held at 0°): every step runs out of its rounds of
+/// contact and projection and ends with the bars strained (1.9e-6 to 3.4e-4 over the first 8
+/// steps, 0.3–1 s each). The run stops after 10 such steps in a row with an error that names a
+/// bar and says to use elastic bars, instead of crawling on with a drifting energy balance.
+#[test]
+fn rigid_bars_that_cannot_make_room_for_contact_stop_with_a_clear_error() {
+    use origami_fpm::io::scene::CreaseGroup;
+    use origami_fpm::model::selection::{OneOrMany, TuckSelection};
+    let mut scene = resch_paper(4);
+    scene.contact.mode = ContactMode::Auto;
+    scene.creases.neutral_angle_deg = 120.0;
+    scene.solver.bars = BarMode::Rigid;
+    scene.solver.dt = 2e-2.into();
+    scene.solver.t_end = 2.0;
+    scene.crease_group.push(CreaseGroup {
+        select: TuckSelection {
+            axis: Some(OneOrMany::One("AD".into())),
+            ..TuckSelection::default()
+        },
+        lock: true,
+        release_at: Some(0.0),
+        ..CreaseGroup::default()
+    });
+    let model = Model::build(&scene).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut origami_fpm::NoObserver).unwrap();
+    let rigid = report.rigid.unwrap();
+    let why = report.instability.expect("the run stops");
+    eprintln!("stopped at step {}: {} {}", why.step, why.element, why.what);
+    assert_eq!(why.step, 10, "stops at the 10th strained step in a row");
+    assert_eq!(rigid.contact_strained_steps, 10);
+    assert!(why.element.starts_with("bar "), "{}", why.element);
+    assert!(why.what.contains("bars = \"elastic\""), "{}", why.what);
+}

@@ -35,7 +35,7 @@ pub enum Error {
     #[error("pattern: {0}")]
     InvalidPattern(String),
     /// The run was stopped before its numbers went non-finite or unphysical.
-    #[error("unstable at step {step} (t = {time:.6e} s), {element}: {what}; try solver.dt = {suggested_dt:.3e} s (or \"auto\"), more mass_scaling, or bars = \"rigid\"")]
+    #[error("unstable at step {step} (t = {time:.6e} s), {element}: {what}{}", remedy(.what, *.suggested_dt))]
     Unstable {
         /// Step at which the instability was detected.
         step: u64,
@@ -64,5 +64,15 @@ impl Error {
             value: value.to_string(),
             reason: reason.into(),
         }
+    }
+}
+
+/// What to try after an instability: the generic knobs (a smaller Δt, more mass scaling, rigid
+/// bars), unless the detector's message already says what to change (it then contains "; use").
+fn remedy(what: &str, suggested_dt: f64) -> String {
+    if what.contains("; use ") {
+        String::new()
+    } else {
+        format!("; try solver.dt = {suggested_dt:.3e} s (or \"auto\"), more mass_scaling, or bars = \"rigid\"")
     }
 }

@@ -327,7 +327,14 @@ fn unstable(model: &Model, state: &State, element: String, what: String) -> Inst
     }
 }
 
-/// Checked every step: positions finite, and rigid bars converged.
+/// Steps in a row that contact with rigid bars may end with the bars strained before the run
+/// stops: an isolated one is removed by the next projection, but where the bars cannot make
+/// room for a contact (flat-folded stacks) every step ends so, each costing its full rounds
+/// (about 1 s per step on 4 loops) while the energy balance drifts (9% there).
+const CONTACT_STRAINED_STEPS: u32 = 10;
+
+/// Checked every step: positions finite, rigid bars converged, and contact with rigid bars
+/// not leaving them strained step after step.
 fn step_failure(model: &Model, state: &State, ws: &Workspace) -> Option<Instability> {
     if let Some(p) = state.position.iter().position(|x| !x.iter().all(|c| c.is_finite())) {
         return Some(unstable(
@@ -336,6 +343,21 @@ fn step_failure(model: &Model, state: &State, ws: &Workspace) -> Option<Instabil
             format!("particle {p}"),
             "position is not finite".into(),
         ));
+    }
+    if let Some((n, strain, bar)) = ws.rigid.as_ref().map(|r| r.contact_strained_run) {
+        if n >= CONTACT_STRAINED_STEPS {
+            return Some(unstable(
+                model,
+                state,
+                format!("bar {bar}"),
+                format!(
+                    "contact with rigid bars left the bars strained in {n} steps in a row (relative length error {strain:.2e} > \
+                     solver.rigid_tolerance {:.1e}): the bars cannot make room for the contact, as near flat-folded stacks; \
+                     use solver.bars = \"elastic\" there",
+                    model.opt.rigid_tolerance
+                ),
+            ));
+        }
     }
     match ws.projection {
         Some(pr) if !pr.converged => Some(unstable(

@@ -278,7 +278,8 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
 /// Near a flat-folded stack the bars can hardly make room for a contact; if the rounds run out
 /// ([`CONTACT_ROUNDS`]), the step ends on contact (no penetration) with the bars strained,
 /// which `RigidBars::contact_strained_steps` and `contact_strain` report and the next step's
-/// projection removes. `x0` is the start of the step and `t1` its end (s).
+/// projection removes; the run stops when that happens in many steps in a row
+/// (`crate::run`). `x0` is the start of the step and `t1` its end (s).
 #[allow(clippy::too_many_arguments)]
 fn contact_with_rigid_bars(
     model: &Model,
@@ -299,6 +300,7 @@ fn contact_with_rigid_bars(
     // A round that found events moved particles (it needed 2 passes or more).
     let mut moved = sc.passes > 1;
     let mut rounds = 0;
+    let strained_before = rigid.contact_strained_steps;
     while moved {
         // Impact zones move particles with their own masses: hold the supports and ties
         // again, then the bar lengths.
@@ -322,16 +324,20 @@ fn contact_with_rigid_bars(
         moved = again.passes > 1;
         if moved {
             rounds += 1;
-            let (strain, _) = rigid.worst_strain(model, x1);
+            let (strain, bar) = rigid.worst_strain(model, x1);
             if strain <= model.opt.rigid_tolerance {
                 break;
             }
             if rounds == CONTACT_ROUNDS {
                 rigid.contact_strained_steps += 1;
                 rigid.contact_strain = rigid.contact_strain.max(strain);
+                rigid.contact_strained_run = (rigid.contact_strained_run.0 + 1, strain, bar);
                 break;
             }
         }
+    }
+    if rigid.contact_strained_steps == strained_before {
+        rigid.contact_strained_run = (0, 0.0, 0);
     }
     sc
 }

@@ -97,6 +97,10 @@ pub struct RigidBars {
     pub contact_strained_steps: u64,
     /// Largest relative bar length error such a step left, removed by the next projection.
     pub contact_strain: f64,
+    /// Such steps in a row up to the last one (0 if it ended with the bars within tolerance),
+    /// and the relative length error and bar of the last: the run stops once they persist
+    /// (`crate::run`, `CONTACT_STRAINED_STEPS`).
+    pub contact_strained_run: (u32, f64, u32),
 }
 
 impl RigidBars {
@@ -163,6 +167,7 @@ impl RigidBars {
             contact_projections: 0,
             contact_strained_steps: 0,
             contact_strain: 0.0,
+            contact_strained_run: (0, 0.0, 0),
         }
     }
 
