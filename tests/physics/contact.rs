@@ -536,8 +536,8 @@ fn three_loops_unfold_without_penetration_in_the_papers_regime() {
 /// coincident free edges, and fins' corners start a few µm from other panels' corners: while
 /// contact remembered which side of a panel each vertex belonged on, those corners passed each
 /// other where inside-or-beside was left to rounding, and 6 loops ended up to 1.8 rad from
-/// symmetric.
-fn larger_patterns_unfold_symmetric_without_penetration(loops: u32, every: u64) {
+/// symmetric. With `symmetric` false the D3 deviation is printed, not asserted.
+fn larger_patterns_unfold_without_penetration(loops: u32, every: u64, symmetric: bool) {
     for neutral in [60.0, 104.05, 120.0] {
         let u = unfold_papers_regime(loops, neutral, every);
         eprintln!(
@@ -547,18 +547,20 @@ fn larger_patterns_unfold_symmetric_without_penetration(loops: u32, every: u64) 
         assert!(u.frames >= 100, "{} frames checked", u.frames);
         assert!(u.events > 1000, "contact acted");
         assert_eq!(u.deepest, 0.0, "thetaN {neutral}: penetration {:e} m", u.deepest);
-        assert!(u.sym < 1e-6, "thetaN {neutral}: D3 deviation {:e} rad", u.sym);
+        if symmetric {
+            assert!(u.sym < 1e-6, "thetaN {neutral}: D3 deviation {:e} rad", u.sym);
+        }
     }
 }
 
 #[test]
 fn four_loops_unfold_without_penetration_in_the_papers_regime() {
-    larger_patterns_unfold_symmetric_without_penetration(4, 10);
+    larger_patterns_unfold_without_penetration(4, 10, true);
 }
 
 #[test]
 fn six_loops_unfold_without_penetration_in_the_papers_regime() {
-    larger_patterns_unfold_symmetric_without_penetration(6, 20);
+    larger_patterns_unfold_without_penetration(6, 20, true);
 }
 
 /// 8 loops in the paper's regime: no penetration on any checked frame. D3 symmetry is not
@@ -567,16 +569,7 @@ fn six_loops_unfold_without_penetration_in_the_papers_regime() {
 /// 399 of the 507 stay below 0.5 rad at 30 s, with contact or without (scratch run).
 #[test]
 fn eight_loops_unfold_without_penetration_in_the_papers_regime() {
-    for neutral in [60.0, 104.05, 120.0] {
-        let u = unfold_papers_regime(8, neutral, 25);
-        eprintln!(
-            "8 loops, thetaN {neutral}, paper's regime: {} frames, deepest {:.2e} m, {} contact events, D3 {:.2e} rad",
-            u.frames, u.deepest, u.events, u.sym
-        );
-        assert!(u.frames >= 100, "{} frames checked", u.frames);
-        assert!(u.events > 1000, "contact acted");
-        assert_eq!(u.deepest, 0.0, "thetaN {neutral}: penetration {:e} m", u.deepest);
-    }
+    larger_patterns_unfold_without_penetration(8, 25, false);
 }
 
 /// Smallest tracked crease angle seen over a run, rad.

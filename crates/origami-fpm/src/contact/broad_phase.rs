@@ -1,6 +1,6 @@
 //! Broad phase of the vertex–panel layer: parry BVHs over the panels' and the edges' swept
-//! boxes, loosened by the margin (the panels' by all of it, the edges' by half each), yield Verlet-style candidate lists (vertex–panel and
-//! edge–edge pairs) sorted by distance. Vertex–panel pairs come from a query per vertex;
+//! boxes, loosened by the margin (the panels' by all of it, the edges' by half each), yield
+//! Verlet-style candidate lists (vertex–panel and edge–edge pairs) sorted by distance. Vertex–panel pairs come from a query per vertex;
 //! edge–edge pairs from one traversal of the edge tree against itself (each pair once).
 //!
 //! The list is rebuilt only when some particle has moved more than `(margin − thickness)/2` since the last
@@ -229,6 +229,8 @@ impl CandidateList {
     fn build(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         let np = model.particles();
         self.travel.resize(np, 0.0);
+        // (particles) how far each moves over the step of the build, m.
+        let step: Vec<f64> = x0.iter().zip(x1).map(|(a, b)| (b - a).norm()).collect();
         let boxes: Vec<Aabb> = model
             .panel_nodes
             .iter()
@@ -256,8 +258,7 @@ impl CandidateList {
                 // margin plus its relative motion over this step cannot come within h before
                 // the next build (the step's motion counts: a step may move a particle by more
                 // than the rebuild threshold, and the next build is only at the next step).
-                let step = |p: u32| (x1[p as usize] - x0[p as usize]).norm();
-                let motion = (b - a).norm() + corners.iter().map(|&p| step(p)).fold(0.0, f64::max);
+                let motion = step[v] + corners.iter().map(|&p| step[p as usize]).fold(0.0, f64::max);
                 if distance > cm.margin + motion {
                     continue;
                 }
@@ -277,7 +278,7 @@ impl CandidateList {
                 .then(p.vertex.cmp(&q.vertex))
                 .then(p.panel.cmp(&q.panel))
         });
-        self.build_edges(model, cm, x0, x1);
+        self.build_edges(model, cm, x0, x1, &step);
         (self.vf_start, self.vf_of) = by_particle(np, self.candidates.iter().map(|c| c.particles(model)));
         (self.ee_start, self.ee_of) = by_particle(np, self.edge_candidates.iter().map(|c| c.particles(model)));
         self.anchor = x0.to_vec();
@@ -287,7 +288,15 @@ impl CandidateList {
         self.trigger.resize(np, f64::NEG_INFINITY);
     }
 
-    fn build_edges(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+    /// The edge–edge list for the step x0 → x1, whose particles move by `step` (m) over it.
+    fn build_edges(
+        &mut self,
+        model: &Model,
+        cm: &ContactModel,
+        x0: &[Vector3<f64>],
+        x1: &[Vector3<f64>],
+        step: &[f64],
+    ) {
         // Each edge's swept box grown by half the margin: two boxes overlap where the edges'
         // sweeps come within the margin along every axis. One traversal of the tree against
         // itself yields each such pair once.
@@ -306,14 +315,10 @@ impl CandidateList {
             .iter()
             .map(|e| span(e.iter().map(|&p| x0[p as usize])))
             .collect();
-        let step: Vec<f64> = model
+        let edge_step: Vec<f64> = model
             .bar_nodes
             .iter()
-            .map(|e| {
-                e.iter()
-                    .map(|&p| (x1[p as usize] - x0[p as usize]).norm())
-                    .fold(0.0, f64::max)
-            })
+            .map(|e| e.iter().map(|&p| step[p as usize]).fold(0.0, f64::max))
             .collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
         self.edge_candidates.clear();
@@ -329,7 +334,7 @@ impl CandidateList {
             // A pair farther apart at the start than the margin plus its motion over this
             // step cannot come within h before the next build (see `build`); the distance
             // between the start boxes bounds the segments' distance from below.
-            let reach = cm.margin + step[e as usize] + step[f as usize];
+            let reach = cm.margin + edge_step[e as usize] + edge_step[f as usize];
             let ((lo_p, hi_p), (lo_q, hi_q)) = (start[e as usize], start[f as usize]);
             let gap = (lo_q - hi_p).sup(&(lo_p - hi_q)).sup(&Vector3::zeros());
             if gap.norm() > reach {
