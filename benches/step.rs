@@ -1,9 +1,16 @@
 //! One FPM time step (forces, gather, central difference, contact, rigid-bar projection) of
-//! the Resch pattern, stepping on from the fully folded start: with physical masses at
-//! Δt = 5 µs (the ballistic, contact-heavy phase) without contact for 1, 3 and 8 loops (8 also
-//! on one core) and with contact for 4, 8 and 16 loops; and rigid bars in the paper's regime
-//! (masses ×4e4) at Δt = 20 ms for 3 and 8 loops, next to elastic bars there at 1 ms (8 loops
-//! also with contact: the contact-heavy first seconds of the paper's unfolding).
+//! the Resch pattern, as the mean over a fixed window of steps: each case steps from a
+//! snapshot taken at the window's start and goes back to it every `WINDOW` steps, so a sample
+//! measures the same phase of the unfolding however many iterations criterion runs (the cost
+//! of contact depends strongly on the phase). Windows:
+//! * with physical masses at Δt = 5 µs, 1 ms after the fully folded start (the ballistic,
+//!   contact-heavy phase): without contact for 1, 3 and 8 loops (8 also on one core), with
+//!   contact for 4, 8 and 16 loops;
+//! * in the paper's regime (masses ×4e4) from the start: rigid bars at Δt = 20 ms for 3 and 8
+//!   loops, elastic bars at 1 ms; and for 8 loops, elastic bars with and without contact at
+//!   t = 3 s (stacks opening, about 100 contact events per step) and at t = 20 s (the quiet
+//!   middle of the unfolding, no contact event).
+//!
 //! Targets: 8 loops ≤ 100 µs on 2 cores; contact ≤ +30% on 8 loops.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -50,25 +57,35 @@ fn resch(loops: u32, case: Case) -> Model {
     Model::build(&scene).expect("bench scene builds")
 }
 
+/// Steps per window: the snapshot is restored after this many.
+const WINDOW: u64 = 100;
+
 fn bench_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     let (off, auto) = (Case::Physical(ContactMode::Off), Case::Physical(ContactMode::Auto));
     let (elastic, rigid) = (Case::PaperElastic, Case::PaperRigid);
+    // (loops, threads (0: all), case, window start in steps): the physical-mass windows start
+    // at 1 ms (200 steps), past the release of the folded stacks in the first steps (one
+    // solve of ~18 000 contact rows, once per run); the paper-regime ones at 0, 3 s (stacks
+    // opening) and 20 s (quiet).
     let cases = [
-        (1, 0, off),
-        (3, 0, off),
-        (8, 0, off),
-        (8, 1, off),
-        (4, 0, auto),
-        (8, 0, auto),
-        (16, 0, auto),
-        (3, 0, elastic),
-        (3, 0, rigid),
-        (8, 0, elastic),
-        (8, 0, Case::PaperContact),
-        (8, 0, rigid),
+        (1, 0, off, 200),
+        (3, 0, off, 200),
+        (8, 0, off, 200),
+        (8, 1, off, 200),
+        (4, 0, auto, 200),
+        (8, 0, auto, 200),
+        (16, 0, auto, 200),
+        (3, 0, elastic, 0),
+        (3, 0, rigid, 0),
+        (8, 0, elastic, 0),
+        (8, 0, elastic, 3_000),
+        (8, 0, Case::PaperContact, 3_000),
+        (8, 0, elastic, 20_000),
+        (8, 0, Case::PaperContact, 20_000),
+        (8, 0, rigid, 0),
     ];
-    for (loops, threads, case) in cases {
+    for (loops, threads, case, from) in cases {
         let model = resch(loops, case);
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -81,20 +98,44 @@ fn bench_step(c: &mut Criterion) {
             Case::PaperContact => "paper-contact-1ms",
             Case::PaperRigid => "paper-rigid-20ms",
         };
-        let label = format!("{loops}-loop/{}-threads/{with}", pool.current_num_threads());
+        let at = match (from, case) {
+            (0, _) => String::new(),
+            (_, Case::Physical(_)) => format!("@{}ms", from / 200),
+            _ => format!("@{}s", from / 1000),
+        };
+        let label = format!("{loops}-loop/{}-threads/{with}{at}", pool.current_num_threads());
         group.throughput(Throughput::Elements((model.bars() + model.creases()) as u64));
         // Steps run inside the pool, as in `origami_fpm::run`: a parallel loop started from a
         // thread outside the pool would pay a cross-thread wake-up per loop.
-        let mut ws = pool.install(|| Workspace::new(&model));
-        let mut state = State::new(&model);
+        let snapshot = pool.install(|| {
+            let mut ws = Workspace::new(&model);
+            let mut state = State::new(&model);
+            for _ in 0..from {
+                step(&model, &mut state, &mut ws);
+            }
+            (state, ws)
+        });
+        let (mut state, mut ws) = snapshot.clone();
+        let mut done = 0u64;
         group.bench_function(BenchmarkId::from_parameter(label), |b| {
             b.iter_custom(|iters| {
                 pool.install(|| {
-                    let started = Instant::now();
-                    for _ in 0..iters {
-                        step(&model, &mut state, &mut ws);
+                    let mut elapsed = std::time::Duration::ZERO;
+                    let mut left = iters;
+                    while left > 0 {
+                        if done == WINDOW {
+                            (state, ws) = snapshot.clone();
+                            done = 0;
+                        }
+                        let n = left.min(WINDOW - done);
+                        let started = Instant::now();
+                        for _ in 0..n {
+                            step(&model, &mut state, &mut ws);
+                        }
+                        elapsed += started.elapsed();
+                        (left, done) = (left - n, done + n);
                     }
-                    started.elapsed()
+                    elapsed
                 })
             })
         });

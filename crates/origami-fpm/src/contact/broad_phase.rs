@@ -283,9 +283,19 @@ impl CandidateList {
         (self.ee_start, self.ee_of) = by_particle(np, self.edge_candidates.iter().map(|c| c.particles(model)));
         self.anchor = x0.to_vec();
         self.builds += 1;
-        // Every pair is new (its bound at its build distance): every particle fires.
+        // Every pair's bound is its distance at the build: the triggers follow from them, so
+        // the next pass visits only the pairs of particles that travel far enough to matter.
         self.trigger.clear();
-        self.trigger.resize(np, f64::NEG_INFINITY);
+        self.trigger.resize(np, f64::INFINITY);
+        let near = cm.thickness;
+        for i in 0..self.candidates.len() {
+            let c = self.candidates[i];
+            self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+        }
+        for i in 0..self.edge_candidates.len() {
+            let c = self.edge_candidates[i];
+            self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+        }
     }
 
     /// The edge–edge list for the step x0 → x1, whose particles move by `step` (m) over it.
