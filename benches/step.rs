@@ -2,13 +2,14 @@
 //! the Resch pattern, as the mean over a fixed window of steps: each case steps from a
 //! snapshot taken at the window's start and goes back to it every `WINDOW` steps, so a sample
 //! measures the same phase of the unfolding however many iterations criterion runs (the cost
-//! of contact depends strongly on the phase). Windows:
-//! * with physical masses at Δt = 5 µs, 1 ms after the fully folded start (the ballistic,
+//! of contact depends strongly on the phase, and a window this long holds a share of the
+//! candidate-list rebuilds close to the run's). Windows:
+//! * with physical masses at Δt = 5 µs, from 1 to 6 ms after the fully folded start (the ballistic,
 //!   contact-heavy phase): without contact for 1, 3 and 8 loops (8 also on one core), with
 //!   contact for 4, 8 and 16 loops;
 //! * in the paper's regime (masses ×4e4) from the start: rigid bars at Δt = 20 ms for 3 and 8
-//!   loops, elastic bars at 1 ms; and for 8 loops, elastic bars with and without contact at
-//!   t = 3 s (stacks opening, about 100 contact events per step) and at t = 20 s (the quiet
+//!   loops, elastic bars at 1 ms; and for 8 loops, elastic bars with and without contact for 1 s from
+//!   t = 3 s (stacks opening, about 100 contact events per step) and from t = 20 s (the quiet
 //!   middle of the unfolding, no contact event).
 //!
 //! Targets: 8 loops ≤ 100 µs on 2 cores; contact ≤ +30% on 8 loops.
@@ -58,16 +59,16 @@ fn resch(loops: u32, case: Case) -> Model {
 }
 
 /// Steps per window: the snapshot is restored after this many.
-const WINDOW: u64 = 100;
+const WINDOW: u64 = 1000;
 
 fn bench_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     let (off, auto) = (Case::Physical(ContactMode::Off), Case::Physical(ContactMode::Auto));
     let (elastic, rigid) = (Case::PaperElastic, Case::PaperRigid);
-    // (loops, threads (0: all), case, window start in steps): the physical-mass windows start
-    // at 1 ms (200 steps), past the release of the folded stacks in the first steps (one
-    // solve of ~18 000 contact rows, once per run); the paper-regime ones at 0, 3 s (stacks
-    // opening) and 20 s (quiet).
+    // (loops, threads (0: all), case, window start in steps): the physical-mass windows run
+    // from 1 to 6 ms, past the release of the folded stacks in the first steps (one solve of
+    // ~18 000 contact rows, once per run); the paper-regime ones from 0, 3 s (stacks opening)
+    // and 20 s (quiet), for 1 s (20 s with rigid bars).
     let cases = [
         (1, 0, off, 200),
         (3, 0, off, 200),

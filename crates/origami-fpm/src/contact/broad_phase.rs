@@ -15,6 +15,7 @@ use crate::model::Model;
 use nalgebra::{Point3, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
+use rayon::prelude::*;
 
 /// A vertex–panel pair that may come into contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,7 +109,14 @@ pub struct CandidateList {
     pub ee_start: Vec<u32>,
     /// Edge–edge candidate ids by particle (the four ends).
     pub ee_of: Vec<u32>,
+    /// Whether its per-particle passes run on the rayon pool (more than one thread, a large
+    /// model): a serial pass between the force loops costs its own time and, on two threads,
+    /// about as much again in the idle worker's wake-up.
+    pub parallel: bool,
 }
+
+/// Fewest particles a task of a parallel per-particle pass takes.
+pub const PARTICLES_PER_TASK: usize = 256;
 
 /// The smallest box holding `points`: (lower, upper) corners, m.
 fn span(points: impl Iterator<Item = Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
@@ -202,8 +210,12 @@ impl CandidateList {
 
     /// Adds each particle's travel from x0 to x1, m.
     pub fn add_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
-        for ((t, a), b) in self.travel.iter_mut().zip(x0).zip(x1) {
-            *t += (b - a).norm();
+        let add = |(p, t): (usize, &mut f64)| *t += (x1[p] - x0[p]).norm();
+        if self.parallel {
+            let travel = self.travel.par_iter_mut().with_min_len(PARTICLES_PER_TASK);
+            travel.enumerate().for_each(add);
+        } else {
+            self.travel.iter_mut().enumerate().for_each(add);
         }
     }
 
@@ -211,12 +223,18 @@ impl CandidateList {
     /// the build position: the straight path between them stays within it); returns the largest.
     fn update_reach(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
         self.reach.resize(x1.len(), 0.0);
-        let mut largest: f64 = 0.0;
-        for (((r, a), b), c) in self.reach.iter_mut().zip(&self.anchor).zip(x1).zip(x0) {
-            *r = (b - a).norm().max((c - a).norm());
-            largest = largest.max(*r);
+        let anchor = &self.anchor;
+        let reach = |(p, r): (usize, &mut f64)| {
+            *r = (x1[p] - anchor[p]).norm().max((x0[p] - anchor[p]).norm());
+            *r
+        };
+        // (The largest of the same values in any grouping: the same on any number of threads.)
+        if self.parallel {
+            let r = self.reach.par_iter_mut().with_min_len(PARTICLES_PER_TASK);
+            r.enumerate().map(reach).reduce(|| 0.0, f64::max)
+        } else {
+            self.reach.iter_mut().enumerate().map(reach).fold(0.0, f64::max)
         }
-        largest
     }
 
     /// Updates the reach of particle p after a contact correction moved it to `x`. The reach

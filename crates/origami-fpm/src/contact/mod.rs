@@ -252,6 +252,10 @@ impl ContactWorkspace {
             corrected: vec![0.0; model.particles()],
             released: usize::MAX,
             zones: impact_zones::Zones::new(model.particles()),
+            list: CandidateList {
+                parallel: crate::forces::runs_parallel(model),
+                ..Default::default()
+            },
             ..Default::default()
         }
     }
@@ -571,11 +575,19 @@ impl ContactWorkspace {
     fn fire(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         let list = &mut self.list;
         self.fired.clear();
-        for (p, (a, b)) in x0.iter().zip(x1).enumerate() {
-            if self.exhaustive || list.travel[p] + (b - a).norm() >= list.trigger[p] {
-                list.trigger[p] = f64::INFINITY;
-                self.fired.push(p as u32);
-            }
+        let (travel, trigger, all) = (&list.travel, &list.trigger, self.exhaustive);
+        let fires = |p: usize| (all || travel[p] + (x1[p] - x0[p]).norm() >= trigger[p]).then_some(p as u32);
+        if list.parallel {
+            use rayon::prelude::*;
+            let particles = (0..x1.len())
+                .into_par_iter()
+                .with_min_len(broad_phase::PARTICLES_PER_TASK);
+            self.fired.par_extend(particles.filter_map(fires));
+        } else {
+            self.fired.extend((0..x1.len()).filter_map(fires));
+        }
+        for &p in &self.fired {
+            list.trigger[p as usize] = f64::INFINITY;
         }
         let (vf, ee) = (list.candidates.len(), list.edge_candidates.len());
         collect_in_order(
@@ -655,13 +667,14 @@ fn detect_hinges(
     cw: &ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
-    for (c, &t) in theta0.iter().enumerate() {
+    let closed = |c: usize| {
+        let t = theta0[c];
         let near_zero = t < FRAC_PI_2;
         if !near_zero && t <= TAU - FRAC_PI_2 {
-            continue;
+            return None;
         }
         if !cw.check(&model.crease_nodes[c].map(|p| p as usize)) {
-            continue;
+            return None;
         }
         let (gap, facing) = hinge_gap(model, c, x1);
         let crossed = if near_zero {
@@ -669,9 +682,16 @@ fn detect_hinges(
         } else {
             gap > cm.tolerance
         };
-        if crossed && facing {
-            events.push(Event::Hinge(c as u32));
-        }
+        (crossed && facing).then_some(Event::Hinge(c as u32))
+    };
+    if cw.list.parallel {
+        use rayon::prelude::*;
+        let creases = (0..theta0.len())
+            .into_par_iter()
+            .with_min_len(broad_phase::PARTICLES_PER_TASK);
+        events.par_extend(creases.filter_map(closed));
+    } else {
+        events.extend((0..theta0.len()).filter_map(closed));
     }
 }
 

@@ -40,17 +40,22 @@ pub struct Workspace {
     pub ramp_old: Vec<f64>,
 }
 
+/// Whether the element and particle loops of `model` run on the rayon pool: more than one
+/// thread, and enough elements that a parallel loop pays for its start.
+pub fn runs_parallel(model: &Model) -> bool {
+    rayon::current_num_threads() > 1 && model.bars() + model.creases() >= 4 * CHUNK
+}
+
 impl Workspace {
     /// Buffers sized for `model`; `parallel` is decided once from its size and the pool.
     pub fn new(model: &Model) -> Workspace {
-        let elements = model.bars() + model.creases();
         Workspace {
             slot_force: vec![Vector3::zeros(); model.slots()],
             bar_energy: vec![0.0; model.bars()],
             crease_energy: vec![0.0; model.creases()],
             next_position: vec![Vector3::zeros(); model.particles()],
             chunk_power: vec![0.0; model.particles().div_ceil(CHUNK)],
-            parallel: rayon::current_num_threads() > 1 && elements >= 4 * CHUNK,
+            parallel: runs_parallel(model),
             contact: model
                 .contact
                 .as_ref()

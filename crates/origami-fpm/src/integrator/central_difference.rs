@@ -189,7 +189,15 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
 
     // 4. Contact: remove penetrations from the prediction (skipped for a non-finite one,
     //    which the run loop reports as an instability).
-    let finite = || ws.next_position.iter().all(|x| x.iter().all(|c| c.is_finite()));
+    let parallel = ws.parallel;
+    let finite = || {
+        let ok = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
+        if parallel {
+            ws.next_position.par_iter().with_min_len(CHUNK).all(ok)
+        } else {
+            ws.next_position.iter().all(ok)
+        }
+    };
     let contact = match (&model.contact, ws.contact.as_mut()) {
         (Some(cm), Some(cw)) if finite() => {
             let (x0, x1) = (&state.position, &mut ws.next_position);
@@ -233,12 +241,7 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     let mut contact_power = 0.0;
     if !final_prediction {
         let next = &ws.next_position;
-        for (c, (vel, power)) in state
-            .velocity
-            .chunks_mut(CHUNK)
-            .zip(ws.chunk_power.iter_mut())
-            .enumerate()
-        {
+        let velocities = |(c, (vel, power)): (usize, (&mut [Vector3<f64>], &mut f64))| {
             let mut p_sum = 0.0;
             for (o, v) in vel.iter_mut().enumerate() {
                 let p = c * CHUNK + o;
@@ -246,6 +249,16 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
                 p_sum += mu * model.particle_mass[p] * v.norm_squared();
             }
             *power = p_sum;
+        };
+        if parallel {
+            let chunks = state.velocity.par_chunks_mut(CHUNK);
+            chunks
+                .zip(ws.chunk_power.par_iter_mut())
+                .enumerate()
+                .for_each(velocities);
+        } else {
+            let chunks = state.velocity.chunks_mut(CHUNK);
+            chunks.zip(ws.chunk_power.iter_mut()).enumerate().for_each(velocities);
         }
     }
     if let Some(cw) = contact {
