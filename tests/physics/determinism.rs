@@ -10,7 +10,7 @@ fn one_and_two_threads_agree_to_the_bit() {
 }
 
 /// With contact, whose per-particle and per-crease passes also run on the pool: 8 loops, the
-/// first 600 steps of the ballistic unfolding (the release of the folded stacks, about 40 000
+/// first 600 steps of the ballistic unfolding (the release of the folded stacks, about 72 000
 /// events).
 #[test]
 fn one_and_two_threads_agree_to_the_bit_with_contact() {

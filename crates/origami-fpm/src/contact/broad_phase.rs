@@ -198,7 +198,12 @@ impl CandidateList {
     /// Records `distance` (m) as a pair's lower bound at the start of this step and lowers its
     /// particles' triggers to match.
     pub fn refer(&mut self, particles: [usize; 4], distance: f64, thickness: f64) -> Bound {
-        let share = 0.5 * (distance - thickness);
+        // (A NaN distance, of a degenerate feature, fires its particles every step.)
+        let share = if distance.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            0.5 * (distance - thickness)
+        };
         for &p in &particles {
             self.trigger[p] = self.trigger[p].min(self.travel[p] + share);
         }
