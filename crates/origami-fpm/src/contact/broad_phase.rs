@@ -115,8 +115,8 @@ pub struct CandidateList {
     pub parallel: bool,
 }
 
-/// Fewest particles a task of a parallel per-particle pass takes.
-pub const PARTICLES_PER_TASK: usize = 256;
+/// Fewest items (particles, creases) a task of contact's parallel per-item passes takes.
+pub const ITEMS_PER_TASK: usize = 256;
 
 /// The smallest box holding `points`: (lower, upper) corners, m.
 fn span(points: impl Iterator<Item = Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
@@ -217,7 +217,7 @@ impl CandidateList {
     pub fn add_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         let add = |(p, t): (usize, &mut f64)| *t += (x1[p] - x0[p]).norm();
         if self.parallel {
-            let travel = self.travel.par_iter_mut().with_min_len(PARTICLES_PER_TASK);
+            let travel = self.travel.par_iter_mut().with_min_len(ITEMS_PER_TASK);
             travel.enumerate().for_each(add);
         } else {
             self.travel.iter_mut().enumerate().for_each(add);
@@ -235,7 +235,7 @@ impl CandidateList {
         };
         // (The largest of the same values in any grouping: the same on any number of threads.)
         if self.parallel {
-            let r = self.reach.par_iter_mut().with_min_len(PARTICLES_PER_TASK);
+            let r = self.reach.par_iter_mut().with_min_len(ITEMS_PER_TASK);
             r.enumerate().map(reach).reduce(|| 0.0, f64::max)
         } else {
             self.reach.iter_mut().enumerate().map(reach).fold(0.0, f64::max)

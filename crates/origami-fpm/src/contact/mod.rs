@@ -283,6 +283,12 @@ impl ContactWorkspace {
         }
     }
 
+    /// Whether contact's per-particle and per-crease passes run on the rayon pool (set with the
+    /// candidate list's, from `forces::runs_parallel`).
+    fn parallel(&self) -> bool {
+        self.list.parallel
+    }
+
     /// The particle whose row entry stands for particle p (the first of its held tie group).
     pub(super) fn group_first(&self, p: u32) -> u32 {
         self.group_first[p as usize]
@@ -579,9 +585,7 @@ impl ContactWorkspace {
         let fires = |p: usize| (all || travel[p] + (x1[p] - x0[p]).norm() >= trigger[p]).then_some(p as u32);
         if list.parallel {
             use rayon::prelude::*;
-            let particles = (0..x1.len())
-                .into_par_iter()
-                .with_min_len(broad_phase::PARTICLES_PER_TASK);
+            let particles = (0..x1.len()).into_par_iter().with_min_len(broad_phase::ITEMS_PER_TASK);
             self.fired.par_extend(particles.filter_map(fires));
         } else {
             self.fired.extend((0..x1.len()).filter_map(fires));
@@ -684,11 +688,11 @@ fn detect_hinges(
         };
         (crossed && facing).then_some(Event::Hinge(c as u32))
     };
-    if cw.list.parallel {
+    if cw.parallel() {
         use rayon::prelude::*;
         let creases = (0..theta0.len())
             .into_par_iter()
-            .with_min_len(broad_phase::PARTICLES_PER_TASK);
+            .with_min_len(broad_phase::ITEMS_PER_TASK);
         events.par_extend(creases.filter_map(closed));
     } else {
         events.extend((0..theta0.len()).filter_map(closed));
