@@ -187,14 +187,6 @@ impl CandidateList {
         particles.iter().map(|&p| self.travel[p]).sum()
     }
 
-    /// A bound at `distance` (m) for a pair of `particles` found now (a list build).
-    fn exact(&self, particles: [u32; 4], distance: f64) -> Bound {
-        Bound {
-            distance,
-            travel: self.travel_of(particles.map(|p| p as usize)),
-        }
-    }
-
     /// Records `distance` (m) as a pair's lower bound at the start of this step and lowers its
     /// particles' triggers to match.
     pub fn refer(&mut self, particles: [usize; 4], distance: f64, thickness: f64) -> Bound {
@@ -285,14 +277,13 @@ impl CandidateList {
                 if distance > cm.margin + motion {
                     continue;
                 }
-                let mut cand = Candidate {
+                // (Its bound is set with the triggers, once the list is complete.)
+                self.candidates.push(Candidate {
                     vertex: v as u32,
                     panel,
                     distance,
                     bound: Bound::default(),
-                };
-                cand.bound = self.exact(cand.particles(model), cand.distance);
-                self.candidates.push(cand);
+                });
             }
         }
         self.candidates.sort_by(|p, q| {
@@ -306,18 +297,18 @@ impl CandidateList {
         (self.ee_start, self.ee_of) = by_particle(np, self.edge_candidates.iter().map(|c| c.particles(model)));
         self.anchor = x0.to_vec();
         self.builds += 1;
-        // Every pair's bound is its distance at the build: the triggers follow from them, so
-        // the next pass visits only the pairs of particles that travel far enough to matter.
+        // Every pair's bound is its distance at the build, and the triggers follow from them,
+        // so the next pass visits only the pairs of particles that travel far enough to matter.
         self.trigger.clear();
         self.trigger.resize(np, f64::INFINITY);
         let near = cm.thickness;
         for i in 0..self.candidates.len() {
             let c = self.candidates[i];
-            self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+            self.candidates[i].bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
         }
         for i in 0..self.edge_candidates.len() {
             let c = self.edge_candidates[i];
-            self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+            self.edge_candidates[i].bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
         }
     }
 
@@ -356,7 +347,6 @@ impl CandidateList {
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
         self.edge_candidates.clear();
         let list = &mut self.edge_candidates;
-        let travel = &self.travel;
         let rep = |v: u32| cm.tie_rep[v as usize];
         let mut visit = |a: u32, b: u32| {
             let (e, f) = (a.min(b), a.max(b));
@@ -379,14 +369,11 @@ impl CandidateList {
             if distance > reach {
                 return;
             }
-            let particles = [p[0], p[1], q[0], q[1]];
+            // (Its bound is set with the triggers, in `build`.)
             list.push(EdgeCandidate {
                 edges: [e, f],
                 distance,
-                bound: Bound {
-                    distance,
-                    travel: particles.iter().map(|&v| travel[v as usize]).sum(),
-                },
+                bound: Bound::default(),
             });
         };
         bvh.traverse_bvtt_single_tree::<false>(&mut BvhWorkspace::default(), &mut visit);

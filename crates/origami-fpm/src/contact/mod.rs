@@ -579,11 +579,12 @@ impl ContactWorkspace {
     /// in the same order whichever pairs the triggers leave out). Their triggers are reset; the
     /// first pass lowers them again from every pair it visits.
     fn fire(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        let parallel = self.parallel();
         let list = &mut self.list;
         self.fired.clear();
         let (travel, trigger, all) = (&list.travel, &list.trigger, self.exhaustive);
         let fires = |p: usize| (all || travel[p] + (x1[p] - x0[p]).norm() >= trigger[p]).then_some(p as u32);
-        if list.parallel {
+        if parallel {
             use rayon::prelude::*;
             let particles = (0..x1.len()).into_par_iter().with_min_len(broad_phase::ITEMS_PER_TASK);
             self.fired.par_extend(particles.filter_map(fires));
