@@ -9,8 +9,9 @@
 //!   contact for 4, 8 and 16 loops;
 //! * in the paper's regime (masses ×4e4) from the start: rigid bars at Δt = 20 ms for 3 and 8
 //!   loops, elastic bars at 1 ms; and for 8 loops, elastic bars with and without contact for 1 s from
-//!   t = 3 s (stacks opening, about 100 contact events per step) and from t = 20 s (the quiet
-//!   middle of the unfolding, no contact event).
+//!   t = 3 s (stacks opening, about 100 contact events per step), from t = 20 s (the quiet
+//!   middle of the unfolding, no contact event) and from t = 48 s (late, a few contacts
+//!   resting every step: 6 events per step in 2 passes).
 //!
 //! Targets: 8 loops ≤ 100 µs on 2 cores; contact ≤ +30% on 8 loops.
 
@@ -68,7 +69,7 @@ fn bench_step(c: &mut Criterion) {
     // (loops, threads (0: all), case, window start in steps): the physical-mass windows run
     // from 1 to 6 ms, past the release of the folded stacks in the first steps (one solve of
     // ~18 000 contact rows, once per run); the paper-regime ones from 0, 3 s (stacks opening)
-    // and 20 s (quiet), for 1 s (20 s with rigid bars).
+    // 20 s (quiet) and 48 s (resting contacts), for 1 s (20 s with rigid bars).
     let cases = [
         (1, 0, off, 200),
         (3, 0, off, 200),
@@ -84,6 +85,8 @@ fn bench_step(c: &mut Criterion) {
         (8, 0, Case::PaperContact, 3_000),
         (8, 0, elastic, 20_000),
         (8, 0, Case::PaperContact, 20_000),
+        (8, 0, elastic, 48_000),
+        (8, 0, Case::PaperContact, 48_000),
         (8, 0, rigid, 0),
     ];
     for (loops, threads, case, from) in cases {

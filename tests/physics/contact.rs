@@ -719,8 +719,9 @@ fn auto_follows_its_rule() {
 }
 
 /// The triggers only skip pairs that provably stay h apart: visiting every pair in every first
-/// pass gives bitwise the same trajectory (4 loops at 104.05°, physical masses, 2000 steps of
-/// the contact-heavy start).
+/// pass, and in later passes every pair of a moved particle not found clear (no trigger slack),
+/// gives bitwise the same trajectory (4 loops at 104.05°, physical masses, 2000 steps of the
+/// contact-heavy start, with pairs in both trigger tiers).
 #[test]
 fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
     use origami_fpm::forces::Workspace;
@@ -733,12 +734,28 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
         let mut ws = Workspace::new(&model);
         ws.contact.as_mut().unwrap().exhaustive = exhaustive;
         let mut state = State::new(&model);
+        // The most vertex–panel and edge–edge pairs seen in the near and in the far tier.
+        let mut tiers = [[0usize; 2]; 2];
         for _ in 0..2000 {
             step(&model, &mut state, &mut ws);
+            let list = &ws.contact.as_ref().unwrap().list;
+            let far = [
+                list.candidates.iter().filter(|c| c.bound.far).count(),
+                list.edge_candidates.iter().filter(|c| c.bound.far).count(),
+            ];
+            let len = [list.candidates.len(), list.edge_candidates.len()];
+            for kind in 0..2 {
+                tiers[kind][0] = tiers[kind][0].max(len[kind] - far[kind]);
+                tiers[kind][1] = tiers[kind][1].max(far[kind]);
+            }
         }
-        state
+        (state, tiers)
     };
-    let (gated, all) = (go(false), go(true));
+    let ((gated, tiers), (all, _)) = (go(false), go(true));
+    assert!(
+        tiers.iter().flatten().all(|&n| n > 100),
+        "most near and far pairs (vertex-panel, edge-edge): {tiers:?}"
+    );
     assert!(gated.contact_events > 1000, "{} events", gated.contact_events);
     assert_eq!(gated.contact_events, all.contact_events);
     assert_eq!(gated.contact_passes, all.contact_passes);

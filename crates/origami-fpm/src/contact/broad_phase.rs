@@ -47,6 +47,10 @@ pub struct Bound {
     pub distance: f64,
     /// Sum of the pair's particles' `CandidateList::travel` when it held, m.
     pub travel: f64,
+    /// Whether the pair is in the far tier (its trigger share at least
+    /// `CandidateList::far_share`): it lowers its particles' far triggers, and is visited
+    /// only when one of them reaches its far trigger.
+    pub far: bool,
 }
 
 impl Bound {
@@ -93,14 +97,21 @@ pub struct CandidateList {
     /// (particles) path length travelled, summed over the steps (start to end of each), m:
     /// it bounds how far a particle can have come toward any feature since a pair's bound.
     pub travel: Vec<f64>,
-    /// (particles) travel at which one of a particle's pairs may come within the thickness:
-    /// at most `travel` (when the pair's bound was taken) + (bound − thickness)/2 over its
-    /// pairs. A pair's features move relative to each other by at most the largest travel on
-    /// one side plus the largest on the other, so a step whose travel (start, plus the
-    /// predicted motion) stays below the trigger for all four particles of a pair cannot bring
-    /// that pair within the thickness: the first pass of a step visits only the pairs of the
-    /// particles that reach their trigger.
-    pub trigger: Vec<f64>,
+    /// (2 tiers × particles) travel at which one of a particle's pairs of that tier (near, far:
+    /// `Bound::far`) may come within the thickness: at most `travel` (when the pair's bound
+    /// was taken) + (bound − thickness)/2 over them. A pair's features move relative to each
+    /// other by at most the largest travel on one side plus the largest on the other, so a
+    /// step whose travel (start, plus the predicted motion) stays below the trigger for all
+    /// four particles of a pair cannot bring that pair within the thickness: the first pass of
+    /// a step visits only the pairs of the tier whose trigger a particle reached. The tiers
+    /// keep a particle resting on one feature (its near trigger reached every step) from
+    /// revisiting all its other, farther pairs every step.
+    pub trigger: [Vec<f64>; 2],
+    /// (particles) `travel` plus the step's predicted motion, m, as the triggers were checked
+    /// against it at the start of the step's first pass.
+    pub now: Vec<f64>,
+    /// Trigger share (m) from which a pair is in the far tier: `FAR_SHARE` of the margin.
+    pub far_share: f64,
     /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
     pub vf_start: Vec<u32>,
     /// Vertex–panel candidate ids by particle (vertex and panel corners).
@@ -117,6 +128,9 @@ pub struct CandidateList {
 
 /// Fewest items (particles, creases) a task of contact's parallel per-item passes takes.
 pub const ITEMS_PER_TASK: usize = 256;
+
+/// Fraction of the margin from which a pair's trigger share puts it in the far tier.
+pub const FAR_SHARE: f64 = 1.0 / 128.0;
 
 /// The smallest box holding `points`: (lower, upper) corners, m.
 fn span(points: impl Iterator<Item = Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
@@ -187,8 +201,8 @@ impl CandidateList {
         particles.iter().map(|&p| self.travel[p]).sum()
     }
 
-    /// Records `distance` (m) as a pair's lower bound at the start of this step and lowers its
-    /// particles' triggers to match.
+    /// Records `distance` (m) as a pair's lower bound at the start of this step, puts it in
+    /// its tier, and lowers its particles' triggers of that tier to match.
     pub fn refer(&mut self, particles: [usize; 4], distance: f64, thickness: f64) -> Bound {
         // (A NaN distance, of a degenerate feature, fires its particles every step.)
         let share = if distance.is_nan() {
@@ -196,13 +210,30 @@ impl CandidateList {
         } else {
             0.5 * (distance - thickness)
         };
+        let far = share >= self.far_share;
+        let trigger = &mut self.trigger[far as usize];
         for &p in &particles {
-            self.trigger[p] = self.trigger[p].min(self.travel[p] + share);
+            trigger[p] = trigger[p].min(self.travel[p] + share);
         }
         Bound {
             distance,
             travel: self.travel_of(particles),
+            far,
         }
+    }
+
+    /// How far corrections may move a pair of this tier with these particles (summed, m)
+    /// before it can come within the thickness this step: twice the least margin by which a
+    /// particle's `now` stays below its trigger. (Each particle's motion since the pair's bound
+    /// is then below its share by that margin, so the features stay that much farther apart
+    /// than the thickness; negative if a particle reached its trigger.)
+    pub fn slack(&self, particles: [usize; 4], far: bool) -> f64 {
+        let trigger = &self.trigger[far as usize];
+        let least = particles
+            .iter()
+            .map(|&p| trigger[p] - self.now[p])
+            .fold(f64::INFINITY, f64::min);
+        2.0 * least
     }
 
     /// Adds each particle's travel from x0 to x1, m.
@@ -299,8 +330,11 @@ impl CandidateList {
         self.builds += 1;
         // Every pair's bound is its distance at the build, and the triggers follow from them,
         // so the next pass visits only the pairs of particles that travel far enough to matter.
-        self.trigger.clear();
-        self.trigger.resize(np, f64::INFINITY);
+        self.far_share = FAR_SHARE * cm.margin;
+        for trigger in &mut self.trigger {
+            trigger.clear();
+            trigger.resize(np, f64::INFINITY);
+        }
         let near = cm.thickness;
         for i in 0..self.candidates.len() {
             let c = self.candidates[i];

@@ -8,9 +8,11 @@
 //!   panel and edge boxes builds Verlet-style candidate lists (pairs closer than `margin`),
 //!   rebuilt only when some particle has moved `(margin − h)/2` since (checked at the start
 //!   of a step and after each pass's corrections). Each pair's distance
-//!   bound and each particle's trigger (`broad_phase::CandidateList::trigger`) let the first
-//!   pass of a step visit only the pairs of particles that travelled far enough to matter; those
-//!   get the exact swept narrow phase of [`narrow_phase`].
+//!   bound and each particle's triggers (`broad_phase::CandidateList::trigger`, one for its
+//!   near pairs and one for its far ones) let the first pass of a step visit only the pairs
+//!   of particles that travelled far enough to matter, and the triggers' slack lets later
+//!   passes skip the pairs the first left out; those visited get the exact swept narrow phase
+//!   of [`narrow_phase`].
 //!
 //! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
 //! 1e-6 of the shortest bar): a pair is an event when it comes closer than h during the step
@@ -98,6 +100,11 @@ pub struct ContactModel {
     pub slack: f64,
     /// (creases) panel holding (i, j, k) and panel holding (l, k, j).
     pub crease_panels: Vec<[u32; 2]>,
+    /// (particles + 1) CSR offsets into `creases_of`.
+    pub creases_start: Vec<u32>,
+    /// The creases each particle is a node of, in increasing order: a later pass of a step
+    /// re-checks only the hinges of the particles the pass before moved.
+    pub creases_of: Vec<u32>,
     /// (particles + 1) CSR offsets into `excluded`.
     pub excluded_start: Vec<u32>,
     /// Panels never paired with each particle in layer (b): its own panels and the panels it
@@ -128,8 +135,9 @@ pub struct StepContact {
 /// Scratch and history of the contact solver, owned by the stepper.
 #[derive(Clone, Debug, Default)]
 pub struct ContactWorkspace {
-    /// Visit every pair in the first pass of each step, ignoring the triggers (slower; the
-    /// result must be bitwise the same, which a test checks).
+    /// Visit every pair in the first pass of each step, ignoring the triggers, and in later
+    /// passes every pair of a moved particle that the first did not find clear, ignoring the
+    /// triggers' slack (slower; the result must be bitwise the same, which a test checks).
     pub exhaustive: bool,
     /// Layer (b) candidates.
     pub list: CandidateList,
@@ -179,10 +187,13 @@ pub struct ContactWorkspace {
     /// that reached their trigger (sorted), in later ones those of the particles the last pass
     /// moved.
     ids: Vec<u32>,
+    /// Creases to check in a later pass (those of the particles the last pass moved), sorted.
+    crease_ids: Vec<u32>,
     /// Edge–edge candidate ids of the particles that reached their trigger, sorted.
     edge_ids: Vec<u32>,
-    /// Particles that reached their trigger this step.
-    fired: Vec<u32>,
+    /// Particles that reached a trigger this step, with the tiers they reached (bit 0 near,
+    /// bit 1 far).
+    fired: Vec<(u32, u8)>,
     /// Generation stamps per candidate id, to collect each once.
     stamp: (u32, Vec<u32>),
     /// A bit per candidate id, to collect the first pass's candidates in id order.
@@ -544,11 +555,6 @@ impl ContactWorkspace {
         self.corrected_list.clear();
     }
 
-    /// Whether a pair with these particles must be checked in this pass.
-    fn check(&self, particles: &[usize]) -> bool {
-        self.all || particles.iter().any(|&p| self.dirty[p])
-    }
-
     /// Starts a detection pass: the first of a step checks every pair, later ones only the
     /// pairs with a particle the previous pass moved.
     fn start_pass(&mut self, first: bool) {
@@ -574,55 +580,66 @@ impl ContactWorkspace {
 }
 
 impl ContactWorkspace {
-    /// The particles whose travel over the step x0 → x1 (predicted) reaches their trigger, and
-    /// their candidates, in id order (the order of the full list, so the events of a pass come
-    /// in the same order whichever pairs the triggers leave out). Their triggers are reset; the
-    /// first pass lowers them again from every pair it visits.
+    /// The particles whose travel over the step x0 → x1 (predicted) reaches a trigger, and
+    /// their candidates of the tiers reached, in id order (the order of the full list, so the
+    /// events of a pass come in the same order whichever pairs the triggers leave out). Those
+    /// triggers are reset; the first pass lowers them again from every pair it visits. Records
+    /// each particle's `now` for the later passes' `CandidateList::slack`.
     fn fire(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         let parallel = self.parallel();
         let list = &mut self.list;
         self.fired.clear();
-        let (travel, trigger, all) = (&list.travel, &list.trigger, self.exhaustive);
-        let fires = |p: usize| (all || travel[p] + (x1[p] - x0[p]).norm() >= trigger[p]).then_some(p as u32);
+        list.now.resize(x1.len(), 0.0);
+        let (travel, [near, far], all) = (&list.travel, &list.trigger, self.exhaustive);
+        let fires = |(p, now): (usize, &mut f64)| {
+            *now = travel[p] + (x1[p] - x0[p]).norm();
+            let tiers = (all || *now >= near[p]) as u8 | ((all || *now >= far[p]) as u8) << 1;
+            (tiers != 0).then_some((p as u32, tiers))
+        };
         if parallel {
             use rayon::prelude::*;
-            let particles = (0..x1.len()).into_par_iter().with_min_len(broad_phase::ITEMS_PER_TASK);
-            self.fired.par_extend(particles.filter_map(fires));
+            let particles = list.now.par_iter_mut().with_min_len(broad_phase::ITEMS_PER_TASK);
+            self.fired.par_extend(particles.enumerate().filter_map(fires));
         } else {
-            self.fired.extend((0..x1.len()).filter_map(fires));
+            self.fired.extend(list.now.iter_mut().enumerate().filter_map(fires));
         }
-        for &p in &self.fired {
-            list.trigger[p as usize] = f64::INFINITY;
+        for &(p, tiers) in &self.fired {
+            for (tier, trigger) in list.trigger.iter_mut().enumerate() {
+                if tiers >> tier & 1 == 1 {
+                    trigger[p as usize] = f64::INFINITY;
+                }
+            }
         }
-        let (vf, ee) = (list.candidates.len(), list.edge_candidates.len());
+        let (vf, ee) = (&list.candidates, &list.edge_candidates);
+        let far_vf = |k: u32| vf[k as usize].bound.far;
+        let vf_csr = (&list.vf_start[..], &list.vf_of[..], vf.len(), far_vf);
+        collect_in_order(&self.fired, vf_csr, &mut self.bits, &mut self.ids);
+        let far_ee = |k: u32| ee[k as usize].bound.far;
         collect_in_order(
             &self.fired,
-            (&list.vf_start, &list.vf_of, vf),
-            &mut self.bits,
-            &mut self.ids,
-        );
-        collect_in_order(
-            &self.fired,
-            (&list.ee_start, &list.ee_of, ee),
+            (&list.ee_start, &list.ee_of, ee.len(), far_ee),
             &mut self.bits,
             &mut self.edge_ids,
         );
     }
 }
 
-/// The candidates (CSR `start`, `of`, `count` of them) of the `particles`, each once, in id
-/// order (a bit per candidate, read back word by word).
+/// The candidates (CSR `start`, `of`, `count` of them; `far` gives a candidate's tier) of the
+/// tiers each of the `particles` reached, each once, in id order (a bit per candidate, read
+/// back word by word).
 fn collect_in_order(
-    particles: &[u32],
-    (start, of, count): (&[u32], &[u32], usize),
+    particles: &[(u32, u8)],
+    (start, of, count, far): (&[u32], &[u32], usize, impl Fn(u32) -> bool),
     bits: &mut Vec<u64>,
     ids: &mut Vec<u32>,
 ) {
     bits.clear();
     bits.resize(count.div_ceil(64), 0);
-    for &p in particles {
+    for &(p, tiers) in particles {
         for &k in &of[start[p as usize] as usize..start[p as usize + 1] as usize] {
-            bits[k as usize / 64] |= 1 << (k % 64);
+            if tiers >> far(k) as u8 & 1 == 1 {
+                bits[k as usize / 64] |= 1 << (k % 64);
+            }
         }
     }
     ids.clear();
@@ -664,21 +681,21 @@ fn hinge_gap(model: &Model, c: usize, x: &[Vector3<f64>]) -> (f64, bool) {
     (m.dot(&r_kl) / m.norm(), m.dot(&n) > 0.0)
 }
 
+/// The closing hinges at `x1`: in the first pass of a round, every crease within a quarter turn
+/// of closing (in parallel on large models); in later ones, only those of the particles the
+/// last pass moved, in crease order like the full scan.
 fn detect_hinges(
     model: &Model,
     cm: &ContactModel,
     x1: &[Vector3<f64>],
     theta0: &[f64],
-    cw: &ContactWorkspace,
+    cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
     let closed = |c: usize| {
         let t = theta0[c];
         let near_zero = t < FRAC_PI_2;
         if !near_zero && t <= TAU - FRAC_PI_2 {
-            return None;
-        }
-        if !cw.check(&model.crease_nodes[c].map(|p| p as usize)) {
             return None;
         }
         let (gap, facing) = hinge_gap(model, c, x1);
@@ -689,7 +706,19 @@ fn detect_hinges(
         };
         (crossed && facing).then_some(Event::Hinge(c as u32))
     };
-    if cw.parallel() {
+    if !cw.all {
+        let mut creases = std::mem::take(&mut cw.crease_ids);
+        collect(
+            &cw.dirty_list,
+            &cm.creases_start,
+            &cm.creases_of,
+            &mut cw.stamp,
+            &mut creases,
+        );
+        creases.sort_unstable();
+        events.extend(creases.iter().filter_map(|&c| closed(c as usize)));
+        cw.crease_ids = creases;
+    } else if cw.parallel() {
         use rayon::prelude::*;
         let creases = (0..theta0.len())
             .into_par_iter()
@@ -709,6 +738,7 @@ fn detect_pairs(
     events: &mut Vec<Event>,
 ) {
     let ContactWorkspace {
+        exhaustive,
         list,
         all,
         dirty_list,
@@ -722,14 +752,17 @@ fn detect_pairs(
     if !*all {
         collect(dirty_list, &list.vf_start, &list.vf_of, stamp, ids);
     }
-    let (all, round, clear) = (*all, *round, &mut clear[0]);
+    let (all, round, clear, exhaustive) = (*all, *round, &mut clear[0], *exhaustive);
     let near = cm.thickness;
     for &k in ids.iter() {
         let k = k as usize;
         let cand = list.candidates[k];
         let ps = cand.particles(model).map(|p| p as usize);
-        if !all && clear.holds(k, round, ps.iter().map(|&p| corrected[p]).sum()) {
-            continue;
+        if !all {
+            let moved = ps.iter().map(|&p| corrected[p]).sum();
+            if clear.holds(k, round, moved) || (!exhaustive && list.slack(ps, cand.bound.far) > moved) {
+                continue;
+            }
         }
         let [v, a, b, c] = ps;
         let lower = cand.bound.now(list.travel_of(ps));
@@ -886,6 +919,7 @@ fn detect_edges(
     events: &mut Vec<Event>,
 ) {
     let ContactWorkspace {
+        exhaustive,
         list,
         all,
         dirty_list,
@@ -903,14 +937,17 @@ fn detect_edges(
         collect(dirty_list, &list.ee_start, &list.ee_of, stamp, ids);
         ids
     };
-    let (all, round, clear) = (*all, *round, &mut clear[1]);
+    let (all, round, clear, exhaustive) = (*all, *round, &mut clear[1], *exhaustive);
     let near = cm.thickness;
     for &k in ids.iter() {
         let k = k as usize;
         let cand = list.edge_candidates[k];
         let ps = cand.particles(model).map(|p| p as usize);
-        if !all && clear.holds(k, round, ps.iter().map(|&p| corrected[p]).sum()) {
-            continue;
+        if !all {
+            let moved = ps.iter().map(|&p| corrected[p]).sum();
+            if clear.holds(k, round, moved) || (!exhaustive && list.slack(ps, cand.bound.far) > moved) {
+                continue;
+            }
         }
         let [p0, p1, q0, q1] = ps;
         let lower = cand.bound.now(list.travel_of(ps));

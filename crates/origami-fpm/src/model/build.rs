@@ -552,6 +552,23 @@ fn contact_model(
         flat.extend_from_slice(list);
         excluded_start.push(flat.len() as u32);
     }
+    let mut creases_start = vec![0u32; np + 1];
+    for n in &model.crease_nodes {
+        for &p in n {
+            creases_start[p as usize + 1] += 1;
+        }
+    }
+    for p in 0..np {
+        creases_start[p + 1] += creases_start[p];
+    }
+    let mut next = creases_start.clone();
+    let mut creases_of = vec![0u32; creases_start[np] as usize];
+    for (c, n) in model.crease_nodes.iter().enumerate() {
+        for &p in n {
+            creases_of[next[p as usize] as usize] = c as u32;
+            next[p as usize] += 1;
+        }
+    }
     let energy = 1.01 * (model.stored_energy() + model.initial_strain_energy());
     let ramped_to = |c: usize| model.crease_ramps.iter().find(|r| r.crease as usize == c).map(|r| r.to);
     let can_close = (0..model.creases()).any(|c| {
@@ -592,6 +609,8 @@ fn contact_model(
         tolerance: 1e-12 * longest,
         max_passes: cfg.max_passes.unwrap_or(2000) as usize,
         crease_panels,
+        creases_start,
+        creases_of,
         excluded_start,
         excluded: flat,
         tie_rep,
