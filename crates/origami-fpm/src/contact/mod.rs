@@ -657,6 +657,11 @@ fn collect_in_order(
 fn collect(dirty: &[u32], start: &[u32], of: &[u32], stamp: &mut (u32, Vec<u32>), ids: &mut Vec<u32>) {
     ids.clear();
     stamp.0 = stamp.0.wrapping_add(1);
+    if stamp.0 == 0 {
+        // (After 2³² collections: unused entries hold 0, so start the generations afresh.)
+        stamp.1.fill(0);
+        stamp.0 = 1;
+    }
     if stamp.1.len() < of.len() {
         stamp.1.resize(of.len(), 0);
     }
