@@ -68,7 +68,7 @@ fn bench_step(c: &mut Criterion) {
     let (elastic, rigid) = (Case::PaperElastic, Case::PaperRigid);
     // (loops, threads (0: all), case, window start in steps): the physical-mass windows run
     // from 1 to 6 ms, past the release of the folded stacks in the first steps (one solve of
-    // ~18 000 contact rows, once per run); the paper-regime ones from 0, 3 s (stacks opening)
+    // ~18 000 contact rows, once per run); the paper-regime ones from 0, 3 s (stacks opening),
     // 20 s (quiet) and 48 s (resting contacts), for 1 s (20 s with rigid bars).
     let cases = [
         (1, 0, off, 200),

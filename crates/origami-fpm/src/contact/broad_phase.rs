@@ -143,9 +143,9 @@ fn span(points: impl Iterator<Item = Vector3<f64>>) -> (Vector3<f64>, Vector3<f6
     (lo, hi)
 }
 
-/// CSR index from particles to the candidates that involve them (a counting sort: each
-/// particle's ids in increasing order).
-fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]> + Clone) -> (Vec<u32>, Vec<u32>) {
+/// CSR index from particles to the items (candidates, creases) that involve them, as
+/// (start, ids) with np + 1 starts (a counting sort: each particle's ids in increasing order).
+pub(crate) fn by_particle(np: usize, items: impl Iterator<Item = [u32; 4]> + Clone) -> (Vec<u32>, Vec<u32>) {
     let mut start = vec![0u32; np + 1];
     for ps in items.clone() {
         for p in ps {

@@ -239,6 +239,21 @@ impl Clearances {
     fn holds(&self, k: usize, r: u32, moved: f64) -> bool {
         self.round.get(k) == Some(&r) && moved < self.value[k]
     }
+
+    /// Whether a later pass of round r may skip pair k, of particles `ps` in trigger tier
+    /// `far`, after corrections that moved each particle by `corrected` (m): its clearance
+    /// from the round's first pass holds, or (unless `exhaustive`) the triggers' slack does.
+    fn later_pass_skips(
+        &self,
+        (k, r): (usize, u32),
+        (ps, far): ([usize; 4], bool),
+        list: &CandidateList,
+        corrected: &[f64],
+        exhaustive: bool,
+    ) -> bool {
+        let moved = ps.iter().map(|&p| corrected[p]).sum();
+        self.holds(k, r, moved) || (!exhaustive && list.slack(ps, far) > moved)
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -763,11 +778,8 @@ fn detect_pairs(
         let k = k as usize;
         let cand = list.candidates[k];
         let ps = cand.particles(model).map(|p| p as usize);
-        if !all {
-            let moved = ps.iter().map(|&p| corrected[p]).sum();
-            if clear.holds(k, round, moved) || (!exhaustive && list.slack(ps, cand.bound.far) > moved) {
-                continue;
-            }
+        if !all && clear.later_pass_skips((k, round), (ps, cand.bound.far), list, corrected, exhaustive) {
+            continue;
         }
         let [v, a, b, c] = ps;
         let lower = cand.bound.now(list.travel_of(ps));
@@ -948,11 +960,8 @@ fn detect_edges(
         let k = k as usize;
         let cand = list.edge_candidates[k];
         let ps = cand.particles(model).map(|p| p as usize);
-        if !all {
-            let moved = ps.iter().map(|&p| corrected[p]).sum();
-            if clear.holds(k, round, moved) || (!exhaustive && list.slack(ps, cand.bound.far) > moved) {
-                continue;
-            }
+        if !all && clear.later_pass_skips((k, round), (ps, cand.bound.far), list, corrected, exhaustive) {
+            continue;
         }
         let [p0, p1, q0, q1] = ps;
         let lower = cand.bound.now(list.travel_of(ps));

@@ -2,6 +2,7 @@
 //! panels share, lumped masses, and the per-particle gather index.
 
 use super::{selection, Constraints, Model, Options};
+use crate::contact::broad_phase::by_particle;
 use crate::contact::{ContactMode, ContactModel};
 use crate::error::{Error, Result};
 use crate::forces::dihedral::dihedral;
@@ -552,23 +553,7 @@ fn contact_model(
         flat.extend_from_slice(list);
         excluded_start.push(flat.len() as u32);
     }
-    let mut creases_start = vec![0u32; np + 1];
-    for n in &model.crease_nodes {
-        for &p in n {
-            creases_start[p as usize + 1] += 1;
-        }
-    }
-    for p in 0..np {
-        creases_start[p + 1] += creases_start[p];
-    }
-    let mut next = creases_start.clone();
-    let mut creases_of = vec![0u32; creases_start[np] as usize];
-    for (c, n) in model.crease_nodes.iter().enumerate() {
-        for &p in n {
-            creases_of[next[p as usize] as usize] = c as u32;
-            next[p as usize] += 1;
-        }
-    }
+    let (creases_start, creases_of) = by_particle(np, model.crease_nodes.iter().copied());
     let energy = 1.01 * (model.stored_energy() + model.initial_strain_energy());
     let ramped_to = |c: usize| model.crease_ramps.iter().find(|r| r.crease as usize == c).map(|r| r.to);
     let can_close = (0..model.creases()).any(|c| {
