@@ -8,7 +8,7 @@ so that its time step is stable. Figs. 4-6 use elastic bars at the paper's dt = 
 multi-loop studies (Figs. 7, 8, 10, 11, 13) use rigid bars at dt = 20 ms, which reach the
 elastic shape within 0.02 deg on 3 loops and within 1.5 deg on 8 loops (README, "The trade,
 measured") at a fraction of the cost; the lock studies (Figs. 11, 13) use elastic bars at 1 ms.
-Each run goes to rest.
+Each run goes to rest. Contact is off in every run (docs/paper-reproduction.md was made so).
 """
 
 from __future__ import annotations
@@ -26,13 +26,13 @@ from origami_fpm import plot
 
 OUT = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "docs/figures/paper")
 OUT.mkdir(parents=True, exist_ok=True)
-PAPER = {"solver.mass_scaling": 4e4, "solver.dt": 1e-3, "solver.threads": 0}
+PAPER = {"solver.mass_scaling": 4e4, "solver.dt": 1e-3, "solver.threads": 0, "contact.mode": "off"}
 FAST = {"solver.mass_scaling": 4e4, "solver.dt": 2e-2, "solver.bars": "rigid", "solver.rest_tolerance": 1e-6,
-        "solver.t_end": 1000.0, "solver.threads": 0}
+        "solver.t_end": 1000.0, "solver.threads": 0, "contact.mode": "off"}
 # Locked tucks start exactly folded, where the rigid-bar projection converges slowly (nearly
 # dependent bars at the merged wing tips): the lock studies use elastic bars at the paper's 1 ms.
 LOCKS = {"solver.mass_scaling": 4e4, "solver.dt": 1e-3, "solver.rest_tolerance": 1e-6, "solver.t_end": 400.0,
-         "solver.threads": 0}
+         "solver.threads": 0, "contact.mode": "off"}
 summary: Dict[str, Any] = {}
 
 
@@ -116,7 +116,8 @@ def fig4_fig5() -> None:
 
 def fig6() -> None:
     print("Fig. 6: the 3-loop Ice-paper pattern", flush=True)
-    r = of.run(of.Scene.load(pathlib.Path(__file__).parents[1] / "resch-3-paper.toml"), progress=False, frame_interval=0.2)
+    scene = of.Scene.load(pathlib.Path(__file__).parents[1] / "resch-3-paper.toml").with_(**{"contact.mode": "off"})
+    r = of.run(scene, progress=False, frame_interval=0.2)
     figure(plot.dihedrals(r, kind="y", title="Fig. 6: Y dihedrals of the 3-loop pattern by ring"), "fig6-dihedrals")
     figure(plot.shape(r, color_by="tuck", title="Fig. 6: final shape"), "fig6-shape")
     record("fig6 3 loops", r)

@@ -1,12 +1,15 @@
 //! Scene builders shared by the tests.
 
+use origami_fpm::contact::ContactMode;
 use origami_fpm::io::scene::{PatternKind, PatternSpec, Scene};
 
 /// Mass scaling of the paper's regime: makes Δt = 1e-3 s stable for the Ice-paper Resch
 /// pattern (about 0.6 of the critical step), see `examples/resch-3-paper.toml`.
 pub const PAPER_MASS_SCALING: f64 = 4.0e4;
 
-/// The n-loop Resch pattern with the paper's Ice paper, physical masses, Δt = 5 µs.
+/// The n-loop Resch pattern with the paper's Ice paper, physical masses, Δt = 5 µs, contact
+/// off: the tests built on it check the model without contact (its symmetry, energy, curvature,
+/// the paper's figures) in a fraction of the time; `contact.rs` turns it on.
 pub fn resch(loops: u32) -> Scene {
     let mut s = Scene {
         pattern: PatternSpec {
@@ -18,6 +21,7 @@ pub fn resch(loops: u32) -> Scene {
     };
     s.solver.threads = 1;
     s.solver.dt = 5e-6.into();
+    s.contact.mode = ContactMode::Off;
     s
 }
 

@@ -5,6 +5,7 @@
 //! against the wall time.
 
 use crate::plot::{self, Point};
+use origami_fpm::contact::ContactMode;
 use origami_fpm::io::scene::{BarMode, OrAuto, PatternKind, PatternSpec, Scene};
 use origami_fpm::io::write_atomic;
 use origami_fpm::pattern::CreaseKind;
@@ -35,7 +36,8 @@ struct Row {
     stop: &'static str,
 }
 
-/// The paper's scene with the given loops, run to rest.
+/// The paper's scene with the given loops, run to rest, without contact (the study of the
+/// solver's knobs in docs/tradeoff.md was made so; README, "What contact costs", for contact).
 fn base(loops: u32) -> Scene {
     let mut s = Scene {
         pattern: PatternSpec {
@@ -50,6 +52,7 @@ fn base(loops: u32) -> Scene {
     s.solver.rest_tolerance = 1e-8;
     s.solver.t_end = 400.0;
     s.solver.threads = 0;
+    s.contact.mode = ContactMode::Off;
     s
 }
 

@@ -57,7 +57,10 @@ fn run_writes_a_summary_with_the_documented_keys() {
     ] {
         assert!(json["energy"][key].is_number(), "energy.{key}");
     }
-    assert_eq!(json["contact"]["mode"], "off");
+    // The default mode; two panels at 1° opening to 104° cannot close through 0 (the rule of
+    // "auto"), and share their only crease, so no layer runs.
+    assert_eq!(json["contact"]["mode"], "auto");
+    assert_eq!(json["contact"]["layers"], serde_json::json!([]));
     assert_eq!(json["contact"]["events"], 0);
     assert!(json["energy"]["contact"].is_number());
     let st: serde_json::Value = serde_json::from_slice(&std::fs::read(&state).unwrap()).unwrap();

@@ -60,20 +60,18 @@ const CONSTRAINED_PASSES: usize = 20;
 /// merges zones, so the particles bound it; this only bounds a pathological step).
 const MAX_ZONE_ROUNDS: usize = 200;
 
-/// What the scene asked for.
-///
-/// The default is `Off` while contact costs several times the step it protects on large
-/// patterns, fails with rigid bars near flat-folded stacks, and the 8-loop Resch unfoldings do
-/// not stay D3-symmetric with it (README, "Contact").
+/// What the scene asked for. The default, `Auto`, keeps panels from passing through each
+/// other wherever the scene can make them; `Off` trades that for speed (contact costs several
+/// times the step on large folded patterns while they open: README, "What contact costs").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactMode {
     /// Run each layer only when the scene can need it (rules in `model/build.rs`).
+    #[default]
     Auto,
     /// Run both layers (unless a per-layer switch turns one off).
     On,
     /// No contact: panels may pass through each other.
-    #[default]
     Off,
 }
 

@@ -103,7 +103,8 @@ pub struct Support {
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Contact {
-    /// `"off"` (default for now), `"auto"` (each layer only when the scene can need it), `"on"`.
+    /// `"auto"` (default: each layer only when the scene can need it), `"on"`, or `"off"`
+    /// (panels may pass through each other; faster).
     pub mode: ContactMode,
     /// Force the hinge layer (panels sharing a crease) on or off.
     pub hinge: Option<bool>,

@@ -112,13 +112,14 @@ pub fn curvature_summary(model: &Model, state: &State) -> Value {
 }
 
 /// `contact.{mode,layers,events,max_penetration,passes,zone_steps,unresolved_steps}` (`margin`
-/// too when contact runs). A step that runs out of passes falls back on rigid impact zones
+/// too when contact runs): `mode` is the scene's, `layers` the ones it turned on (none: no
+/// contact work at all). A step that runs out of passes falls back on rigid impact zones
 /// (`zone_steps` counts them); a step that even they leave with a penetration is counted in
 /// `unresolved_steps`, and `max_penetration` is the deepest left.
 pub fn contact_summary(model: &Model, state: &State) -> Value {
     match &model.contact {
         None => json!({
-            "mode": "off",
+            "mode": model.contact_mode,
             "layers": [],
             "events": 0,
             "max_penetration": 0.0,

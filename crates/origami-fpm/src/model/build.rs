@@ -325,6 +325,7 @@ impl Model {
             crease_symmetries,
             particle_slot_start,
             particle_slots,
+            contact_mode: scene.contact.mode,
             contact: None,
             constraints,
             crease_ramps: ramps.into_values().collect(),

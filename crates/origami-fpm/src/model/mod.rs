@@ -5,7 +5,7 @@
 mod build;
 pub mod selection;
 
-use crate::contact::ContactModel;
+use crate::contact::{ContactMode, ContactModel};
 use crate::io::scene::BarMode;
 use crate::pattern::{Assignment, CreaseKind};
 use nalgebra::Vector3;
@@ -149,6 +149,8 @@ pub struct Model {
     /// and 2b+1 (node 1); crease c writes slots 2·bars + 4c + s for s = i, j, k, l.
     pub particle_slots: Vec<u32>,
 
+    /// The scene's `contact.mode`; with `Auto`, `contact` holds the layers it turned on.
+    pub contact_mode: ContactMode,
     /// Contact layers and their topology; `None` when the scene needs no contact.
     pub contact: Option<ContactModel>,
 
