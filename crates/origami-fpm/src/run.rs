@@ -353,7 +353,7 @@ fn step_failure(model: &Model, state: &State, ws: &Workspace) -> Option<Instabil
                 format!(
                     "contact with rigid bars left the bars strained in {n} steps in a row (relative length error {strain:.2e} > \
                      solver.rigid_tolerance {:.1e}): the bars cannot make room for the contact, as near flat-folded stacks; \
-                     use solver.bars = \"elastic\" there",
+                     use solver.bars = \"elastic\" there (or contact.mode = \"off\", if panels may pass through each other)",
                     model.opt.rigid_tolerance
                 ),
             ));

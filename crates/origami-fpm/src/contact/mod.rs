@@ -791,15 +791,8 @@ fn detect_pairs(
             }
             continue;
         }
-        let sweep = Sweep {
-            p: [x0[v], x1[v]],
-            tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
-        };
         let dv = x1[v] - x0[v];
-        let motion = [a, b, c]
-            .iter()
-            .map(|&q| (dv - (x1[q] - x0[q])).norm())
-            .fold(0.0, f64::max);
+        let motion = relative_motion([dv], [a, b, c].map(|q| x1[q] - x0[q]));
         if lower - motion >= near {
             if all {
                 list.candidates[k].bound = list.refer(ps, lower, near);
@@ -807,6 +800,10 @@ fn detect_pairs(
             }
             continue;
         }
+        let sweep = Sweep {
+            p: [x0[v], x1[v]],
+            tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
+        };
         let end = sweep.closest_at(1.0);
         let (w0, d0) = sweep.closest_at(0.0);
         list.candidates[k].bound = list.refer(ps, d0, near);
@@ -827,6 +824,19 @@ fn detect_pairs(
             events.push(e);
         }
     }
+}
+
+/// A bound on the relative displacement over the step of two features whose particles move by
+/// `a` and by `b` (m): the largest |a_i − b_j|, as a distance changes at most by it. (One square
+/// root, of the largest square: the same number as the largest of the norms.)
+fn relative_motion<const N: usize, const M: usize>(a: [Vector3<f64>; N], b: [Vector3<f64>; M]) -> f64 {
+    let mut largest: f64 = 0.0;
+    for da in &a {
+        for db in &b {
+            largest = largest.max((da - db).norm_squared());
+        }
+    }
+    largest.sqrt()
 }
 
 /// The event of a vertex–panel or edge–edge pair that may come within `near` (= h, m) in the
@@ -972,16 +982,8 @@ fn detect_edges(
             }
             continue;
         }
-        let at = |v: usize| [x0[v], x1[v]];
-        let sweep = EdgeSweep {
-            p: [at(p0), at(p1)],
-            q: [at(q0), at(q1)],
-        };
         let d = |v: usize| x1[v] - x0[v];
-        let motion = [p0, p1]
-            .iter()
-            .flat_map(|&i| [q0, q1].map(|j| (d(i) - d(j)).norm()))
-            .fold(0.0, f64::max);
+        let motion = relative_motion([d(p0), d(p1)], [d(q0), d(q1)]);
         if lower - motion >= near {
             if all {
                 list.edge_candidates[k].bound = list.refer(ps, lower, near);
@@ -989,6 +991,11 @@ fn detect_edges(
             }
             continue;
         }
+        let at = |v: usize| [x0[v], x1[v]];
+        let sweep = EdgeSweep {
+            p: [at(p0), at(p1)],
+            q: [at(q0), at(q1)],
+        };
         let end = Swept::closest(&sweep, 1.0);
         let (s0, u0, d0) = sweep.closest_at(0.0);
         list.edge_candidates[k].bound = list.refer(ps, d0, near);

@@ -238,15 +238,17 @@ impl Rows {
                 break;
             }
             let alpha = rr / pap;
-            for k in 0..m {
-                self.mu[k] += alpha * self.p[k];
-                self.r[k] -= alpha * self.ap[k];
+            for (mu, &p) in self.mu.iter_mut().zip(self.p.iter()) {
+                *mu += alpha * p;
+            }
+            for (r, &ap) in self.r.iter_mut().zip(self.ap.iter()) {
+                *r -= alpha * ap;
             }
             let rr_new: f64 = self.r.iter().map(|x| x * x).sum();
             let beta = rr_new / rr;
             rr = rr_new;
-            for k in 0..m {
-                self.p[k] = self.r[k] + beta * self.p[k];
+            for (p, &r) in self.p.iter_mut().zip(self.r.iter()) {
+                *p = r + beta * *p;
             }
         }
     }
