@@ -3,6 +3,7 @@
 //! second (a frame every 17 steps) written to a temporary file. Target: ≤ +10%.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use origami_fpm::contact::ContactMode;
 use origami_fpm::io::mcap_log::McapLog;
 use origami_fpm::{run, Model, NoObserver, Scene, State};
 use std::time::Instant;
@@ -14,6 +15,8 @@ fn scene() -> Scene {
     s.solver.mass_scaling = 4e4.into();
     s.solver.t_end = 20.0;
     s.solver.threads = 1;
+    // (What is measured is the logging; contact would only add the same time to both.)
+    s.contact.mode = ContactMode::Off;
     s
 }
 

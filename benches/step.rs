@@ -28,11 +28,11 @@ use std::time::Instant;
 enum Case {
     /// Physical masses, elastic bars, Δt = 5 µs, with or without contact.
     Physical(ContactMode),
-    /// Paper's regime (masses ×4e4), elastic bars, Δt = 1 ms.
+    /// Paper's regime (masses ×4e4), elastic bars, Δt = 1 ms, no contact.
     PaperElastic,
     /// The same with contact (`auto`).
     PaperContact,
-    /// Paper's regime, rigid bars, Δt = 20 ms.
+    /// Paper's regime, rigid bars, Δt = 20 ms, no contact.
     PaperRigid,
 }
 
@@ -45,9 +45,11 @@ fn resch(loops: u32, case: Case) -> Model {
             scene.contact.mode = contact;
         }
         Case::PaperElastic | Case::PaperContact | Case::PaperRigid => {
-            if case == Case::PaperContact {
-                scene.contact.mode = ContactMode::Auto;
-            }
+            scene.contact.mode = if case == Case::PaperContact {
+                ContactMode::Auto
+            } else {
+                ContactMode::Off
+            };
             scene.solver.mass_scaling = 4e4.into();
             scene.solver.dt = 1e-3.into();
             if case == Case::PaperRigid {

@@ -15,6 +15,7 @@ mod progress;
 mod tradeoff;
 
 use clap::{Parser, Subcommand};
+use origami_fpm::contact::ContactMode;
 use origami_fpm::integrator::critical_dt;
 use origami_fpm::io::{scene::PatternKind, summary, svg, write_atomic};
 use origami_fpm::{Model, Scene, State, StopReason};
@@ -281,6 +282,8 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             let mut scene = Scene::default();
             scene.pattern.loops = Some(loops);
             scene.pattern.side = side;
+            // (Only the crease pattern is drawn: no contact topology to build.)
+            scene.contact.mode = ContactMode::Off;
             let model = Model::build(&scene).map_err(|e| e.to_string())?;
             if out.is_none() && fold.is_none() {
                 return Err("pattern resch: give --svg OUT.svg and/or --fold OUT.fold".into());
