@@ -14,7 +14,7 @@ LONG_RUN = textwrap.dedent(
     """
     import sys, time
     import origami_fpm as of
-    scene = of.Scene.resch(loops=4, **{"solver.dt": 5e-6, "solver.t_end": 1e4, "solver.threads": 1})
+    scene = of.Scene.resch(loops=4, **{"solver.dt": 5e-6, "solver.t_end": 1e4, "solver.threads": 1, "contact.mode": "off"})
     print("started", flush=True)
     try:
         of.run(scene, progress=False)
@@ -44,7 +44,8 @@ def test_sigint_raises_keyboard_interrupt_within_a_second():
 
 def test_sigint_during_python_m_run_leaves_no_partial_output(tmp_path):
     scene = tmp_path / "long.toml"
-    scene.write_text('[pattern]\nkind = "resch"\nloops = 4\nside = 0.03\n[solver]\ndt = 5e-6\nt_end = 1e4\nthreads = 1\n')
+    # (Contact off: samples, where a signal is acted on, come 2000 steps apart.)
+    scene.write_text('[pattern]\nkind = "resch"\nloops = 4\nside = 0.03\n[solver]\ndt = 5e-6\nt_end = 1e4\nthreads = 1\n[contact]\nmode = "off"\n')
     summary = tmp_path / "summary.json"
     proc = _start([sys.executable, "-m", "origami_fpm", "run", "--quiet", "--summary", str(summary), str(scene)])
     time.sleep(2.0)

@@ -90,7 +90,7 @@ def test_a_killed_run_leaves_readable_complete_chunks(tmp_path, cli):
     scene = tmp_path / "long.toml"
     log = tmp_path / "killed.mcap"
     scene.write_text(
-        '[pattern]\nkind = "resch"\nloops = 4\nside = 0.03\n[solver]\ndt = 5e-6\nt_end = 1e4\n'
+        '[pattern]\nkind = "resch"\nloops = 4\nside = 0.03\n[solver]\ndt = 5e-6\nt_end = 1e4\n[contact]\nmode = "off"\n'
         f'[output]\nmcap = "{log}"\nframe_interval = 1e-4\n'
     )
     proc = subprocess.Popen([str(cli), "run", "--quiet", str(scene)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

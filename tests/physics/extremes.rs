@@ -3,6 +3,7 @@
 //! instability error and a finite last state. Never NaN, never a panic.
 
 use crate::common::{resch_paper, simple_fold};
+use origami_fpm::contact::ContactMode;
 use origami_fpm::io::scene::{BarMode, OrAuto, Scene};
 use origami_fpm::{run, Model, NoObserver, State, StopReason};
 
@@ -73,6 +74,8 @@ fn fold() -> Scene {
     s.solver.rest_tolerance = 1e-8;
     s.solver.rest_window = 0.5;
     s.solver.t_end = 200.0;
+    // (The matrix checks the integrator without contact; θN = 0.5° would turn the hinge on.)
+    s.contact.mode = ContactMode::Off;
     s
 }
 

@@ -1,6 +1,7 @@
 //! FOLD import and export: round trips, the spec's own examples, and errors that name the field.
 
 use crate::common::resch_paper;
+use origami_fpm::contact::ContactMode;
 use origami_fpm::io::fold::fold_json;
 use origami_fpm::io::scene::{PatternKind, PatternSpec, Scene};
 use origami_fpm::pattern::{edge_key, Assignment, CreaseKind};
@@ -27,6 +28,8 @@ fn fold_scene(path: &Path, scale: f64) -> Scene {
         ..Scene::default()
     };
     s.solver.threads = 1;
+    // (The figures the README quotes for the FOLD examples are without contact.)
+    s.contact.mode = ContactMode::Off;
     s
 }
 
@@ -247,6 +250,7 @@ fn run_example(name: &str) -> (Model, Vec<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../examples/fold/{name}.toml"));
     let mut scene = Scene::load(&path).unwrap();
     scene.solver.threads = 1;
+    scene.contact.mode = ContactMode::Off;
     let model = Model::build(&scene).unwrap();
     let mut state = State::new(&model);
     let report = run(&model, &mut state, &mut NoObserver).unwrap();

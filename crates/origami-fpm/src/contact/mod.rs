@@ -78,8 +78,6 @@ pub enum ContactMode {
 /// Contact settings and topology, fixed when the model is built.
 #[derive(Clone, Debug)]
 pub struct ContactModel {
-    /// The mode the scene asked for.
-    pub mode: ContactMode,
     /// Layer (a): panels sharing a crease.
     pub hinge: bool,
     /// Layer (b): vertex–panel pairs sharing no crease.

@@ -136,7 +136,7 @@ pub fn contact_summary(model: &Model, state: &State) -> Value {
                 layers.push("vertex_panel");
             }
             json!({
-                "mode": c.mode,
+                "mode": model.contact_mode,
                 "layers": layers,
                 "events": state.contact_events,
                 "max_penetration": state.contact_max_penetration,

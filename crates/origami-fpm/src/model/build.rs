@@ -586,7 +586,6 @@ fn contact_model(
         ));
     }
     Ok(Some(ContactModel {
-        mode: cfg.mode,
         hinge,
         vertex_panel,
         thickness,
