@@ -209,8 +209,9 @@ pub struct ContactWorkspace {
 /// event. Later passes of the round skip such a pair without computing anything.
 ///
 /// Each bound of the first pass (distance at the build less the reaches, distance bound less
-/// the relative motion, the distances at the ends of the step) is 1-Lipschitz in the
-/// particles' positions, so a correction of |δ| at a particle shrinks it by at most |δ|.
+/// the relative motion, the separating plane's separation, the distances at the ends of the
+/// step) is 1-Lipschitz in the particles' positions, so a correction of |δ| at a particle
+/// shrinks it by at most |δ|.
 #[derive(Clone, Debug, Default)]
 struct Clearances {
     /// (candidates) the round each value was taken in.
@@ -802,16 +803,25 @@ fn detect_pairs(
             p: [x0[v], x1[v]],
             tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
         };
-        let end = sweep.closest_at(1.0);
         let (w0, d0) = sweep.closest_at(0.0);
         list.candidates[k].bound = list.refer(ps, d0, near);
+        let normal = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0);
+        if let Some(sep) = normal.map(|n| separation(n, &sweep.tri, &[sweep.p])) {
+            if sep >= near {
+                if all {
+                    clear.set(k, round, sep - near);
+                }
+                continue;
+            }
+        }
+        let end = sweep.closest_at(1.0);
         if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
             if all {
                 clear.set(k, round, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
             }
             continue;
         }
-        let Some(normal) = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0) else {
+        let Some(normal) = normal else {
             continue;
         };
         let deep = |w: [f64; 3], n: Vector3<f64>| {
@@ -835,6 +845,29 @@ fn relative_motion<const N: usize, const M: usize>(a: [Vector3<f64>; N], b: [Vec
         }
     }
     largest.sqrt()
+}
+
+/// The least separation along the unit vector `n` of two features over the step, m: the
+/// smallest n·(q − p) over the corners p of the first (`from`, each as [start, end] positions)
+/// and q of the second (`to`), at the start and at the end of the step. The features, moving
+/// linearly, stay at least that far apart throughout: for every pair of their points n·(q − p)
+/// is affine in the corners' weights and in time, so it is least at corners, at t = 0 or 1
+/// (the separating plane of the two convex features, held over the step). With n along the
+/// features' closest points at the start it is their distance there less their approach along
+/// n, which for features resting on each other and sliding is far tighter than the relative
+/// motion's bound. A correction of |δ| at one corner's end lowers it by at most |δ|.
+fn separation<const N: usize, const M: usize>(
+    n: Vector3<f64>,
+    from: &[[Vector3<f64>; 2]; N],
+    to: &[[Vector3<f64>; 2]; M],
+) -> f64 {
+    let mut least = f64::INFINITY;
+    for t in 0..2 {
+        let highest = from.iter().map(|p| n.dot(&p[t])).fold(f64::NEG_INFINITY, f64::max);
+        let lowest = to.iter().map(|q| n.dot(&q[t])).fold(f64::INFINITY, f64::min);
+        least = least.min(lowest - highest);
+    }
+    least
 }
 
 /// The event of a vertex–panel or edge–edge pair that may come within `near` (= h, m) in the
@@ -994,17 +1027,26 @@ fn detect_edges(
             p: [at(p0), at(p1)],
             q: [at(q0), at(q1)],
         };
-        let end = Swept::closest(&sweep, 1.0);
         let (s0, u0, d0) = sweep.closest_at(0.0);
         list.edge_candidates[k].bound = list.refer(ps, d0, near);
+        let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
+        let normal = start_direction(r0, d0);
+        if let Some(sep) = normal.map(|n| separation(n, &sweep.p, &sweep.q)) {
+            if sep >= near {
+                if all {
+                    clear.set(k, round, sep - near);
+                }
+                continue;
+            }
+        }
+        let end = Swept::closest(&sweep, 1.0);
         if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
             if all {
                 clear.set(k, round, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
             }
             continue;
         }
-        let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
-        let Some(normal) = start_direction(r0, d0) else {
+        let Some(normal) = normal else {
             continue;
         };
         let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
