@@ -4,6 +4,10 @@ PYTHON ?= python3
 SHELL := /bin/bash
 # The virtual environment the Python module is installed into (by pip, from pyproject.toml).
 VENV ?= .venv
+# pip's maturin build uses the workspace's target directory, so the extension reuses what the
+# release build before it compiled (in CI: about 1 min instead of 3) instead of building every
+# dependency again in a temporary one.
+PIP_INSTALL = CARGO_TARGET_DIR=$(CURDIR)/target $(1)/bin/pip install --quiet
 
 .PHONY: demo test bench python-env tradeoff paper-figures
 
@@ -12,7 +16,7 @@ VENV ?= .venv
 demo:
 	$(CARGO) build --release --workspace
 	$(PYTHON) -m venv $(VENV)
-	$(VENV)/bin/pip install --quiet ".[plot,progress]"
+	$(call PIP_INSTALL,$(VENV)) ".[plot,progress]"
 	mkdir -p out
 	./target/release/origami-fpm check examples/resch-3-paper.toml
 	./target/release/origami-fpm run examples/resch-3-paper.toml --summary out/resch-3-paper.json
@@ -23,7 +27,7 @@ demo:
 python-env:
 	rm -rf $(VENV)-test
 	$(PYTHON) -m venv $(VENV)-test
-	$(VENV)-test/bin/pip install --quiet ".[test]"
+	$(call PIP_INSTALL,$(VENV)-test) ".[test]"
 
 # Every test: formatting, lints as errors, docs as errors, the Rust suites (optimized), then the
 # Python suite in a fresh virtual environment.
@@ -53,5 +57,5 @@ tradeoff:
 # docs/paper-reproduction.md quotes (docs/figures/paper/summary.md).
 paper-figures:
 	$(PYTHON) -m venv $(VENV)
-	$(VENV)/bin/pip install --quiet ".[plot]"
+	$(call PIP_INSTALL,$(VENV)) ".[plot]"
 	$(VENV)/bin/python examples/paper/figures.py docs/figures/paper
