@@ -210,8 +210,8 @@ pub struct ContactWorkspace {
 ///
 /// Each bound of the first pass (distance at the build less the reaches, distance bound less
 /// the relative motion, the separating plane's separation, the distances at the ends of the
-/// step) is 1-Lipschitz in the particles' positions, so a correction of |δ| at a particle
-/// shrinks it by at most |δ|.
+/// step) is 1-Lipschitz in the particles' end positions (the only ones corrections move), so
+/// a correction of |δ| at a particle shrinks it by at most |δ|.
 #[derive(Clone, Debug, Default)]
 struct Clearances {
     /// (candidates) the round each value was taken in.
@@ -851,11 +851,13 @@ fn relative_motion<const N: usize, const M: usize>(a: [Vector3<f64>; N], b: [Vec
 /// smallest n·(q − p) over the corners p of the first (`from`, each as [start, end] positions)
 /// and q of the second (`to`), at the start and at the end of the step. The features, moving
 /// linearly, stay at least that far apart throughout: for every pair of their points n·(q − p)
-/// is affine in the corners' weights and in time, so it is least at corners, at t = 0 or 1
-/// (the separating plane of the two convex features, held over the step). With n along the
-/// features' closest points at the start it is their distance there less their approach along
-/// n, which for features resting on each other and sliding is far tighter than the relative
-/// motion's bound. A correction of |δ| at one corner's end lowers it by at most |δ|.
+/// is affine in each of the corners' weights and in time, so it is least at corners, at t = 0
+/// or 1 (the separating plane of the two convex features, held over the step). With n along
+/// the features' closest points at the start it is their distance there, or the gap between
+/// their extents along n at the end if that is smaller (an approach along n, or a tilt that
+/// raises a corner toward the other feature): for features resting on each other and sliding
+/// far tighter than the relative motion's bound. A correction of |δ| at one corner's end
+/// lowers it by at most |δ|.
 fn separation<const N: usize, const M: usize>(
     n: Vector3<f64>,
     from: &[[Vector3<f64>; 2]; N],
@@ -1163,4 +1165,78 @@ fn hinge_row(
         *o = (p, g * (sign * length));
     }
     (out, length * excess)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::narrow_phase::{EdgeSweep, Sweep, Swept};
+    use super::separation;
+    use nalgebra::Vector3;
+
+    /// A deterministic stream of numbers in [−1, 1) (a 64-bit LCG).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+        fn point(&mut self, scale: f64) -> Vector3<f64> {
+            Vector3::new(self.next(), self.next(), self.next()) * scale
+        }
+        /// A [start, end] pair moving by up to `motion` per axis.
+        fn path(&mut self, motion: f64) -> [Vector3<f64>; 2] {
+            let x0 = self.point(1.0);
+            [x0, x0 + self.point(motion)]
+        }
+    }
+
+    /// The least distance of a sweep over 2001 sampled times.
+    fn sampled_least(distance: impl Fn(f64) -> f64) -> f64 {
+        (0..=2000)
+            .map(|i| distance(i as f64 / 2000.0))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_separating_plane_bounds_the_distance_over_the_step_and_is_the_distance_at_rest() {
+        let mut rng = Lcg(7);
+        for motion in [0.0, 0.05, 0.5] {
+            for _ in 0..300 {
+                let vf = Sweep {
+                    p: rng.path(motion),
+                    tri: [rng.path(motion), rng.path(motion), rng.path(motion)],
+                };
+                let [a, b, c] = vf.tri.map(|x| x[0]);
+                let (w, d0) = vf.closest_at(0.0);
+                let n = (vf.p[0] - (a * w[0] + b * w[1] + c * w[2])) / d0;
+                let (sep, least) = (separation(n, &vf.tri, &[vf.p]), sampled_least(|t| vf.closest(t).1));
+                assert!(
+                    sep <= least + 1e-12,
+                    "vertex–panel: {sep} above the least distance {least}"
+                );
+                if motion == 0.0 {
+                    assert!((sep - d0).abs() < 1e-12, "vertex–panel at rest: {sep} vs {d0}");
+                }
+                let ee = EdgeSweep {
+                    p: [rng.path(motion), rng.path(motion)],
+                    q: [rng.path(motion), rng.path(motion)],
+                };
+                let (s0, u0, d0) = ee.closest_at(0.0);
+                let at = |e: &[[Vector3<f64>; 2]; 2], s: f64| e[0][0] + (e[1][0] - e[0][0]) * s;
+                let n = (at(&ee.q, u0) - at(&ee.p, s0)) / d0;
+                let (sep, least) = (separation(n, &ee.p, &ee.q), sampled_least(|t| ee.closest(t).1));
+                assert!(
+                    sep <= least + 1e-12,
+                    "edge–edge: {sep} above the least distance {least}"
+                );
+                if motion == 0.0 {
+                    assert!((sep - d0).abs() < 1e-12, "edge–edge at rest: {sep} vs {d0}");
+                }
+            }
+        }
+    }
 }
