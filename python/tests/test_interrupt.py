@@ -25,9 +25,18 @@ LONG_RUN = textwrap.dedent(
 )
 
 
+def _default_sigint():
+    # A shell without job control starts background jobs with SIGINT ignored, and a Python
+    # started so never installs its KeyboardInterrupt handler: give the child the default, as
+    # an interactive terminal would, so the test also holds when the suite runs in background.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(args):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    return subprocess.Popen(
+        args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, preexec_fn=_default_sigint
+    )
 
 
 def test_sigint_raises_keyboard_interrupt_within_a_second():
