@@ -6,8 +6,10 @@
 //! The list is rebuilt only when some particle has moved more than `(margin − thickness)/2` since the last
 //! build (a pair farther apart than `margin` cannot meet before that; checked at the start of
 //! each step and, by the contact solver, after each pass's corrections), so for most steps the
-//! broad phase costs one pass over the particles. Rebuilding the BVH from scratch at those
-//! moments is cheaper than refitting it every step, since between rebuilds it is not used.
+//! broad phase costs one pass over the particles. The trees are only used at those moments,
+//! so they are not refitted every step: a list build refits the last build's trees to the new
+//! boxes, and every `TREE_BUILDS_PER_FRESH`-th builds them from scratch (a refitted tree finds
+//! the same overlapping boxes, so the list is the same either way; only the time differs).
 
 use super::narrow_phase::{closest_point, segment_closest};
 use super::ContactModel;
@@ -120,6 +122,11 @@ pub struct CandidateList {
     pub ee_start: Vec<u32>,
     /// Edge–edge candidate ids by particle (the four ends).
     pub ee_of: Vec<u32>,
+    /// The panels' and the edges' trees of the last build (leaf i: panel or bar i), refitted
+    /// to the next build's boxes instead of built again ([`TREE_BUILDS_PER_FRESH`]).
+    pub(super) trees: [Bvh; 2],
+    /// Builds since the trees were last built from scratch.
+    pub(super) refits: u32,
     /// Whether its per-particle passes run on the rayon pool (more than one thread, a large
     /// model): a serial pass between the force loops costs its own time and, on two threads,
     /// about as much again in the idle worker's wake-up.
@@ -128,6 +135,25 @@ pub struct CandidateList {
 
 /// Fewest items (particles, creases) a task of contact's parallel per-item passes takes.
 pub const ITEMS_PER_TASK: usize = 256;
+
+/// List builds per tree built from scratch: the others refit the last trees to the new boxes
+/// (O(n), where a build sorts), which finds the same overlapping boxes, and so the same list,
+/// from a tree whose boxes overlap more as the pattern moves away from where it was built.
+pub const TREE_BUILDS_PER_FRESH: u32 = 8;
+
+/// `tree` fitted to `boxes` (leaf i: box i): built afresh if `fresh` or if its leaves differ,
+/// else refitted.
+fn fitted<'t>(tree: &'t mut Bvh, boxes: &[Aabb], fresh: bool) -> &'t Bvh {
+    if fresh || tree.leaf_count() as usize != boxes.len() {
+        *tree = Bvh::from_leaves(BvhBuildStrategy::Binned, boxes);
+    } else {
+        for (i, b) in boxes.iter().enumerate() {
+            tree.insert_or_update_partially(*b, i as u32, 0.0);
+        }
+        tree.refit_without_opt();
+    }
+    tree
+}
 
 /// Fraction of the margin from which a pair's trigger share puts it in the far tier.
 pub const FAR_SHARE: f64 = 1.0 / 128.0;
@@ -286,7 +312,10 @@ impl CandidateList {
                 Aabb::new(Point3::from(lo - m), Point3::from(hi + m))
             })
             .collect();
-        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+        let fresh = self.refits % TREE_BUILDS_PER_FRESH == 0;
+        self.refits = self.refits.wrapping_add(1);
+        let mut trees = std::mem::take(&mut self.trees);
+        let bvh = fitted(&mut trees[0], &boxes, fresh);
         self.candidates.clear();
         for v in 0..model.particles() {
             let (a, b) = (x0[v], x1[v]);
@@ -323,7 +352,8 @@ impl CandidateList {
                 .then(p.vertex.cmp(&q.vertex))
                 .then(p.panel.cmp(&q.panel))
         });
-        self.build_edges(model, cm, x0, x1, &step);
+        self.build_edges(model, cm, (x0, x1, &step), (&mut trees[1], fresh));
+        self.trees = trees;
         (self.vf_start, self.vf_of) = by_particle(np, self.candidates.iter().map(|c| c.particles(model)));
         (self.ee_start, self.ee_of) = by_particle(np, self.edge_candidates.iter().map(|c| c.particles(model)));
         self.anchor = x0.to_vec();
@@ -347,13 +377,13 @@ impl CandidateList {
     }
 
     /// The edge–edge list for the step x0 → x1, whose particles move by `step` (m) over it.
+    /// `tree` is the edges' tree of the last build, and whether to build it afresh.
     fn build_edges(
         &mut self,
         model: &Model,
         cm: &ContactModel,
-        x0: &[Vector3<f64>],
-        x1: &[Vector3<f64>],
-        step: &[f64],
+        (x0, x1, step): (&[Vector3<f64>], &[Vector3<f64>], &[f64]),
+        (tree, fresh): (&mut Bvh, bool),
     ) {
         // Each edge's swept box grown by half the margin: two boxes overlap where the edges'
         // sweeps come within the margin along every axis. One traversal of the tree against
@@ -378,7 +408,7 @@ impl CandidateList {
             .iter()
             .map(|e| e.iter().map(|&p| step[p as usize]).fold(0.0, f64::max))
             .collect();
-        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+        let bvh = fitted(tree, &boxes, fresh);
         self.edge_candidates.clear();
         let list = &mut self.edge_candidates;
         let rep = |v: u32| cm.tie_rep[v as usize];
