@@ -36,8 +36,8 @@ struct Row {
     stop: &'static str,
 }
 
-/// The paper's scene with the given loops, run to rest, without contact (the study of the
-/// solver's knobs in docs/tradeoff.md was made so; README, "What contact costs", for contact).
+/// The paper's scene with the given loops, run to rest, without contact (the "contact" cases
+/// turn it on; the reference is without it).
 fn base(loops: u32) -> Scene {
     let mut s = Scene {
         pattern: PatternSpec {
@@ -91,6 +91,24 @@ fn cases(loops: u32) -> Vec<Case> {
         add("rigid bars", format!("rigid, dt {} ms", dt * 1e3), &|s| {
             s.solver.bars = BarMode::Rigid;
             s.solver.dt = dt.into();
+        });
+    }
+    // Contact is off in every other case: these show what keeping panels apart costs, and
+    // how far it moves the final shape (the hinge layer alone is O(creases) per step).
+    add("contact", "elastic, dt 1 ms, contact auto".into(), &|s| {
+        s.contact.mode = ContactMode::Auto
+    });
+    add("contact", "elastic, dt 1 ms, hinge layer only".into(), &|s| {
+        s.contact.mode = ContactMode::On;
+        s.contact.vertex_panel = Some(false);
+    });
+    // (Rigid bars with contact solve the bars inside every contact iteration: 0.84 s to rest
+    // on 3 loops, but not at rest after 13 min on 8, so only small patterns.)
+    if loops <= 4 {
+        add("contact", "rigid, dt 20 ms, contact auto".into(), &|s| {
+            s.solver.bars = BarMode::Rigid;
+            s.solver.dt = 2e-2.into();
+            s.contact.mode = ContactMode::Auto;
         });
     }
     for interval in [1e-3, 1.0] {
