@@ -125,8 +125,6 @@ pub struct CandidateList {
     /// The panels' and the edges' trees of the last build (leaf i: panel or bar i), refitted
     /// to the next build's boxes instead of built again ([`TREE_BUILDS_PER_FRESH`]).
     pub(super) trees: [Bvh; 2],
-    /// Builds since the trees were last built from scratch.
-    pub(super) refits: u32,
     /// Whether its per-particle passes run on the rayon pool (more than one thread, a large
     /// model): a serial pass between the force loops costs its own time and, on two threads,
     /// about as much again in the idle worker's wake-up.
@@ -139,7 +137,7 @@ pub const ITEMS_PER_TASK: usize = 256;
 /// List builds per tree built from scratch: the others refit the last trees to the new boxes
 /// (O(n), where a build sorts), which finds the same overlapping boxes, and so the same list,
 /// from a tree whose boxes overlap more as the pattern moves away from where it was built.
-pub const TREE_BUILDS_PER_FRESH: u32 = 8;
+pub const TREE_BUILDS_PER_FRESH: u64 = 8;
 
 /// `tree` fitted to `boxes` (leaf i: box i): built afresh if `fresh` or if its leaves differ,
 /// else refitted.
@@ -312,8 +310,7 @@ impl CandidateList {
                 Aabb::new(Point3::from(lo - m), Point3::from(hi + m))
             })
             .collect();
-        let fresh = self.refits % TREE_BUILDS_PER_FRESH == 0;
-        self.refits = self.refits.wrapping_add(1);
+        let fresh = self.builds % TREE_BUILDS_PER_FRESH == 0;
         let mut trees = std::mem::take(&mut self.trees);
         let bvh = fitted(&mut trees[0], &boxes, fresh);
         self.candidates.clear();
