@@ -9,7 +9,7 @@ use origami_fpm::analysis::{crease_angles, symmetry::symmetry_deviation};
 use origami_fpm::contact::ContactMode;
 use origami_fpm::io::scene::BarMode;
 use origami_fpm::pattern::{CreaseKind, Pattern};
-use origami_fpm::{run, Flow, Model, Observer, Scene, State, StopReason};
+use origami_fpm::{run, Flow, Model, NoObserver, Observer, Scene, State, StopReason};
 use std::collections::BTreeMap;
 
 /// Diagnostic: which edges of panels a and b pass through the other, and where everything is.
@@ -873,6 +873,38 @@ fn rigid_bars_and_contact_hold_together() {
             assert!(off < 0.5, "{off}°");
         }
     }
+}
+
+/// Rigid bars with contact on 8 loops at 20 ms: the bars couple every particle, so a pass
+/// that corrected only its own events used to break the last pass's again (1 428, 714,
+/// 1 428, … events) until the passes ran out and the rigid impact zones took over (208 passes
+/// and 4 zone steps in the first 10 steps). The next pass keeps the last one's events as
+/// inequalities: the passes converge (36 in the same steps), with no zone step, no
+/// penetration, and the energy balance held.
+#[test]
+fn rigid_bars_with_contact_converge_without_impact_zones_on_8_loops() {
+    let mut scene = resch_paper(8);
+    scene.contact.mode = ContactMode::Auto;
+    scene.solver.bars = BarMode::Rigid;
+    scene.solver.dt = 2e-2.into();
+    scene.solver.t_end = 0.2;
+    let model = Model::build(&scene).unwrap();
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
+    let per_step = state.contact_passes as f64 / report.steps as f64;
+    let balance = report.energy.balance_error();
+    let deepest = deepest_now(&model, &state, 1e-9 * scene.pattern.side);
+    println!(
+        "8 loops, rigid, 20 ms: {} steps, {} events, {per_step:.1} passes per step, {} zone steps, \
+         deepest {deepest:.1e} m, balance {balance:.2e}",
+        report.steps, state.contact_events, state.contact_zone_steps
+    );
+    assert_eq!(report.steps, 10);
+    assert!(state.contact_events > 10_000, "{} events", state.contact_events);
+    assert!(per_step < 8.0, "{per_step} passes per step");
+    assert_eq!(state.contact_zone_steps, 0);
+    assert_eq!(deepest, 0.0, "penetration {deepest:e} m");
+    assert!(balance < 5e-3, "balance {balance:e}");
 }
 
 /// Diagnostic, not part of the suite: `CONTACT_CASES="8:paper:60 4:physical:120" cargo test

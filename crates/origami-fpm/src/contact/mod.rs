@@ -195,6 +195,15 @@ pub struct ContactWorkspace {
     /// A bit per candidate id, to collect the first pass's candidates in id order.
     bits: Vec<u64>,
     events: Vec<Event>,
+    /// With a mobility (rigid bars): the events the last pass of this round solved, which the
+    /// next pass's solves keep as inequalities. The bars couple every particle, so a pass that
+    /// corrects only its own events breaks the last pass's again (scratch log, 8 loops, 20 ms:
+    /// 1 428, 714, 1 428, 714, … events until the passes ran out and the impact zones took
+    /// over). Keeping every earlier pass's events instead converged in fewer passes but made
+    /// each solve several times larger, and slower in all.
+    kept: Vec<Event>,
+    /// The keys ([`event_key`]) of this pass's events, sorted.
+    current: Vec<(u8, u32)>,
     /// The fail-safe's rigid zones ([`impact_zones`]).
     zones: impact_zones::Zones,
     /// Scratch: the corrections of a solve (particle, Δx, Jᵀ·μ), applied after it.
@@ -362,6 +371,27 @@ impl ContactWorkspace {
         self.moves = moves;
     }
 
+    /// Adds the kept events of the last pass (those not found again in this one) as
+    /// inequalities, and with `refine` this pass's events that hold now: a re-linearisation
+    /// corrects only the events still penetrating, and must not undo the others.
+    fn add_kept_rows(&mut self, model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], refine: bool) {
+        let kept = std::mem::take(&mut self.kept);
+        for e in &kept {
+            if self.current.binary_search(&event_key(e)).is_err() {
+                add_row(model, cm, x1, theta0, self, *e, true);
+            }
+        }
+        self.kept = kept;
+        if refine {
+            for k in 0..self.events.len() {
+                let e = self.events[k];
+                if depth(model, cm, x1, theta0, &self.list, &e) <= cm.tolerance {
+                    add_row(model, cm, x1, theta0, self, e, true);
+                }
+            }
+        }
+    }
+
     /// One impact-zone round: merges the particles of every event left into zones and moves
     /// the zones that changed rigidly. Events inside one zone are dropped first: a rigid zone
     /// keeps its features as far apart as they started, so they are artefacts of the straight
@@ -463,8 +493,17 @@ pub fn resolve_round(
             restart = cm.vertex_panel && cw.rebuild_if_overreached(model, cm, x0, x1, &mut built);
             continue;
         }
+        let constrained = mobility.is_some();
+        if constrained {
+            cw.current.clear();
+            cw.current.extend(cw.events.iter().map(event_key));
+            cw.current.sort_unstable();
+        }
         for k in 0..cw.events.len() {
             apply(model, cm, x1, theta0, cw, k);
+        }
+        if constrained {
+            cw.add_kept_rows(model, cm, x1, theta0, false);
         }
         cw.commit(x1, cm.vertex_panel, reborrow(&mut mobility));
         // The same events, linearised again where they still penetrate (the solve is linear,
@@ -481,7 +520,15 @@ pub fn resolve_round(
             if !again {
                 break;
             }
+            if constrained {
+                cw.add_kept_rows(model, cm, x1, theta0, true);
+            }
             cw.commit(x1, cm.vertex_panel, reborrow(&mut mobility));
+        }
+        if constrained {
+            cw.kept.clear();
+            let ContactWorkspace { kept, events, .. } = &mut *cw;
+            kept.extend_from_slice(events);
         }
         restart = cm.vertex_panel && cw.rebuild_if_overreached(model, cm, x0, x1, &mut built);
     }
@@ -561,6 +608,7 @@ impl ContactWorkspace {
     /// Starts a round of detection: no pair is known clear, no particle corrected.
     fn start_round(&mut self) {
         self.round = self.round.wrapping_add(1);
+        self.kept.clear();
         for &p in &self.corrected_list {
             self.corrected[p as usize] = 0.0;
         }
@@ -1109,26 +1157,59 @@ fn depth(model: &Model, cm: &ContactModel, x: &[Vector3<f64>], theta0: &[f64], l
 
 /// Applies the correction of event k (eqs. 6–9).
 fn apply(model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], cw: &mut ContactWorkspace, k: usize) {
-    let e = cw.events[k];
+    add_row(model, cm, x1, theta0, cw, cw.events[k], false);
+}
+
+/// Adds the row of event `e` at the positions `x1`: the correction that removes its depth, or
+/// with `kept` the inequality that keeps it from closing further than h (an event an earlier
+/// pass of the round solved, [`solve::Rows::add_kept`]).
+fn add_row(
+    model: &Model,
+    cm: &ContactModel,
+    x1: &[Vector3<f64>],
+    theta0: &[f64],
+    cw: &mut ContactWorkspace,
+    e: Event,
+    kept: bool,
+) {
     match e {
         Event::Pair(cand, w, n) => {
             let cand = cw.list.candidates[cand as usize];
             let tri = model.panel_nodes[cand.panel as usize];
-            let gap = -n * (pair_depth(model, cm, x1, &cw.list.candidates, &e) + 2.0 * cm.tolerance);
+            let delta = pair_depth(model, cm, x1, &cw.list.candidates, &e) + 2.0 * cm.tolerance;
             let panel = [(tri[0], w[0]), (tri[1], w[1]), (tri[2], w[2])];
-            response::push(cw, &[(cand.vertex, 1.0)], &panel, gap);
+            if kept {
+                response::push_kept(cw, &[(cand.vertex, 1.0)], &panel, -n, delta);
+            } else {
+                response::push(cw, &[(cand.vertex, 1.0)], &panel, -n * delta);
+            }
         }
         Event::Hinge(c) => {
             let (gradient, delta) = hinge_row(model, cm, x1, theta0, c as usize);
-            response::push_gradient(cw, gradient, delta);
+            response::push_gradient(cw, gradient, delta, kept);
         }
         Event::Edge(k, s, u, n) => {
             let cand = cw.list.edge_candidates[k as usize];
             let [p, q] = cand.edges.map(|e| model.bar_nodes[e as usize]);
-            let gap = -n * (edge_depth(model, cm, x1, &cw.list.edge_candidates, &e) + 2.0 * cm.tolerance);
+            let delta = edge_depth(model, cm, x1, &cw.list.edge_candidates, &e) + 2.0 * cm.tolerance;
             // A = the point of edge q, B = the point of edge p.
-            response::push(cw, &[(q[0], 1.0 - u), (q[1], u)], &[(p[0], 1.0 - s), (p[1], s)], gap);
+            let (a, b) = ([(q[0], 1.0 - u), (q[1], u)], [(p[0], 1.0 - s), (p[1], s)]);
+            if kept {
+                response::push_kept(cw, &a, &b, -n, delta);
+            } else {
+                response::push(cw, &a, &b, -n * delta);
+            }
         }
+    }
+}
+
+/// What identifies an event across the passes of a round: its kind and its crease or
+/// candidate id.
+fn event_key(e: &Event) -> (u8, u32) {
+    match *e {
+        Event::Hinge(c) => (0, c),
+        Event::Pair(k, ..) => (1, k),
+        Event::Edge(k, ..) => (2, k),
     }
 }
 

@@ -27,21 +27,32 @@ use nalgebra::Vector3;
 /// A particle of a held tie group enters the row as the group's first particle, which carries
 /// the group's mass and moves the group.
 pub fn push(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], gap: Vector3<f64>) {
-    let first = |side: &[(u32, f64)]| {
-        let mut out = [(0u32, 0.0); 3];
-        for (o, &(p, w)) in out.iter_mut().zip(side) {
-            *o = (cw.group_first(p), w);
-        }
-        out
-    };
-    let (fa, fb) = (first(a), first(b));
+    let (fa, fb) = (group_firsts(cw, a), group_firsts(cw, b));
     cw.rows.add(&fa[..a.len()], &fb[..b.len()], gap);
+}
+
+/// A side's (particle, weight) list with each particle replaced by its tie group's first.
+fn group_firsts(cw: &ContactWorkspace, side: &[(u32, f64)]) -> [(u32, f64); 3] {
+    let mut out = [(0u32, 0.0); 3];
+    for (o, &(p, w)) in out.iter_mut().zip(side) {
+        *o = (cw.group_first(p), w);
+    }
+    out
+}
+
+/// The row of a contact an earlier pass of the round solved, as an inequality
+/// ([`super::solve::Rows::add_kept`]): A − B may move by at most −δ along `direction` (δ ≤ 0
+/// where the contact holds now).
+pub fn push_kept(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], direction: Vector3<f64>, delta: f64) {
+    let (fa, fb) = (group_firsts(cw, a), group_firsts(cw, b));
+    cw.rows.add_kept(&fa[..a.len()], &fb[..b.len()], direction, delta);
 }
 
 /// Adds the row "raise g by δ (m)" for a constraint on a crease's four particles given by its
 /// gradient per particle ([`super::solve::Rows::add_gradient`]), with tie groups entering as
 /// their first particle.
-pub fn push_gradient(cw: &mut ContactWorkspace, gradient: [(u32, Vector3<f64>); 4], delta: f64) {
+/// With `kept`, the inequality of a hinge an earlier pass of the round solved (any δ).
+pub fn push_gradient(cw: &mut ContactWorkspace, gradient: [(u32, Vector3<f64>); 4], delta: f64, kept: bool) {
     let mapped = gradient.map(|(p, g)| (cw.group_first(p), g));
-    cw.rows.add_gradient(&mapped, delta);
+    cw.rows.add_gradient(&mapped, delta, kept);
 }

@@ -12,6 +12,10 @@
 //! converges in a few iterations where scaling each row's own correction down by its load (an
 //! under-relaxed Jacobi step) needs hundreds of passes. Contact only pushes: a row whose
 //! multiplier comes out pulling (μ > 0) is dropped, and the next pass re-detects.
+//!
+//! With a mobility (rigid bars, which couple every particle) the last pass's contacts join a
+//! pass's solve as kept inequalities ([`Rows::add_kept`]): each enters the active set only
+//! when the other rows' correction would break it, so a pass cannot undo the one before.
 
 use nalgebra::Vector3;
 
@@ -33,6 +37,12 @@ const MAX_ROUNDS: usize = 8;
 /// Relative residual at which the iterations stop.
 const RELATIVE_TOLERANCE: f64 = 1e-10;
 
+/// The same with a mobility, whose iterations each cost a bar solve. The regularisation
+/// leaves every row a few per cent unmet anyway, for the next pass to remove: on 8 loops at
+/// 20 ms (100 steps) 1e-6 and 1e-4 gave the same events, passes and energies to 4 digits as
+/// 1e-10, in 63% and 60% of the time.
+const MOBILITY_TOLERANCE: f64 = 1e-6;
+
 /// Tikhonov term, relative to each row's own Σc²/m: rows that are nearly the same constraint
 /// with slightly different targets (a touch seen by a vertex–panel and an edge–edge pair)
 /// would otherwise need huge opposite multipliers. Each row is then met to within this
@@ -47,6 +57,9 @@ struct Row {
     delta: f64,
     /// Σ |j|²/m of the row (its diagonal entry), 1/kg.
     diag: f64,
+    /// An inequality that holds now (δ ≤ 0: it may close by up to −δ), or one that held and
+    /// is broken again: it joins the active set when the others' correction would break it.
+    kept: bool,
 }
 
 /// The rows of a pass and the scratch of their solve.
@@ -69,6 +82,9 @@ pub struct Rows {
     /// (rows) whether a row is in the active set.
     active: Vec<bool>,
     r: Vec<f64>,
+    /// (rows) the preconditioned residual D⁻¹·r, and D⁻¹ (empty without a preconditioner).
+    z: Vec<f64>,
+    inv_diag: Vec<f64>,
     p: Vec<f64>,
     ap: Vec<f64>,
 }
@@ -80,7 +96,20 @@ impl Rows {
         if !(delta > 0.0 && delta.is_finite()) {
             return;
         }
-        let n = gap / delta;
+        self.add_pair(a, b, gap / delta, delta, false);
+    }
+
+    /// Adds the inequality "A − B may move by at most −δ along the unit `direction`" for a
+    /// contact that an earlier pass of the round solved: δ ≤ 0 where it holds now (it may
+    /// close by up to −δ), > 0 where it is broken again. It stays out of the solve unless the
+    /// other rows' correction would break it ([`Rows::solve`]).
+    pub fn add_kept(&mut self, a: &[(u32, f64)], b: &[(u32, f64)], direction: Vector3<f64>, delta: f64) {
+        if delta.is_finite() && direction.iter().all(|c| c.is_finite()) {
+            self.add_pair(a, b, direction, delta, true);
+        }
+    }
+
+    fn add_pair(&mut self, a: &[(u32, f64)], b: &[(u32, f64)], n: Vector3<f64>, delta: f64, kept: bool) {
         let first = self.entries.len() as u32;
         self.entries.extend(a.iter().map(|&(p, w)| (p, n * w)));
         self.entries.extend(b.iter().map(|&(p, w)| (p, n * -w)));
@@ -89,14 +118,21 @@ impl Rows {
             len: (a.len() + b.len()) as u32,
             delta,
             diag: 0.0,
+            kept,
         });
     }
 
     /// Adds the row "raise g by δ" (δ > 0, m) for a constraint g ≥ target whose gradient
     /// ∂g/∂x (dimensionless) is given per particle: one row for a constraint that moves every
     /// particle in its own direction (a closing hinge's dihedral, scaled to a length).
-    pub fn add_gradient(&mut self, gradient: &[(u32, Vector3<f64>)], delta: f64) {
-        if !(delta > 0.0 && delta.is_finite()) || gradient.iter().any(|(_, g)| !g.iter().all(|c| c.is_finite())) {
+    /// With `kept`, an inequality of an earlier pass, as in [`Rows::add_kept`] (any δ).
+    pub fn add_gradient(&mut self, gradient: &[(u32, Vector3<f64>)], delta: f64, kept: bool) {
+        let ok = if kept {
+            delta.is_finite()
+        } else {
+            delta > 0.0 && delta.is_finite()
+        };
+        if !ok || gradient.iter().any(|(_, g)| !g.iter().all(|c| c.is_finite())) {
             return;
         }
         let first = self.entries.len() as u32;
@@ -107,6 +143,7 @@ impl Rows {
             len: gradient.len() as u32,
             delta,
             diag: 0.0,
+            kept,
         });
     }
 
@@ -140,19 +177,26 @@ impl Rows {
         self.mu.clear();
         self.mu.resize(m, 0.0);
         self.active.clear();
-        // A row whose particles are all held cannot move (the other rows can still).
-        self.active.extend(self.rows.iter().map(|r| r.diag > 0.0));
-        // Active set: solve the active rows, drop those that come out pulling, solve again.
+        // A row whose particles are all held cannot move (the other rows can still); a kept
+        // inequality that holds starts out of the set.
+        self.active
+            .extend(self.rows.iter().map(|r| r.diag > 0.0 && (!r.kept || r.delta > 0.0)));
+        let inequalities = self.rows.iter().any(|r| r.kept);
+        // Active set: solve the active rows, drop those that come out pulling, add the kept
+        // inequalities the solution breaks, solve again.
         for _ in 0..MAX_ROUNDS {
             self.conjugate_gradients(inv_mass, &mut mobility);
-            let mut dropped = false;
+            let mut changed = false;
             for k in 0..m {
                 if self.active[k] && self.mu[k] > 0.0 {
                     self.active[k] = false;
-                    dropped = true;
+                    changed = true;
                 }
             }
-            if !dropped {
+            if inequalities {
+                changed |= self.activate_broken(inv_mass, &mut mobility);
+            }
+            if !changed {
                 break;
             }
         }
@@ -204,9 +248,46 @@ impl Rows {
 }
 
 impl Rows {
-    /// μ for the active rows by conjugate gradients (inactive rows: μ = 0).
+    /// Adds to the active set the kept inequalities that the correction of the current μ
+    /// (pulling rows counted as zero) breaks, J·Δx > −δ; true if any was added.
+    fn activate_broken(&mut self, inv_mass: &[f64], mobility: &mut Option<&mut dyn Mobility>) -> bool {
+        self.z.clear();
+        let v = self.mu.iter().zip(&self.active);
+        self.z
+            .extend(v.map(|(&mu, &on)| if on && mu <= 0.0 { mu } else { 0.0 }));
+        let Rows {
+            rows,
+            entries,
+            u,
+            particles,
+            active,
+            z,
+            ..
+        } = self;
+        scatter(rows, entries, inv_mass, particles, u, z, mobility);
+        let mut added = false;
+        for (k, row) in rows.iter().enumerate() {
+            if active[k] || !row.kept || row.diag <= 0.0 {
+                continue;
+            }
+            let e = &entries[row.first as usize..(row.first + row.len) as usize];
+            let s: f64 = e.iter().map(|&(q, j)| j.dot(&u[q as usize])).sum();
+            if s + row.delta > 0.0 {
+                active[k] = true;
+                added = true;
+            }
+        }
+        added
+    }
+
+    /// μ for the active rows by conjugate gradients (inactive rows: μ = 0). With a mobility,
+    /// preconditioned by the rows' free diagonals Σ|j|²/m (Jacobi): each iteration then costs
+    /// a bar solve, and the scaling saves iterations; without one the iterations are cheap and
+    /// unpreconditioned.
     fn conjugate_gradients(&mut self, inv_mass: &[f64], mobility: &mut Option<&mut dyn Mobility>) {
         let m = self.rows.len();
+        let jacobi = mobility.is_some();
+        let tolerance = if jacobi { MOBILITY_TOLERANCE } else { RELATIVE_TOLERANCE };
         self.r.clear();
         for (row, &on) in self.rows.iter().zip(&self.active) {
             self.r.push(if on { -row.delta } else { 0.0 });
@@ -214,12 +295,36 @@ impl Rows {
         for k in 0..m {
             self.mu[k] = 0.0;
         }
-        self.p.clone_from(&self.r);
+        self.inv_diag.clear();
+        if jacobi {
+            let d = self.rows.iter().map(|row| 1.0 / ((1.0 + REGULARISATION) * row.diag));
+            self.inv_diag.extend(d);
+        }
+        // z = D⁻¹·r; without the preconditioner z is r itself, and rz = rr.
+        let precondition = |r: &[f64], inv_diag: &[f64], z: &mut Vec<f64>| {
+            z.clear();
+            z.extend(
+                r.iter()
+                    .zip(inv_diag)
+                    .map(|(r, d)| if d.is_finite() { r * d } else { 0.0 }),
+            );
+        };
+        if jacobi {
+            precondition(&self.r, &self.inv_diag, &mut self.z);
+            self.p.clone_from(&self.z);
+        } else {
+            self.p.clone_from(&self.r);
+        }
         self.ap.resize(m, 0.0);
         let bnorm = self.r.iter().map(|x| x * x).sum::<f64>().sqrt();
         let mut rr: f64 = self.r.iter().map(|x| x * x).sum();
+        let mut rz: f64 = if jacobi {
+            self.r.iter().zip(&self.z).map(|(x, z)| x * z).sum()
+        } else {
+            rr
+        };
         for _ in 0..MAX_ITERATIONS.min(2 * m + 10) {
-            if rr.sqrt() <= RELATIVE_TOLERANCE * bnorm {
+            if rr.sqrt() <= tolerance * bnorm {
                 break;
             }
             let Rows {
@@ -237,18 +342,25 @@ impl Rows {
             if pap.is_nan() || pap <= 0.0 {
                 break;
             }
-            let alpha = rr / pap;
+            let alpha = rz / pap;
             for (mu, &p) in self.mu.iter_mut().zip(self.p.iter()) {
                 *mu += alpha * p;
             }
             for (r, &ap) in self.r.iter_mut().zip(self.ap.iter()) {
                 *r -= alpha * ap;
             }
-            let rr_new: f64 = self.r.iter().map(|x| x * x).sum();
-            let beta = rr_new / rr;
-            rr = rr_new;
-            for (p, &r) in self.p.iter_mut().zip(self.r.iter()) {
-                *p = r + beta * *p;
+            rr = self.r.iter().map(|x| x * x).sum();
+            let rz_new = if jacobi {
+                precondition(&self.r, &self.inv_diag, &mut self.z);
+                self.r.iter().zip(&self.z).map(|(x, z)| x * z).sum()
+            } else {
+                rr
+            };
+            let beta = rz_new / rz;
+            rz = rz_new;
+            let z = if jacobi { &self.z } else { &self.r };
+            for (p, &z) in self.p.iter_mut().zip(z.iter()) {
+                *p = z + beta * *p;
             }
         }
     }
@@ -306,5 +418,42 @@ fn multiply(
             s += j.dot(&u[q as usize]);
         }
         *o = s + REGULARISATION * row.diag * v[k];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Rows;
+    use nalgebra::Vector3;
+
+    /// Particle 0 (1 kg) is pushed 1 m along +x off a fixed wall (particle 2); particle 1
+    /// (1 kg) sits ahead of it, and a kept inequality lets the gap from 0 to 1 shrink by at
+    /// most `slack`. Returns how far 0 and 1 moved along x.
+    fn push_with_kept(slack: f64) -> (f64, f64) {
+        let x = Vector3::x();
+        let mut rows = Rows::default();
+        rows.add(&[(0, 1.0)], &[(2, 1.0)], -x);
+        rows.add_kept(&[(1, 1.0)], &[(0, 1.0)], -x, -slack);
+        let mut moved = [0.0; 3];
+        rows.solve(&[1.0, 1.0, 0.0], None, |p, dx, _| moved[p as usize] = dx.x);
+        (moved[0], moved[1])
+    }
+
+    #[test]
+    fn a_kept_inequality_joins_the_solve_only_when_the_others_would_break_it() {
+        // Loose: the push alone closes the gap by 1/(1 + 0.05) m (the regularisation), within
+        // the 2 m allowed, so particle 1 stays.
+        let (a, b) = push_with_kept(2.0);
+        assert!((a - 1.0 / 1.05).abs() < 1e-9, "{a}");
+        assert_eq!(b, 0.0);
+        // Tight: the gap may close by 0.1 m only, so the push carries particle 1 along. Both
+        // rows active, (J·M⁻¹·Jᵀ + 0.05·diag)·μ = −δ: [[1.05, −1], [−1, 2.1]]·μ = [−1, 0.1],
+        // and Δx0 = μ_B − μ_A, Δx1 = −μ_B (the regularisation lets the gap close by 0.174).
+        let (a, b) = push_with_kept(0.1);
+        let mu_a = -2.0 / (2.1 * 1.05 - 1.0);
+        let mu_b = 1.05 * mu_a + 1.0;
+        assert!((a - (mu_b - mu_a)).abs() < 1e-9, "{a}");
+        assert!((b + mu_b).abs() < 1e-9, "{b}");
+        assert!(a - b > 0.1 && a - b < 0.18, "gap closed by {}", a - b);
     }
 }
