@@ -57,8 +57,9 @@ struct Row {
     delta: f64,
     /// Σ |j|²/m of the row (its diagonal entry), 1/kg.
     diag: f64,
-    /// An inequality that holds now (δ ≤ 0: it may close by up to −δ), or one that held and
-    /// is broken again: it joins the active set when the others' correction would break it.
+    /// A kept inequality of an earlier pass: one that holds now (δ ≤ 0: it may close by up
+    /// to −δ) joins the active set when the others' correction would break it; one broken
+    /// again (δ > 0) starts in it, like a new row.
     kept: bool,
 }
 
@@ -101,8 +102,9 @@ impl Rows {
 
     /// Adds the inequality "A − B may move by at most −δ along the unit `direction`" for a
     /// contact that an earlier pass of the round solved: δ ≤ 0 where it holds now (it may
-    /// close by up to −δ), > 0 where it is broken again. It stays out of the solve unless the
-    /// other rows' correction would break it ([`Rows::solve`]).
+    /// close by up to −δ), and then it stays out of the solve unless the other rows'
+    /// correction would break it ([`Rows::solve`]); δ > 0 where it is broken again, and then
+    /// it starts in the active set.
     pub fn add_kept(&mut self, a: &[(u32, f64)], b: &[(u32, f64)], direction: Vector3<f64>, delta: f64) {
         if delta.is_finite() && direction.iter().all(|c| c.is_finite()) {
             self.add_pair(a, b, direction, delta, true);
