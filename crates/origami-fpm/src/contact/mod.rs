@@ -372,8 +372,8 @@ impl ContactWorkspace {
     }
 
     /// Adds the kept events of the last pass (those not found again in this one) as
-    /// inequalities, and with `refine` this pass's events that hold now: a re-linearisation
-    /// corrects only the events still penetrating, and must not undo the others.
+    /// inequalities, and with `refine` this pass's events that hold now (depth ≤ tolerance): a
+    /// re-linearisation corrects only the events deeper than that, and must not undo the others.
     fn add_kept_rows(&mut self, model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], refine: bool) {
         let kept = std::mem::take(&mut self.kept);
         for e in &kept {
@@ -1161,8 +1161,8 @@ fn apply(model: &Model, cm: &ContactModel, x1: &[Vector3<f64>], theta0: &[f64], 
 }
 
 /// Adds the row of event `e` at the positions `x1`: the correction that removes its depth, or
-/// with `kept` the inequality that keeps it from closing further than h (an event an earlier
-/// pass of the round solved, [`solve::Rows::add_kept`]).
+/// with `kept` the inequality that keeps it from closing past h + 2·tolerance along its
+/// normal (an event an earlier pass of the round solved, [`solve::Rows::add_kept`]).
 fn add_row(
     model: &Model,
     cm: &ContactModel,

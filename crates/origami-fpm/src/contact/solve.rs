@@ -14,8 +14,10 @@
 //! multiplier comes out pulling (μ > 0) is dropped, and the next pass re-detects.
 //!
 //! With a mobility (rigid bars, which couple every particle) the last pass's contacts join a
-//! pass's solve as kept inequalities ([`Rows::add_kept`]): each enters the active set only
-//! when the other rows' correction would break it, so a pass cannot undo the one before.
+//! pass's solve as kept inequalities ([`Rows::add_kept`]): one that holds enters the active
+//! set only when the other rows' correction would break it, one broken again starts in it.
+//! That limits how far a pass undoes the last one's events (to the regularisation's share,
+//! along their linearised normals).
 
 use nalgebra::Vector3;
 
@@ -49,7 +51,7 @@ const MOBILITY_TOLERANCE: f64 = 1e-6;
 /// fraction per pass; the next pass removes the rest.
 const REGULARISATION: f64 = 0.05;
 
-/// One row: `len` entries from `first`, depth δ > 0 to remove, m.
+/// One row: `len` entries from `first`, depth δ to remove, m (> 0 except for a kept row).
 #[derive(Clone, Copy, Debug)]
 struct Row {
     first: u32,
@@ -83,7 +85,8 @@ pub struct Rows {
     /// (rows) whether a row is in the active set.
     active: Vec<bool>,
     r: Vec<f64>,
-    /// (rows) the preconditioned residual D⁻¹·r, and D⁻¹ (empty without a preconditioner).
+    /// (rows) the preconditioned residual D⁻¹·r (also the scratch of `activate_broken`), and
+    /// D⁻¹ (empty without a preconditioner).
     z: Vec<f64>,
     inv_diag: Vec<f64>,
     p: Vec<f64>,
@@ -185,7 +188,13 @@ impl Rows {
             .extend(self.rows.iter().map(|r| r.diag > 0.0 && (!r.kept || r.delta > 0.0)));
         let inequalities = self.rows.iter().any(|r| r.kept);
         // Active set: solve the active rows, drop those that come out pulling, add the kept
-        // inequalities the solution breaks, solve again.
+        // inequalities the solution breaks, solve again. The test for broken rows uses the
+        // multipliers of the solve the dropped rows were still in, so a dropped kept row can
+        // come straight back: two-round cycles until the rounds run out, in 15 of 91 such
+        // solves of the 8-loop test (review, stop 21). Testing only in rounds that dropped
+        // nothing ends them (1.5× faster over the first 100 steps at 20 ms, 4% over 160 s) but
+        // let 3 steps run out of passes into the impact zones, against none, and raised the
+        // balance error from 2.7e-5 to 5.8e-4 over 160 s; it was not kept.
         for _ in 0..MAX_ROUNDS {
             self.conjugate_gradients(inv_mass, &mut mobility);
             let mut changed = false;
