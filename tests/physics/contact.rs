@@ -879,7 +879,7 @@ fn rigid_bars_and_contact_hold_together() {
 /// that corrected only its own events used to break the last pass's again (1 428, 714,
 /// 1 428, … events) until the passes ran out and the rigid impact zones took over (208 passes
 /// and 4 zone steps in the first 10 steps). The next pass keeps the last one's events as
-/// inequalities: the passes converge (36 in the same steps), with no zone step, no
+/// inequalities: the passes converge (41 in the same steps), with no zone step, no
 /// penetration, and the energy balance held.
 #[test]
 fn rigid_bars_with_contact_converge_without_impact_zones_on_8_loops() {
