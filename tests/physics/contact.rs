@@ -718,10 +718,11 @@ fn auto_follows_its_rule() {
     assert!(c.hinge && !c.vertex_panel);
 }
 
-/// The triggers only skip pairs that provably stay h apart: visiting every pair in every first
-/// pass, and in later passes every pair of a moved particle not found clear (no trigger slack),
-/// gives bitwise the same trajectory (4 loops at 104.05°, physical masses, 2000 steps of the
-/// contact-heavy start, with pairs in both trigger tiers).
+/// The triggers only skip pairs and hinges that provably stay clear: visiting every pair in
+/// every first pass, and in later passes every pair of a moved particle not found clear (no
+/// trigger slack), and evaluating every hinge within a quarter turn of closing, gives bitwise
+/// the same trajectory (4 loops at 104.05°, physical masses, 2000 steps of the contact-heavy
+/// start, with pairs in both trigger tiers), while the hinge triggers skip many evaluations.
 #[test]
 fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
     use origami_fpm::forces::Workspace;
@@ -749,9 +750,16 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
                 tiers[kind][1] = tiers[kind][1].max(far[kind]);
             }
         }
-        (state, tiers)
+        (state, tiers, ws.contact.as_ref().unwrap().hinge_checks)
     };
-    let ((gated, tiers), (all, _)) = (go(false), go(true));
+    let ((gated, tiers, checks), (all, _, all_checks)) = (go(false), go(true));
+    // The hinge triggers skip evaluations of the creases within a quarter turn of closing: about
+    // half in this ballistic start (136 356 of 282 447), 99% in the quiet middle of the 8-loop
+    // paper-regime run (4 of 735 per step).
+    assert!(
+        10 * checks < 6 * all_checks,
+        "hinge gaps evaluated: {checks} against {all_checks}"
+    );
     assert!(
         tiers.iter().flatten().all(|&n| n > 100),
         "most near and far pairs (vertex-panel, edge-edge): {tiers:?}"

@@ -260,6 +260,16 @@ impl CandidateList {
         2.0 * least
     }
 
+    /// Adds the travel of the particles moved from x0 to x1 since (supports, ties, the rigid-bar
+    /// projection, a caller), m: a plain scan, as most did not move.
+    pub fn add_moved_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+        for ((t, a), b) in self.travel.iter_mut().zip(x0).zip(x1) {
+            if a != b {
+                *t += (b - a).norm();
+            }
+        }
+    }
+
     /// Adds each particle's travel from x0 to x1, m.
     pub fn add_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         let add = |(p, t): (usize, &mut f64)| *t += (x1[p] - x0[p]).norm();
@@ -272,20 +282,27 @@ impl CandidateList {
     }
 
     /// Recomputes every particle's reach for the step x0 → x1 (the farther of its two ends from
-    /// the build position: the straight path between them stays within it); returns the largest.
+    /// the build position: the straight path between them stays within it), and its `now`;
+    /// returns the largest reach.
     fn update_reach(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
         self.reach.resize(x1.len(), 0.0);
-        let anchor = &self.anchor;
-        let reach = |(p, r): (usize, &mut f64)| {
+        self.now.resize(x1.len(), 0.0);
+        let (anchor, travel) = (&self.anchor, &self.travel);
+        let reach = |(p, (r, now)): (usize, (&mut f64, &mut f64))| {
+            *now = travel[p] + (x1[p] - x0[p]).norm();
             *r = (x1[p] - anchor[p]).norm().max((x0[p] - anchor[p]).norm());
             *r
         };
         // (The largest of the same values in any grouping: the same on any number of threads.)
         if self.parallel {
-            let r = self.reach.par_iter_mut().with_min_len(ITEMS_PER_TASK);
-            r.enumerate().map(reach).reduce(|| 0.0, f64::max)
+            let r = self.reach.par_iter_mut().zip(self.now.par_iter_mut());
+            r.with_min_len(ITEMS_PER_TASK)
+                .enumerate()
+                .map(reach)
+                .reduce(|| 0.0, f64::max)
         } else {
-            self.reach.iter_mut().enumerate().map(reach).fold(0.0, f64::max)
+            let r = self.reach.iter_mut().zip(self.now.iter_mut());
+            r.enumerate().map(reach).fold(0.0, f64::max)
         }
     }
 

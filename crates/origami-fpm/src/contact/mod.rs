@@ -185,6 +185,13 @@ pub struct ContactWorkspace {
     ids: Vec<u32>,
     /// Creases to check in a later pass (those of the particles the last pass moved), sorted.
     crease_ids: Vec<u32>,
+    /// (creases) what each crease's last gap evaluation in a first pass bounds
+    /// ([`HingeTrigger`]): a first pass skips a crease whose particles have not travelled
+    /// enough since to close it.
+    hinge_triggers: Vec<HingeTrigger>,
+    /// Hinge gaps evaluated in first passes, summed over the steps (the rest were skipped by
+    /// their triggers).
+    pub hinge_checks: u64,
     /// Edge–edge candidate ids of the particles that reached their trigger, sorted.
     edge_ids: Vec<u32>,
     /// Particles that reached a trigger this step, with the tiers they reached (bit 0 near,
@@ -259,6 +266,66 @@ impl Clearances {
     ) -> bool {
         let moved = ps.iter().map(|&p| corrected[p]).sum();
         self.holds(k, r, moved) || (!exhaustive && list.slack(ps, far) > moved)
+    }
+}
+
+/// How far the four particles of a crease may travel, summed, before its hinge can close,
+/// from a gap g evaluated at positions X (the tip's signed distance from the other panel's
+/// plane, [`hinge_gap`]). Moving the particles by δ_p (D = Σδ_p) changes g by at most
+/// D + (ℓ + D)·(2·e·D + D²)/A, where ℓ = |x_k − x_l|, e is the longest side and A the area of
+/// the panel (i, j, k) at X (the unit normal turns by at most 2|Δm|/|m| for m = r_ij × r_kj,
+/// |m| = 2A); for D ≤ e/10 that is at most L·D with L = 1 + 2.1·e·(ℓ + 0.1·e)/A. A particle's
+/// path from X (the prediction of a step whose `CandidateList::now` was n and whose travel
+/// at its start was t) to a later prediction with `now` n′ is at most n′ + n − 2t, so the
+/// crease is skipped while Σ n′ − `reference` stays below `budget`.
+#[derive(Clone, Copy, Debug, Default)]
+struct HingeTrigger {
+    /// Σ over the crease's particles of 2t − n at the evaluation, m.
+    reference: f64,
+    /// Half the summed travel the bound allows (the other half is a margin for rounding), m;
+    /// 0 if never evaluated or the gap was at its threshold.
+    budget: f64,
+    /// Whether it was evaluated as near 0 (θ < π/2, else near 2π): the side fixes the threshold.
+    near_zero: bool,
+}
+
+impl HingeTrigger {
+    /// The trigger of crease c after its gap `gap` (m) was evaluated at `x` against
+    /// threshold `tolerance` (m) on side `near_zero`, with particles' travel and `now` (m).
+    fn new(
+        model: &Model,
+        c: usize,
+        x: &[Vector3<f64>],
+        (gap, tolerance, near_zero): (f64, f64, bool),
+        (travel, now): (&[f64], &[f64]),
+    ) -> HingeTrigger {
+        let nodes = model.crease_nodes[c].map(|p| p as usize);
+        let [i, j, k, l] = nodes;
+        let (r_ij, r_kj, r_ik) = (x[i] - x[j], x[k] - x[j], x[i] - x[k]);
+        let area = 0.5 * r_ij.cross(&r_kj).norm();
+        let side = r_ij
+            .norm_squared()
+            .max(r_kj.norm_squared())
+            .max(r_ik.norm_squared())
+            .sqrt();
+        let ell = (x[k] - x[l]).norm();
+        let lipschitz = 1.0 + 2.1 * side * (ell + 0.1 * side) / area;
+        let slack = if near_zero { gap + tolerance } else { tolerance - gap };
+        let budget = 0.5 * (slack / lipschitz).min(0.1 * side);
+        let reference = nodes.iter().map(|&p| 2.0 * travel[p] - now[p]).sum();
+        HingeTrigger {
+            reference,
+            // (NaN from a degenerate panel, or a gap past its threshold: always evaluate.)
+            budget: if budget > 0.0 { budget } else { 0.0 },
+            near_zero,
+        }
+    }
+
+    /// Whether crease c, on side `near_zero`, cannot have closed at the positions whose
+    /// `CandidateList::now` is `now`.
+    fn holds(&self, model: &Model, c: usize, near_zero: bool, now: &[f64]) -> bool {
+        let n: f64 = model.crease_nodes[c].iter().map(|&p| now[p as usize]).sum();
+        self.near_zero == near_zero && n - self.reference < self.budget
     }
 }
 
@@ -446,7 +513,7 @@ pub fn resolve_round(
     let mut built = false;
     if cm.vertex_panel {
         built = cw.list.maintain(model, cm, x0, x1);
-        cw.fire(x0, x1);
+        cw.fire();
     }
     cw.start_round();
     let mut restart = false;
@@ -558,7 +625,7 @@ impl ContactWorkspace {
         }
         self.touched.clear();
         if cm.vertex_panel && self.last_x1.len() == x0.len() {
-            self.list.add_travel(&self.last_x1, x0);
+            self.list.add_moved_travel(&self.last_x1, x0);
         }
     }
 
@@ -599,7 +666,7 @@ impl ContactWorkspace {
             return false;
         }
         self.list.rebuild(model, cm, x0, x1);
-        self.fire(x0, x1);
+        self.fire();
         self.start_round();
         *built = true;
         true
@@ -640,28 +707,21 @@ impl ContactWorkspace {
 }
 
 impl ContactWorkspace {
-    /// The particles whose travel over the step x0 → x1 (predicted) reaches a trigger, and
-    /// their candidates of the tiers reached, in id order (the order of the full list, so the
-    /// events of a pass come in the same order whichever pairs the triggers leave out). Those
-    /// triggers are reset; the first pass lowers them again from every pair it visits. Records
-    /// each particle's `now` for the later passes' `CandidateList::slack`.
-    fn fire(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
-        let parallel = self.parallel();
+    /// The particles whose travel over the step to the prediction (`CandidateList::now`, set
+    /// with the reaches) reaches a trigger, and their candidates of the tiers reached, in id
+    /// order (the order of the full list, so the events of a pass come in the same order
+    /// whichever pairs the triggers leave out). Those triggers are reset; the first pass lowers
+    /// them again from every pair it visits.
+    fn fire(&mut self) {
         let list = &mut self.list;
         self.fired.clear();
-        list.now.resize(x1.len(), 0.0);
-        let (travel, [near, far], all) = (&list.travel, &list.trigger, self.exhaustive);
-        let fires = |(p, now): (usize, &mut f64)| {
-            *now = travel[p] + (x1[p] - x0[p]).norm();
-            let tiers = (all || *now >= near[p]) as u8 | ((all || *now >= far[p]) as u8) << 1;
-            (tiers != 0).then_some((p as u32, tiers))
-        };
-        if parallel {
-            use rayon::prelude::*;
-            let particles = list.now.par_iter_mut().with_min_len(broad_phase::ITEMS_PER_TASK);
-            self.fired.par_extend(particles.enumerate().filter_map(fires));
-        } else {
-            self.fired.extend(list.now.iter_mut().enumerate().filter_map(fires));
+        let ([near, far], all) = (&list.trigger, self.exhaustive);
+        // (A plain scan: a comparison per particle costs less than a parallel loop's start.)
+        for (p, &now) in list.now.iter().enumerate() {
+            let tiers = (all || now >= near[p]) as u8 | ((all || now >= far[p]) as u8) << 1;
+            if tiers != 0 {
+                self.fired.push((p as u32, tiers));
+            }
         }
         for &(p, tiers) in &self.fired {
             for (tier, trigger) in list.trigger.iter_mut().enumerate() {
@@ -747,8 +807,10 @@ fn hinge_gap(model: &Model, c: usize, x: &[Vector3<f64>]) -> (f64, bool) {
 }
 
 /// The closing hinges at `x1`: in the first pass of a round, every crease within a quarter turn
-/// of closing (in parallel on large models); in later ones, only those of the particles the
-/// last pass moved, in crease order like the full scan.
+/// of closing (in parallel on large models) whose particles travelled far enough since its
+/// last evaluation to close it ([`HingeTrigger`]; all of them with `exhaustive`, or without
+/// the vertex–panel layer, which keeps the travel); in later ones, only those of the particles
+/// the last pass moved, in crease order like the full scan.
 fn detect_hinges(
     model: &Model,
     cm: &ContactModel,
@@ -757,19 +819,19 @@ fn detect_hinges(
     cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
-    let closed = |c: usize| {
+    let side = |c: usize| {
         let t = theta0[c];
         let near_zero = t < FRAC_PI_2;
-        if !near_zero && t <= TAU - FRAC_PI_2 {
-            return None;
-        }
+        (near_zero || t > TAU - FRAC_PI_2).then_some(near_zero)
+    };
+    let gap_of = |c: usize, near_zero: bool| {
         let (gap, facing) = hinge_gap(model, c, x1);
         let crossed = if near_zero {
             gap < -cm.tolerance
         } else {
             gap > cm.tolerance
         };
-        (crossed && facing).then_some(Event::Hinge(c as u32))
+        (gap, (crossed && facing).then_some(Event::Hinge(c as u32)))
     };
     if !cw.all {
         let mut creases = std::mem::take(&mut cw.crease_ids);
@@ -781,17 +843,60 @@ fn detect_hinges(
             &mut creases,
         );
         creases.sort_unstable();
-        events.extend(creases.iter().filter_map(|&c| closed(c as usize)));
+        let closed = |&c: &u32| side(c as usize).and_then(|near_zero| gap_of(c as usize, near_zero).1);
+        events.extend(creases.iter().filter_map(closed));
         cw.crease_ids = creases;
-    } else if cw.parallel() {
-        use rayon::prelude::*;
-        let creases = (0..theta0.len())
-            .into_par_iter()
-            .with_min_len(broad_phase::ITEMS_PER_TASK);
-        events.par_extend(creases.filter_map(closed));
-    } else {
-        events.extend((0..theta0.len()).filter_map(closed));
+        return;
     }
+    let triggered = cm.vertex_panel && !cw.exhaustive;
+    let (travel, now) = (&cw.list.travel[..], &cw.list.now[..]);
+    cw.hinge_triggers.resize(theta0.len(), HingeTrigger::default());
+    // (crease, its trigger) → (whether its gap was evaluated, its event).
+    let check = |(c, trigger): (usize, &mut HingeTrigger)| {
+        let near_zero = side(c)?;
+        if triggered && trigger.holds(model, c, near_zero, now) {
+            return None;
+        }
+        let (gap, event) = gap_of(c, near_zero);
+        if cm.vertex_panel {
+            *trigger = HingeTrigger::new(model, c, x1, (gap, cm.tolerance, near_zero), (travel, now));
+        }
+        Some(event)
+    };
+    let mut checks = 0;
+    let mut add = |events: &mut Vec<Event>, found: Option<Option<Event>>| {
+        checks += found.is_some() as u64;
+        events.extend(found.flatten());
+    };
+    if cw.parallel() {
+        use rayon::prelude::*;
+        let creases = cw.hinge_triggers.par_iter_mut().enumerate();
+        // (Folded and reduced in crease order: the events come as in the serial scan.)
+        let (found, n) = creases
+            .with_min_len(broad_phase::ITEMS_PER_TASK)
+            .map(check)
+            .fold(
+                || (Vec::new(), 0u64),
+                |(mut found, n), e| {
+                    found.extend(e.flatten());
+                    (found, n + e.is_some() as u64)
+                },
+            )
+            .reduce(
+                || (Vec::new(), 0),
+                |(mut a, n), (b, m)| {
+                    a.extend(b);
+                    (a, n + m)
+                },
+            );
+        events.extend(found);
+        checks = n;
+    } else {
+        for e in cw.hinge_triggers.iter_mut().enumerate().map(check) {
+            add(events, e);
+        }
+    }
+    cw.hinge_checks += checks;
 }
 
 fn detect_pairs(

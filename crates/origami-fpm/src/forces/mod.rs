@@ -27,6 +27,9 @@ pub struct Workspace {
     pub next_position: Vec<Vector3<f64>>,
     /// (particle chunks) damping power Σ μ·m·v² of each chunk of [`CHUNK`] particles, W.
     pub chunk_power: Vec<f64>,
+    /// (particle chunks) whether each chunk's predicted positions are all finite (contact
+    /// skips a non-finite prediction, which the run loop reports as an instability).
+    pub chunk_finite: Vec<bool>,
     /// Whether element loops run on the rayon pool (large models) or inline (small ones).
     pub parallel: bool,
     /// Contact solver scratch, when the model has contact.
@@ -55,6 +58,7 @@ impl Workspace {
             crease_energy: vec![0.0; model.creases()],
             next_position: vec![Vector3::zeros(); model.particles()],
             chunk_power: vec![0.0; model.particles().div_ceil(CHUNK)],
+            chunk_finite: vec![true; model.particles().div_ceil(CHUNK)],
             parallel: runs_parallel(model),
             contact: model
                 .contact

@@ -130,10 +130,11 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
         (2.0 * dt * tau / (2.0 + mu * tau), 1.0 + c3, c3, 1.0 / (h_prev + dt))
     };
     let final_prediction = model.contact.is_none() && model.elastic_bars() && model.constraints.is_none();
+    let check_finite = model.contact.is_some();
     let slot_force = &ws.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
-    let predict = |(chunk, ((next, vel), power)): (usize, ParticleChunk)| {
+    let predict = |(chunk, ((next, vel), (power, finite))): (usize, ParticleChunk)| {
         let mut p_sum = 0.0;
         for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
             let p = chunk * CHUNK + o;
@@ -153,16 +154,20 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
             }
         }
         *power = p_sum;
+        // (A sum is finite only if every term is: one test per chunk.)
+        *finite = !check_finite || next.iter().map(|xn| xn.x + xn.y + xn.z).sum::<f64>().is_finite();
     };
     if ws.parallel {
         let chunks = ws
             .next_position
             .par_chunks_mut(CHUNK)
             .zip(state.velocity.par_chunks_mut(CHUNK));
-        chunks.zip(ws.chunk_power.par_iter_mut()).enumerate().for_each(predict);
+        let sums = ws.chunk_power.par_iter_mut().zip(ws.chunk_finite.par_iter_mut());
+        chunks.zip(sums).enumerate().for_each(predict);
     } else {
         let chunks = ws.next_position.chunks_mut(CHUNK).zip(state.velocity.chunks_mut(CHUNK));
-        chunks.zip(ws.chunk_power.iter_mut()).enumerate().for_each(predict);
+        let sums = ws.chunk_power.iter_mut().zip(ws.chunk_finite.iter_mut());
+        chunks.zip(sums).enumerate().for_each(predict);
     }
 
     // 3. Locks and supports (before rigid bars, which keep tied particles together), as they
@@ -189,10 +194,14 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
 
     // 4. Contact: remove penetrations from the prediction (skipped for a non-finite one,
     //    which the run loop reports as an instability).
+    //    A prediction that passed its own test stays finite unless the rigid-bar projection
+    //    moved it since (locks and supports put particles at finite positions).
     let parallel = ws.parallel;
     let finite = || {
         let ok = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
-        if parallel {
+        if model.elastic_bars() && ws.chunk_finite.iter().all(|&f| f) {
+            true
+        } else if parallel {
             ws.next_position.par_iter().with_min_len(CHUNK).all(ok)
         } else {
             ws.next_position.iter().all(ok)
@@ -355,5 +364,9 @@ fn contact_with_rigid_bars(
     sc
 }
 
-/// One work item of particles: next positions, velocities, and the chunk's damping power.
-type ParticleChunk<'a> = ((&'a mut [Vector3<f64>], &'a mut [Vector3<f64>]), &'a mut f64);
+/// One work item of particles: next positions, velocities, and the chunk's damping power and
+/// whether its predictions are finite.
+type ParticleChunk<'a> = (
+    (&'a mut [Vector3<f64>], &'a mut [Vector3<f64>]),
+    (&'a mut f64, &'a mut bool),
+);
