@@ -300,16 +300,7 @@ impl HingeTrigger {
         (travel, now): (&[f64], &[f64]),
     ) -> HingeTrigger {
         let nodes = model.crease_nodes[c].map(|p| p as usize);
-        let [i, j, k, l] = nodes;
-        let (r_ij, r_kj, r_ik) = (x[i] - x[j], x[k] - x[j], x[i] - x[k]);
-        let area = 0.5 * r_ij.cross(&r_kj).norm();
-        let side = r_ij
-            .norm_squared()
-            .max(r_kj.norm_squared())
-            .max(r_ik.norm_squared())
-            .sqrt();
-        let ell = (x[k] - x[l]).norm();
-        let lipschitz = 1.0 + 2.1 * side * (ell + 0.1 * side) / area;
+        let (lipschitz, side) = gap_lipschitz(nodes.map(|p| x[p]));
         let slack = if near_zero { gap + tolerance } else { tolerance - gap };
         let budget = 0.5 * (slack / lipschitz).min(0.1 * side);
         let reference = nodes.iter().map(|&p| 2.0 * travel[p] - now[p]).sum();
@@ -799,11 +790,30 @@ fn collect(dirty: &[u32], start: &[u32], of: &[u32], stamp: &mut (u32, Vec<u32>)
 /// the side the tip starts on for θ ∈ (0, π); and whether the panels face each other
 /// (cos θ > 0).
 fn hinge_gap(model: &Model, c: usize, x: &[Vector3<f64>]) -> (f64, bool) {
-    let [i, j, k, l] = model.crease_nodes[c].map(|p| p as usize);
-    let (r_ij, r_kj, r_kl) = (x[i] - x[j], x[k] - x[j], x[k] - x[l]);
+    gap_of(model.crease_nodes[c].map(|p| x[p as usize]))
+}
+
+/// [`hinge_gap`] of the crease nodes at [x_i, x_j, x_k, x_l].
+fn gap_of([xi, xj, xk, xl]: [Vector3<f64>; 4]) -> (f64, bool) {
+    let (r_ij, r_kj, r_kl) = (xi - xj, xk - xj, xk - xl);
     let m = r_ij.cross(&r_kj);
     let n = r_kj.cross(&r_kl);
     (m.dot(&r_kl) / m.norm(), m.dot(&n) > 0.0)
+}
+
+/// The constant L of [`HingeTrigger`] for the crease nodes at [x_i, x_j, x_k, x_l], and the
+/// longest side e of the panel (i, j, k), m: moving the nodes by D in all, D ≤ e/10, changes
+/// the gap by at most L·D.
+fn gap_lipschitz([xi, xj, xk, xl]: [Vector3<f64>; 4]) -> (f64, f64) {
+    let (r_ij, r_kj, r_ik) = (xi - xj, xk - xj, xi - xk);
+    let area = 0.5 * r_ij.cross(&r_kj).norm();
+    let side = r_ij
+        .norm_squared()
+        .max(r_kj.norm_squared())
+        .max(r_ik.norm_squared())
+        .sqrt();
+    let ell = (xk - xl).norm();
+    (1.0 + 2.1 * side * (ell + 0.1 * side) / area, side)
 }
 
 /// The closing hinges at `x1`: in the first pass of a round, every crease within a quarter turn
@@ -1356,8 +1366,46 @@ fn hinge_row(
 #[cfg(test)]
 mod tests {
     use super::narrow_phase::{EdgeSweep, Sweep, Swept};
-    use super::separation;
+    use super::{gap_lipschitz, gap_of, separation};
     use nalgebra::Vector3;
+
+    /// The hinge triggers' bound: over random creases (two panels of random shape on a hinge
+    /// of random length, at dihedrals from nearly closed to past a quarter turn) moved by
+    /// random displacements summing to D ≤ e/10, the gap never changes by more than L·D, and
+    /// the worst case found uses a fair share of it (13%: the bound is not loose by orders of
+    /// magnitude).
+    #[test]
+    fn the_hinge_gap_changes_by_at_most_its_lipschitz_bound_times_the_summed_travel() {
+        let mut rng = Lcg(7);
+        let mut worst: f64 = 0.0;
+        let mut unit = || 0.5 * (rng.next() + 1.0);
+        let mut samples = Vec::new();
+        for _ in 0..20_000 {
+            samples.push(std::array::from_fn::<f64, 20, _>(|_| unit()));
+        }
+        for u in samples {
+            // Hinge j–k along x; i on one side in the xy plane, l turned by θ about the hinge.
+            let hinge = 0.5 + 0.5 * u[0];
+            let (xj, xk) = (Vector3::zeros(), Vector3::new(hinge, 0.0, 0.0));
+            let (hi, hl) = (0.2 + 0.4 * u[1], 0.2 + 0.4 * u[2]);
+            let xi = Vector3::new(hinge * u[3], hi, 0.0);
+            let theta: f64 = 0.01 + 1.6 * u[4];
+            let xl = Vector3::new(hinge * u[5], hl * theta.cos(), hl * theta.sin());
+            let x = [xi, xj, xk, xl];
+            let (lipschitz, side) = gap_lipschitz(x);
+            let d = side / 10.0 * u[6];
+            // Random directions, random shares of D.
+            let total: f64 = u[7..11].iter().sum();
+            let moved: [Vector3<f64>; 4] = std::array::from_fn(|p| {
+                let dir = Vector3::new(u[11 + 2 * p] - 0.5, u[12 + 2 * p] - 0.5, u[19] - 0.5 + 0.1 * p as f64);
+                x[p] + dir.normalize() * (d * u[7 + p] / total)
+            });
+            let change = (gap_of(moved).0 - gap_of(x).0).abs();
+            assert!(change <= lipschitz * d, "{change} > {lipschitz} · {d} at {x:?}");
+            worst = worst.max(change / (lipschitz * d));
+        }
+        assert!(worst > 0.05, "the bound uses at most {worst} of itself");
+    }
 
     /// A deterministic stream of numbers in [−1, 1) (a 64-bit LCG).
     struct Lcg(u64);

@@ -434,8 +434,47 @@ fn multiply(
 
 #[cfg(test)]
 mod tests {
-    use super::Rows;
+    use super::{Mobility, Rows};
     use nalgebra::Vector3;
+
+    /// A rigid bar along x between particles 0 and 3 (equal masses): the constrained response
+    /// keeps their x displacements equal (the mean of the free ones); y and z stay free.
+    struct BarAlongX;
+
+    impl Mobility for BarAlongX {
+        fn constrain(&mut self, u: &mut [Vector3<f64>]) {
+            let mean = 0.5 * (u[0].x + u[3].x);
+            (u[0].x, u[3].x) = (mean, mean);
+        }
+    }
+
+    #[test]
+    fn with_a_mobility_the_rows_meet_the_constrained_response_and_the_others_follow() {
+        // Row A pushes particle 0 (1 kg) 1 m along +x off a fixed wall (particle 2); row B
+        // pushes particle 1 (1 kg) 0.5 m along +y off it. The bar makes particle 0 answer a
+        // push along x as 2 kg: (0.5 + 0.05·1)·μ_A = −1, so particles 0 and 3 move 0.5·|μ_A| =
+        // 1/1.1 m along x, particle 3 in no row. Row B meets the free response: (1 + 0.05)·μ_B
+        // = −0.5. The preconditioner (rows' free diagonals) leaves the solution as it is.
+        let (x, y) = (Vector3::x(), Vector3::y());
+        let mut rows = Rows::default();
+        rows.add(&[(0, 1.0)], &[(2, 1.0)], -x);
+        rows.add(&[(1, 1.0)], &[(2, 1.0)], -0.5 * y);
+        let mut moved = [Vector3::zeros(); 4];
+        let mut force = [Vector3::zeros(); 4];
+        let mut bar = BarAlongX;
+        rows.solve(&[1.0, 1.0, 0.0, 1.0], Some(&mut bar), |p, dx, f| {
+            moved[p as usize] = dx;
+            force[p as usize] = f;
+        });
+        let close = |a: Vector3<f64>, b: Vector3<f64>| (a - b).norm() < 1e-9;
+        assert!(close(moved[0], x / 1.1), "{:?}", moved[0]);
+        assert!(close(moved[3], x / 1.1), "{:?}", moved[3]);
+        assert!(close(moved[1], y * (0.5 / 1.05)), "{:?}", moved[1]);
+        assert_eq!(moved[2], Vector3::zeros());
+        // The row forces Jᵀ·μ only on the rows' particles (the bar's share is not contact).
+        assert!(close(force[0], x * (1.0 / 0.55)), "{:?}", force[0]);
+        assert_eq!(force[3], Vector3::zeros());
+    }
 
     /// Particle 0 (1 kg) is pushed 1 m along +x off a fixed wall (particle 2); particle 1
     /// (1 kg) sits ahead of it, and a kept inequality lets the gap from 0 to 1 shrink by at

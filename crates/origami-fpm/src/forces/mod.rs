@@ -30,6 +30,9 @@ pub struct Workspace {
     /// (particle chunks) whether each chunk's predicted positions are all finite (contact
     /// skips a non-finite prediction, which the run loop reports as an instability).
     pub chunk_finite: Vec<bool>,
+    /// (particle chunks) whether contact moved a particle of the chunk this step, so that its
+    /// velocities and damping power are taken again.
+    pub chunk_touched: Vec<bool>,
     /// Whether element loops run on the rayon pool (large models) or inline (small ones).
     pub parallel: bool,
     /// Contact solver scratch, when the model has contact.
@@ -59,6 +62,7 @@ impl Workspace {
             next_position: vec![Vector3::zeros(); model.particles()],
             chunk_power: vec![0.0; model.particles().div_ceil(CHUNK)],
             chunk_finite: vec![true; model.particles().div_ceil(CHUNK)],
+            chunk_touched: vec![false; model.particles().div_ceil(CHUNK)],
             parallel: runs_parallel(model),
             contact: model
                 .contact

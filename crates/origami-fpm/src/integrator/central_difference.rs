@@ -113,8 +113,9 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
         state.book_ramp_work(model, &ws.ramp_old);
     }
 
-    // 2. Gather each particle's slots and predict x_{n+1}; without contact the prediction is
-    //    final and the velocity v_n = (x_{n+1} − x_{n−1})/(2Δt) is taken in the same pass.
+    // 2. Gather each particle's slots and predict x_{n+1}; with elastic bars and no locks or
+    //    supports, the velocity v_n = (x_{n+1} − x_{n−1})/(2Δt) is taken in the same pass
+    //    (contact takes it again in the chunks whose particles it moved).
     let h_prev = state.prev_dt;
     let mu = model.opt.damping;
     let (c1, c2, c3, inv_2dt) = if h_prev == dt {
@@ -129,7 +130,7 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
         let c3 = dt / h_prev * (2.0 - mu * tau) / (2.0 + mu * tau);
         (2.0 * dt * tau / (2.0 + mu * tau), 1.0 + c3, c3, 1.0 / (h_prev + dt))
     };
-    let final_prediction = model.contact.is_none() && model.elastic_bars() && model.constraints.is_none();
+    let final_prediction = model.elastic_bars() && model.constraints.is_none();
     let check_finite = model.contact.is_some();
     let slot_force = &ws.slot_force;
     let x = &state.position;
@@ -248,9 +249,23 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     // 5. Velocities of the corrected prediction, and the power of the contact forces
     //    f_con = impulse/c1.
     let mut contact_power = 0.0;
-    if !final_prediction {
+    // (Only the chunks contact touched, after a final prediction: a chunk's sum is taken in
+    // the same order either way, so the result is bitwise the same as taking all again.)
+    let only_touched = final_prediction && contact.is_some();
+    if only_touched {
+        ws.chunk_touched.fill(false);
+        for &p in contact.map_or(&[][..], |cw| &cw.touched) {
+            ws.chunk_touched[p as usize / CHUNK] = true;
+        }
+    }
+    let touched_chunks = ws.chunk_touched.iter().filter(|&&t| t).count();
+    if !final_prediction || (only_touched && touched_chunks > 0) {
         let next = &ws.next_position;
+        let touched = &ws.chunk_touched;
         let velocities = |(c, (vel, power)): (usize, (&mut [Vector3<f64>], &mut f64))| {
+            if only_touched && !touched[c] {
+                return;
+            }
             let mut p_sum = 0.0;
             for (o, v) in vel.iter_mut().enumerate() {
                 let p = c * CHUNK + o;
@@ -259,7 +274,8 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
             }
             *power = p_sum;
         };
-        if parallel {
+        // (A few chunks are cheaper in a plain loop than a parallel loop's start.)
+        if parallel && (!only_touched || 2 * touched_chunks > ws.chunk_touched.len()) {
             let chunks = state.velocity.par_chunks_mut(CHUNK);
             chunks
                 .zip(ws.chunk_power.par_iter_mut())
