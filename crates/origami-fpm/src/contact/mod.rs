@@ -1044,7 +1044,10 @@ fn separation<const N: usize, const M: usize>(
 /// the features passed through each other later in it (sliding past each other), the crossing;
 /// and where they end closer than h elsewhere, that contact. None of these can happen to a pair
 /// one of whose features stays h beyond the other's plane or line
-/// (`narrow_phase::Cubic::stays_beyond`), which is tested first.
+/// (`narrow_phase::Cubic::stays_beyond`), which is tested first; one that stays h/2 beyond can
+/// neither cross nor hold a moment below h/2 for the advance, whose guarantee that is, so only
+/// its end is checked (8 loops, 3 s into the paper's regime: a third of the pairs that reach
+/// here, and 90% of the advances, spent by pairs resting h apart and sliding by many h).
 fn pair_event<S: Swept>(
     sweep: &S,
     (normal, d0): (Vector3<f64>, f64),
@@ -1056,6 +1059,11 @@ fn pair_event<S: Swept>(
     let cubic = sweep.cubic();
     if cubic.stays_beyond(near) {
         return None;
+    }
+    // Beyond h/2 throughout: no crossing, and no moment below h/2 for the advance to find (a
+    // pair resting h apart and sliding by many h would use up its advances for nothing).
+    if cubic.stays_beyond(0.5 * near) {
+        return if d1 < near { deep(at_end, normal) } else { None };
     }
     first_close(|t| sweep.closest(t).1, d0, motion, near)
         .and_then(|t| deep(sweep.closest(t).0, normal))
