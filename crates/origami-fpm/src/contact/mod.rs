@@ -1374,8 +1374,9 @@ fn hinge_row(
 #[cfg(test)]
 mod tests {
     use super::narrow_phase::{EdgeSweep, Sweep, Swept};
-    use super::{gap_lipschitz, gap_of, separation};
+    use super::{gap_lipschitz, gap_of, pair_event, separation, Event};
     use nalgebra::Vector3;
+    use std::cell::Cell;
 
     /// The hinge triggers' bound: over random creases (two panels of random shape on a hinge
     /// of random length, at dihedrals from nearly closed to past a quarter turn) moved by
@@ -1441,6 +1442,53 @@ mod tests {
         (0..=2000)
             .map(|i| distance(i as f64 / 2000.0))
             .fold(f64::INFINITY, f64::min)
+    }
+
+    /// A sweep that counts its distance evaluations.
+    struct Counted<'a>(&'a Sweep, Cell<usize>);
+
+    impl Swept for Counted<'_> {
+        type At = [f64; 3];
+        fn closest(&self, t: f64) -> ([f64; 3], f64) {
+            self.1.set(self.1.get() + 1);
+            self.0.closest(t)
+        }
+        fn frame(&self) -> [[Vector3<f64>; 2]; 3] {
+            self.0.frame()
+        }
+    }
+
+    /// A vertex sliding by 300·h past a panel's edge, 1.01·h from it and 0.71·h above the
+    /// panel's plane, never comes within h: no event, and no distance evaluated for it. (The
+    /// advance alone would have stepped by about 0.0017 of the step 64 times and taken it as an
+    /// event where it stopped.) Lowered to end 0.9·h from the edge it is an event.
+    #[test]
+    fn a_vertex_sliding_past_an_edge_beyond_half_the_thickness_is_checked_at_its_end_only() {
+        let (side, h) = (0.01, 1e-5);
+        let tri = [[0.0, 0.0], [side, 0.0], [0.0, side]].map(|[x, y]| [Vector3::new(x, y, 0.0); 2]);
+        let beside = |r: f64| {
+            Vector3::new(
+                0.2 * side,
+                -r * h * std::f64::consts::FRAC_1_SQRT_2,
+                r * h * std::f64::consts::FRAC_1_SQRT_2,
+            )
+        };
+        for (r_end, event) in [(1.01, false), (0.9, true)] {
+            let (p0, slide) = (beside(1.01), Vector3::new(300.0 * h, 0.0, 0.0));
+            let sweep = Sweep {
+                p: [p0, beside(r_end) + slide],
+                tri,
+            };
+            let (w0, d0) = sweep.closest_at(0.0);
+            let normal = (p0 - tri[0][0] * w0[0] - tri[1][0] * w0[1] - tri[2][0] * w0[2]) / d0;
+            let end = sweep.closest_at(1.0);
+            let counted = Counted(&sweep, Cell::new(0));
+            let deep = |w: [f64; 3], n: Vector3<f64>| Some(Event::Pair(0, w, n));
+            let motion = (sweep.p[1] - sweep.p[0]).norm();
+            let found = pair_event(&counted, (normal, d0), end, motion, h, deep);
+            assert_eq!(found.is_some(), event, "ending {r_end}·h from the edge");
+            assert_eq!(counted.1.get(), 0, "distance evaluations");
+        }
     }
 
     #[test]
