@@ -873,39 +873,31 @@ fn detect_hinges(
         }
         Some(event)
     };
-    let mut checks = 0;
-    let mut add = |events: &mut Vec<Event>, found: Option<Option<Event>>| {
-        checks += found.is_some() as u64;
-        events.extend(found.flatten());
+    // (found events, gaps evaluated) ← one crease's result, in crease order.
+    let gather = |(mut found, n): (Vec<Event>, u64), e: Option<Option<Event>>| {
+        found.extend(e.flatten());
+        (found, n + e.is_some() as u64)
     };
-    if cw.parallel() {
+    let (found, checks) = if cw.parallel() {
         use rayon::prelude::*;
         let creases = cw.hinge_triggers.par_iter_mut().enumerate();
         // (Folded and reduced in crease order: the events come as in the serial scan.)
-        let (found, n) = creases
+        creases
             .with_min_len(broad_phase::ITEMS_PER_TASK)
             .map(check)
-            .fold(
-                || (Vec::new(), 0u64),
-                |(mut found, n), e| {
-                    found.extend(e.flatten());
-                    (found, n + e.is_some() as u64)
-                },
-            )
+            .fold(|| (Vec::new(), 0), gather)
             .reduce(
                 || (Vec::new(), 0),
                 |(mut a, n), (b, m)| {
                     a.extend(b);
                     (a, n + m)
                 },
-            );
-        events.extend(found);
-        checks = n;
+            )
     } else {
-        for e in cw.hinge_triggers.iter_mut().enumerate().map(check) {
-            add(events, e);
-        }
-    }
+        let creases = cw.hinge_triggers.iter_mut().enumerate();
+        creases.map(check).fold((Vec::new(), 0), gather)
+    };
+    events.extend(found);
     cw.hinge_checks += checks;
 }
 
@@ -1060,10 +1052,11 @@ fn pair_event<S: Swept>(
     if cubic.stays_beyond(near) {
         return None;
     }
+    let ends_close = || if d1 < near { deep(at_end, normal) } else { None };
     // Beyond h/2 throughout: no crossing, and no moment below h/2 for the advance to find (a
     // pair resting h apart and sliding by many h would use up its advances for nothing).
     if cubic.stays_beyond(0.5 * near) {
-        return if d1 < near { deep(at_end, normal) } else { None };
+        return ends_close();
     }
     first_close(|t| sweep.closest(t).1, d0, motion, near)
         .and_then(|t| deep(sweep.closest(t).0, normal))
@@ -1073,7 +1066,7 @@ fn pair_event<S: Swept>(
             }
             crossing(&cubic, |t| sweep.closest(t).1, near).and_then(|(t, n)| deep(sweep.closest(t).0, n))
         })
-        .or_else(|| if d1 < near { deep(at_end, normal) } else { None })
+        .or_else(ends_close)
 }
 
 /// Whether two features stay within `near` (m) of coplanar over the whole step: their
