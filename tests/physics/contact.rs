@@ -4,8 +4,9 @@
 use crate::common::{resch, resch_paper, simple_fold};
 use crate::intersection::penetrations;
 use nalgebra::Vector3;
+use origami_fpm::analysis::crease_angles;
 use origami_fpm::analysis::energy::EnergySample;
-use origami_fpm::analysis::{crease_angles, symmetry::symmetry_deviation};
+use origami_fpm::analysis::symmetry::{symmetry_deviation, symmetry_deviations};
 use origami_fpm::contact::ContactMode;
 use origami_fpm::io::scene::BarMode;
 use origami_fpm::pattern::{CreaseKind, Pattern};
@@ -972,7 +973,7 @@ fn contact_matrix_report() {
         let theta = crease_angles(&model, &state);
         println!(
             "{case}: {:?} t={:.3} steps={} wall={wall:.1}s ({:.0} us/step) frames={} deepest={:.2e} at {:?} end={end:.2e} \
-             events={} passes={} zones={} unresolved={} residual={:.1e} D3={:.1e} balance={:.2e}",
+             events={} passes={} zones={} unresolved={} residual={:.1e} D3={:.1e} (rotation, mirror: {}) balance={:.2e}",
             report.stop_reason,
             report.sim_time,
             report.steps,
@@ -986,6 +987,11 @@ fn contact_matrix_report() {
             state.contact_unresolved_steps,
             state.contact_max_penetration,
             symmetry_deviation(&model, &theta),
+            symmetry_deviations(&model, &theta)
+                .iter()
+                .map(|d| format!("{d:.1e}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             report.energy.balance_error()
         );
         if let Some((t, d)) = watch.asym {
