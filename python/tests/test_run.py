@@ -60,6 +60,9 @@ def test_final_dihedrals_equal_the_cli_to_the_bit(tmp_path, cli):
     assert r.final_dihedral_deg.tolist() == cli_deg
     assert r.summary["solver"]["steps"] == cli_summary["solver"]["steps"]
     assert r.summary["energy"] == cli_summary["energy"]
+    # The 1-loop Resch pattern is D3-symmetric, and its paper-regime unfolding stays so.
+    assert r.summary["symmetry"] == cli_summary["symmetry"]
+    assert max(r.summary["symmetry"].values()) < 1e-6
 
 
 def test_progress_callback_sees_simulated_time(unit):

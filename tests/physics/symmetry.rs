@@ -1,7 +1,8 @@
 //! D3 symmetry of the 3-loop unfolding in the paper's regime.
 
-use crate::common::resch_paper;
-use origami_fpm::analysis::{crease_angles, symmetry::symmetry_deviation};
+use crate::common::{resch_paper, simple_fold};
+use origami_fpm::analysis::{crease_angles, symmetry::symmetry_deviation, symmetry::symmetry_deviations};
+use origami_fpm::io::summary::{summary, symmetry_summary};
 use origami_fpm::{run, Model, NoObserver, State};
 
 #[test]
@@ -13,15 +14,31 @@ fn three_loop_unfolding_stays_d3_symmetric() {
     let start = symmetry_deviation(&model, &model.crease_initial);
     assert!(start < 1e-9, "start state deviates by {start:e} rad");
     let mut state = State::new(&model);
-    run(&model, &mut state, &mut NoObserver).unwrap();
+    let report = run(&model, &mut state, &mut NoObserver).unwrap();
     let theta = crease_angles(&model, &state);
     let dev = symmetry_deviation(&model, &theta);
     eprintln!("3 loops, paper's regime: D3 deviation {dev:.3e} rad at the end");
     assert!(dev < 1e-6, "final dihedrals deviate from D3 by {dev:e} rad");
+    // The summary reports the same figures per generator.
+    let [rotation, mirror] = symmetry_deviations(&model, &theta)[..] else {
+        panic!("two generators")
+    };
+    let s = &summary(&model, &state, &report)["symmetry"];
+    assert_eq!(s["rotation_rad"].as_f64(), Some(rotation));
+    assert_eq!(s["mirror_rad"].as_f64(), Some(mirror));
+    assert_eq!(dev, rotation.max(mirror));
     // It did unfold: every Y crease opened well past 30°.
     let min_y = (0..model.creases())
         .filter(|&c| model.crease_kind[c] == origami_fpm::pattern::CreaseKind::Y)
         .map(|c| theta[c].to_degrees())
         .fold(f64::MAX, f64::min);
     assert!(min_y > 30.0, "a Y crease stayed at {min_y}°");
+}
+
+/// A pattern with no symmetries reports none.
+#[test]
+fn a_pattern_without_symmetries_reports_none() {
+    let model = Model::build(&simple_fold(1.0, 104.05)).unwrap();
+    assert!(model.crease_symmetries.is_empty());
+    assert!(symmetry_summary(&model, &model.crease_initial).is_null());
 }

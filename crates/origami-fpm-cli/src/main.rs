@@ -341,6 +341,14 @@ fn print_run(json: &serde_json::Value) {
         c["unresolved_steps"],
         c["max_penetration"].as_f64().unwrap_or(0.0)
     );
+    let sym = &json["symmetry"];
+    if !sym.is_null() {
+        say!(
+            "symmetry: final crease angles within {:.2e} rad of the 120° rotation, {:.2e} rad of the mirror",
+            sym["rotation_rad"].as_f64().unwrap_or(f64::NAN),
+            sym["mirror_rad"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
     let creases = json["creases"].as_array().cloned().unwrap_or_default();
     let mut by_kind: std::collections::BTreeMap<String, (f64, f64)> = Default::default();
     for c in &creases {

@@ -1,7 +1,7 @@
 //! The run summary as JSON: model sizes, solver figures, energies and every crease's final
 //! dihedral (paper convention, degrees).
 
-use crate::analysis::crease_angles;
+use crate::analysis::{crease_angles, symmetry::symmetry_deviations};
 use crate::integrator::critical_dt;
 use crate::model::Model;
 use crate::run::RunReport;
@@ -90,6 +90,7 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Value {
         "contact": contact_summary(model, state),
         "warnings": model.warnings,
         "curvature": curvature_summary(model, state),
+        "symmetry": symmetry_summary(model, &theta),
         "creases": creases,
     })
 }
@@ -108,6 +109,18 @@ pub fn curvature_summary(model: &Model, state: &State) -> Value {
             "radius": c.radius,
             "class": c.class,
         }),
+    }
+}
+
+/// `symmetry.{rotation_rad, mirror_rad}` for a D3-symmetric pattern (the Resch pattern): the
+/// largest deviation of the crease angles `theta` (internal convention, rad) from the 120°
+/// rotation and from the mirror, rad; null for a pattern without symmetries. Both small: a
+/// symmetric shape; the rotation small and the mirror not: a chiral one.
+pub fn symmetry_summary(model: &Model, theta: &[f64]) -> Value {
+    match symmetry_deviations(model, theta)[..] {
+        [] => Value::Null,
+        [rotation, mirror] => json!({"rotation_rad": rotation, "mirror_rad": mirror}),
+        ref other => json!({ "generators_rad": other }),
     }
 }
 
