@@ -8,6 +8,12 @@ VENV ?= .venv
 # release build before it compiled (in CI: about 1 min instead of 3) instead of building every
 # dependency again in a temporary one.
 PIP_INSTALL = CARGO_TARGET_DIR=$(CURDIR)/target $(1)/bin/pip install --quiet
+# CI builds a clean clone once: the bookkeeping of incremental compilation (on in the release
+# profile, for development) only costs time there. Exported, so pip's maturin build matches the
+# release build's flags and reuses what it compiled.
+ifeq ($(CI),true)
+export CARGO_INCREMENTAL := 0
+endif
 
 .PHONY: demo test bench python-env tradeoff paper-figures
 
@@ -43,7 +49,8 @@ test:
 	      END {printf "tests: %d passed, %d failed\n", p, f}' .test.log
 	@rm -f .test.log
 
-# Criterion benchmarks: one time step; what MCAP logging costs a run.
+# Criterion benchmarks (the benches/ package: criterion is built for it alone, not for the
+# tests): one time step; what MCAP logging costs a run.
 bench:
 	$(CARGO) bench --bench step
 	$(CARGO) bench --bench mcap

@@ -1,0 +1,1 @@
+//! Nothing: the benchmarks are `step.rs` and `mcap.rs` (`cargo bench --bench step`).
