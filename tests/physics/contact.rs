@@ -971,6 +971,7 @@ fn contact_matrix_report() {
         }
         let end = deepest_now(&model, &state, 1e-9 * side);
         let theta = crease_angles(&model, &state);
+        let per_generator = symmetry_deviations(&model, &theta);
         println!(
             "{case}: {:?} t={:.3} steps={} wall={wall:.1}s ({:.0} us/step) frames={} deepest={:.2e} at {:?} end={end:.2e} \
              events={} passes={} zones={} unresolved={} residual={:.1e} D3={:.1e} (rotation, mirror: {}) balance={:.2e}",
@@ -986,8 +987,8 @@ fn contact_matrix_report() {
             state.contact_zone_steps,
             state.contact_unresolved_steps,
             state.contact_max_penetration,
-            symmetry_deviation(&model, &theta),
-            symmetry_deviations(&model, &theta)
+            per_generator.iter().cloned().fold(0.0, f64::max),
+            per_generator
                 .iter()
                 .map(|d| format!("{d:.1e}"))
                 .collect::<Vec<_>>()
