@@ -112,15 +112,14 @@ pub fn curvature_summary(model: &Model, state: &State) -> Value {
     }
 }
 
-/// `symmetry.{rotation_rad, mirror_rad}` for a D3-symmetric pattern (the Resch pattern): the
-/// largest deviation of the crease angles `theta` (internal convention, rad) from the 120°
-/// rotation and from the mirror, rad; null for a pattern without symmetries. Both small: a
-/// symmetric shape; the rotation small and the mirror not: a chiral one.
+/// `symmetry.{rotation_rad, mirror_rad}`: the largest deviation of the crease angles `theta`
+/// (internal convention, rad) from the Resch pattern's 120° rotation and from its mirror, rad;
+/// null where the pattern carries no symmetry maps (simple fold, FOLD files).
 pub fn symmetry_summary(model: &Model, theta: &[f64]) -> Value {
     match symmetry_deviations(model, theta)[..] {
         [] => Value::Null,
         [rotation, mirror] => json!({"rotation_rad": rotation, "mirror_rad": mirror}),
-        ref other => json!({ "generators_rad": other }),
+        _ => unreachable!("Pattern::symmetries is empty or D3's [rotation, mirror]"),
     }
 }
 

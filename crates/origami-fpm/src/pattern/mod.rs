@@ -90,8 +90,9 @@ pub struct Pattern {
     pub creases: BTreeMap<(u32, u32), CreaseInfo>,
     /// Tucks, numbered by ring and then by the polar angle of their centre (Resch only).
     pub tucks: Vec<Tuck>,
-    /// Particle permutations generating the pattern's symmetry group (for D3: a rotation by
-    /// 120° and a mirror). `symmetries[s][p]` is the image of particle p.
+    /// Particle permutations generating the pattern's symmetry group: empty, or D3's rotation
+    /// by 120° and then its mirror (the summary names them in that order). `symmetries[s][p]`
+    /// is the image of particle p.
     pub symmetries: Vec<Vec<u32>>,
 }
 
