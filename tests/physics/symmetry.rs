@@ -7,7 +7,7 @@ use origami_fpm::analysis::{
     crease_angles, energy::EnergySample, symmetry::symmetry_deviation, symmetry::symmetry_deviations,
 };
 use origami_fpm::contact::ContactMode;
-use origami_fpm::forces::{self, Workspace};
+use origami_fpm::forces::Workspace;
 use origami_fpm::integrator::step;
 use origami_fpm::io::summary::{summary, symmetry_summary};
 use origami_fpm::{run, Model, NoObserver, Scene, State};
@@ -130,22 +130,9 @@ fn symmetric_projection_report() {
     let model = Model::build(&scene).unwrap();
     let group = d3_group(&model);
     let stored = model.stored_energy();
-    let mut runs: Vec<(State, Workspace)> = (0..2)
-        .map(|_| {
-            let mut state = State::new(&model);
-            let mut ws = Workspace::new(&model);
-            let neutral = state.neutral(&model).to_vec();
-            forces::evaluate(
-                &model,
-                &state.position,
-                &neutral,
-                &mut state.crease_theta,
-                &mut state.crease_dir,
-                &mut ws,
-            );
-            (state, ws)
-        })
-        .collect();
+    // A step evaluates the forces at its start itself: no evaluation before the first is needed
+    // (bitwise the same as `run`, which evaluates once for its start sample).
+    let mut runs: Vec<(State, Workspace)> = (0..2).map(|_| (State::new(&model), Workspace::new(&model))).collect();
     let (mut moved, mut next) = (0.0f64, every);
     let end = (f[2] / model.opt.dt).round() as u64;
     rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| {
