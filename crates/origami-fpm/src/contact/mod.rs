@@ -3,7 +3,8 @@
 //! Two detection layers run on the predicted positions of every step:
 //! * **hinge** (panels that share a crease): the sign indicator η of the dihedral (app. B)
 //!   flips when a wing tip passes through the neighbouring panel, i.e. θ crosses 0 or 2π. Every
-//!   crease within a quarter turn of closing is checked every step, O(creases).
+//!   crease within a quarter turn of closing is checked every step, O(creases): a comparison
+//!   or two, and its gap only if its particles reached their hinge trigger.
 //! * **vertex–panel and edge–edge** (pairs that share no crease, no particle): a parry BVH over
 //!   panel and edge boxes builds Verlet-style candidate lists (pairs closer than `margin`),
 //!   rebuilt only when some particle has moved `(margin − h)/2` since (checked at the start
@@ -185,10 +186,23 @@ pub struct ContactWorkspace {
     ids: Vec<u32>,
     /// Creases to check in a later pass (those of the particles the last pass moved), sorted.
     crease_ids: Vec<u32>,
-    /// (creases) what each crease's last gap evaluation in a first pass bounds
-    /// ([`HingeTrigger`]): a first pass skips a crease whose particles have not travelled
-    /// enough since to close it.
+    /// (creases) the side a crease's last gap evaluation in a first pass armed its trigger for
+    /// ([`HingeTrigger`]): 0 none (never evaluated, or its bound no longer held when a node
+    /// fired beyond a quarter turn of closing), 1 near 0, 2 near 2π.
+    hinge_armed: Vec<u8>,
+    /// (creases) what each crease's last gap evaluation in a first pass bounds.
     hinge_triggers: Vec<HingeTrigger>,
+    /// (particles) the `CandidateList::now` at which a particle has used up its share of the
+    /// budget of one of its armed creases, m ([`HingeTrigger`]); ∞ once it fired, until its
+    /// creases set it again.
+    hinge_trigger: Vec<f64>,
+    /// Particles that reached their hinge trigger this step.
+    hinge_fired: Vec<u32>,
+    /// A bit per crease: those of the particles in `hinge_fired`.
+    crease_bits: Vec<u64>,
+    /// Scratch: the creases a first pass evaluates, and their closing events and triggers.
+    hinge_todo: Vec<u32>,
+    hinge_found: Vec<(Option<Event>, Option<HingeTrigger>)>,
     /// Hinge gaps evaluated in first passes, summed over the steps (the rest were skipped by
     /// their triggers).
     pub hinge_checks: u64,
@@ -278,15 +292,18 @@ impl Clearances {
 /// path from X (the prediction of a step whose `CandidateList::now` was n and whose travel
 /// at its start was t) to a later prediction with `now` n′ is at most n′ + n − 2t, so the
 /// crease is skipped while Σ n′ − `reference` stays below `budget`.
+///
+/// That sum reads four particles per crease. So each node also gets a trigger: the crease
+/// holds while no node has travelled a quarter of what is left of the budget since it was
+/// set, so a first pass sums only the creases of the particles that reached theirs (a scan of
+/// the particles), and sets their nodes' triggers again from what is left.
 #[derive(Clone, Copy, Debug, Default)]
 struct HingeTrigger {
     /// Σ over the crease's particles of 2t − n at the evaluation, m.
     reference: f64,
     /// Half the summed travel the bound allows (the other half is a margin for rounding), m;
-    /// 0 if never evaluated or the gap was at its threshold.
+    /// 0 if the gap was at its threshold.
     budget: f64,
-    /// Whether it was evaluated as near 0 (θ < π/2, else near 2π): the side fixes the threshold.
-    near_zero: bool,
 }
 
 impl HingeTrigger {
@@ -308,15 +325,32 @@ impl HingeTrigger {
             reference,
             // (NaN from a degenerate panel, or a gap past its threshold: always evaluate.)
             budget: if budget > 0.0 { budget } else { 0.0 },
-            near_zero,
         }
     }
 
-    /// Whether crease c, on side `near_zero`, cannot have closed at the positions whose
-    /// `CandidateList::now` is `now`.
-    fn holds(&self, model: &Model, c: usize, near_zero: bool, now: &[f64]) -> bool {
+    /// What is left of crease c's budget at the positions whose `CandidateList::now` is
+    /// `now`, m: the crease cannot have closed if it is positive.
+    fn left(&self, model: &Model, c: usize, now: &[f64]) -> f64 {
         let n: f64 = model.crease_nodes[c].iter().map(|&p| now[p as usize]).sum();
-        self.near_zero == near_zero && n - self.reference < self.budget
+        self.budget - (n - self.reference)
+    }
+
+    /// The `ContactWorkspace::hinge_armed` code of a crease armed on side `near_zero`.
+    fn armed_code(near_zero: bool) -> u8 {
+        if near_zero {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// Lowers the node triggers of crease c to `now` plus a quarter of `left` (m): while no
+    /// node travels that far, the crease's travel stays within its budget.
+    fn arm_nodes(model: &Model, c: usize, left: f64, now: &[f64], node_trigger: &mut [f64]) {
+        for p in model.crease_nodes[c].map(|p| p as usize) {
+            // (The least over its creases: the same in any order.)
+            node_trigger[p] = node_trigger[p].min(now[p] + 0.25 * left);
+        }
     }
 }
 
@@ -371,12 +405,6 @@ impl ContactWorkspace {
             self.followers.extend(list);
             self.followers_start.push(self.followers.len() as u32);
         }
-    }
-
-    /// Whether contact's per-particle and per-crease passes run on the rayon pool (set with the
-    /// candidate list's, from `forces::runs_parallel`).
-    fn parallel(&self) -> bool {
-        self.list.parallel
     }
 
     /// The particle whose row entry stands for particle p (the first of its held tie group).
@@ -706,12 +734,18 @@ impl ContactWorkspace {
     fn fire(&mut self) {
         let list = &mut self.list;
         self.fired.clear();
+        self.hinge_fired.clear();
+        self.hinge_trigger.resize(list.now.len(), f64::INFINITY);
         let ([near, far], all) = (&list.trigger, self.exhaustive);
         // (A plain scan: a comparison per particle costs less than a parallel loop's start.)
         for (p, &now) in list.now.iter().enumerate() {
             let tiers = (all || now >= near[p]) as u8 | ((all || now >= far[p]) as u8) << 1;
             if tiers != 0 {
                 self.fired.push((p as u32, tiers));
+            }
+            if now >= self.hinge_trigger[p] {
+                self.hinge_trigger[p] = f64::INFINITY;
+                self.hinge_fired.push(p as u32);
             }
         }
         for &(p, tiers) in &self.fired {
@@ -817,10 +851,10 @@ fn gap_lipschitz([xi, xj, xk, xl]: [Vector3<f64>; 4]) -> (f64, f64) {
 }
 
 /// The closing hinges at `x1`: in the first pass of a round, every crease within a quarter turn
-/// of closing (in parallel on large models) whose particles travelled far enough since its
-/// last evaluation to close it ([`HingeTrigger`]; all of them with `exhaustive`, or without
-/// the vertex–panel layer, which keeps the travel); in later ones, only those of the particles
-/// the last pass moved, in crease order like the full scan.
+/// of closing whose particles travelled far enough since its last evaluation to close it
+/// ([`HingeTrigger`]; all of them with `exhaustive`, or without the vertex–panel layer, which
+/// keeps the travel), evaluated in parallel on large models when there are many; in later
+/// ones, only those of the particles the last pass moved, in crease order like the first.
 fn detect_hinges(
     model: &Model,
     cm: &ContactModel,
@@ -858,47 +892,100 @@ fn detect_hinges(
         cw.crease_ids = creases;
         return;
     }
+    // Triggers need the travel the vertex–panel layer keeps.
     let triggered = cm.vertex_panel && !cw.exhaustive;
-    let (travel, now) = (&cw.list.travel[..], &cw.list.now[..]);
-    cw.hinge_triggers.resize(theta0.len(), HingeTrigger::default());
-    // (crease, its trigger) → (whether its gap was evaluated, its event).
-    let check = |(c, trigger): (usize, &mut HingeTrigger)| {
-        let near_zero = side(c)?;
-        if triggered && trigger.holds(model, c, near_zero, now) {
-            return None;
+    let n = theta0.len();
+    cw.hinge_armed.resize(n, 0);
+    cw.hinge_triggers.resize(n, HingeTrigger::default());
+    cw.hinge_trigger.resize(x1.len(), f64::INFINITY);
+    let ContactWorkspace {
+        hinge_armed: armed,
+        hinge_triggers: triggers,
+        hinge_trigger: node_trigger,
+        hinge_fired,
+        crease_bits: bits,
+        hinge_todo: todo,
+        hinge_found: found,
+        list,
+        ..
+    } = &mut *cw;
+    let (travel, now) = (&list.travel[..], &list.now[..]);
+    bits.clear();
+    bits.resize(n.div_ceil(64), 0);
+    for &p in hinge_fired.iter() {
+        let p = p as usize;
+        for &c in &cm.creases_of[cm.creases_start[p] as usize..cm.creases_start[p + 1] as usize] {
+            bits[c as usize / 64] |= 1 << (c % 64);
         }
+    }
+    // The creases of the particles that reached their trigger: those with budget left give
+    // their nodes triggers again, the others are disarmed.
+    for (w, &word) in bits.iter().enumerate() {
+        let mut word = word;
+        while word != 0 {
+            let c = w * 64 + word.trailing_zeros() as usize;
+            word &= word - 1;
+            let armed_here = side(c).map_or(armed[c] != 0, |near_zero| {
+                armed[c] == HingeTrigger::armed_code(near_zero)
+            });
+            let left = if armed_here {
+                triggers[c].left(model, c, now)
+            } else {
+                0.0
+            };
+            if left > 0.0 {
+                HingeTrigger::arm_nodes(model, c, left, now, node_trigger);
+            } else {
+                armed[c] = 0;
+            }
+        }
+    }
+    // Every crease within a quarter turn of closing not armed for its side (all of them
+    // without triggers): a comparison or two per crease.
+    todo.clear();
+    for (c, &code) in armed.iter().enumerate() {
+        let Some(near_zero) = side(c) else {
+            continue;
+        };
+        if !triggered || code != HingeTrigger::armed_code(near_zero) {
+            todo.push(c as u32);
+        }
+    }
+    // (crease) → (its closing event, its new trigger).
+    let check = |&c: &u32| {
+        let (c, near_zero) = (c as usize, side(c as usize) == Some(true));
         let (gap, event) = gap_of(c, near_zero);
-        if cm.vertex_panel {
-            *trigger = HingeTrigger::new(model, c, x1, (gap, cm.tolerance, near_zero), (travel, now));
-        }
-        Some(event)
+        let trigger = cm
+            .vertex_panel
+            .then(|| HingeTrigger::new(model, c, x1, (gap, cm.tolerance, near_zero), (travel, now)));
+        (event, trigger)
     };
-    // (found events, gaps evaluated) ← one crease's result, in crease order.
-    let gather = |(mut found, n): (Vec<Event>, u64), e: Option<Option<Event>>| {
-        found.extend(e.flatten());
-        (found, n + e.is_some() as u64)
-    };
-    let (found, checks) = if cw.parallel() {
+    found.clear();
+    if list.parallel && todo.len() >= 2 * broad_phase::ITEMS_PER_TASK {
         use rayon::prelude::*;
-        let creases = cw.hinge_triggers.par_iter_mut().enumerate();
-        // (Folded and reduced in crease order: the events come as in the serial scan.)
-        creases
-            .with_min_len(broad_phase::ITEMS_PER_TASK)
-            .map(check)
-            .fold(|| (Vec::new(), 0), gather)
-            .reduce(
-                || (Vec::new(), 0),
-                |(mut a, n), (b, m)| {
-                    a.extend(b);
-                    (a, n + m)
-                },
-            )
+        // (Collected in crease order: the events come as in the serial loop.)
+        let evaluate = todo.par_iter().with_min_len(broad_phase::ITEMS_PER_TASK);
+        evaluate.map(check).collect_into_vec(found);
     } else {
-        let creases = cw.hinge_triggers.iter_mut().enumerate();
-        creases.map(check).fold((Vec::new(), 0), gather)
-    };
-    events.extend(found);
-    cw.hinge_checks += checks;
+        found.extend(todo.iter().map(check));
+    }
+    for (&c, &(event, trigger)) in todo.iter().zip(found.iter()) {
+        events.extend(event);
+        if let Some(trigger) = trigger {
+            let (c, near_zero) = (c as usize, side(c as usize) == Some(true));
+            let left = trigger.left(model, c, now);
+            triggers[c] = trigger;
+            armed[c] = if left > 0.0 {
+                HingeTrigger::armed_code(near_zero)
+            } else {
+                0
+            };
+            if left > 0.0 {
+                HingeTrigger::arm_nodes(model, c, left, now, node_trigger);
+            }
+        }
+    }
+    cw.hinge_checks += found.len() as u64;
 }
 
 fn detect_pairs(
