@@ -4,7 +4,8 @@
 //! * **hinge** (panels that share a crease): the sign indicator η of the dihedral (app. B)
 //!   flips when a wing tip passes through the neighbouring panel, i.e. θ crosses 0 or 2π. Every
 //!   crease within a quarter turn of closing is checked every step, O(creases): a comparison
-//!   or two, and its gap only if its particles reached their hinge trigger.
+//!   or two, its travel bound only if a node reached its hinge trigger, and its gap only if the
+//!   bound has no budget left.
 //! * **vertex–panel and edge–edge** (pairs that share no crease, no particle): a parry BVH over
 //!   panel and edge boxes builds Verlet-style candidate lists (pairs closer than `margin`),
 //!   rebuilt only when some particle has moved `(margin − h)/2` since (checked at the start
@@ -187,8 +188,8 @@ pub struct ContactWorkspace {
     /// Creases to check in a later pass (those of the particles the last pass moved), sorted.
     crease_ids: Vec<u32>,
     /// (creases) the side a crease's last gap evaluation in a first pass armed its trigger for
-    /// ([`HingeTrigger`]): 0 none (never evaluated, or its bound no longer held when a node
-    /// fired beyond a quarter turn of closing), 1 near 0, 2 near 2π.
+    /// ([`HingeTrigger`]): 0 none (never evaluated, its last evaluation left no budget, or its
+    /// budget ran out when a node fired), 1 near 0, 2 near 2π.
     hinge_armed: Vec<u8>,
     /// (creases) what each crease's last gap evaluation in a first pass bounds.
     hinge_triggers: Vec<HingeTrigger>,
@@ -196,12 +197,14 @@ pub struct ContactWorkspace {
     /// budget of one of its armed creases, m ([`HingeTrigger`]); ∞ once it fired, until its
     /// creases set it again.
     hinge_trigger: Vec<f64>,
-    /// Particles that reached their hinge trigger this step.
+    /// Particles that reached their hinge trigger at the last `fire` (of this round, or of
+    /// its restart).
     hinge_fired: Vec<u32>,
-    /// A bit per crease: those of the particles in `hinge_fired`.
+    /// (⌈creases/64⌉ words) a bit per crease: those of the particles in `hinge_fired`.
     crease_bits: Vec<u64>,
-    /// Scratch: the creases a first pass evaluates, and their closing events and triggers.
+    /// Scratch: the creases a first pass evaluates.
     hinge_todo: Vec<u32>,
+    /// Scratch (per `hinge_todo` entry): its closing event and its new trigger.
     hinge_found: Vec<(Option<Event>, Option<HingeTrigger>)>,
     /// Hinge gaps evaluated in first passes, summed over the steps (the rest were skipped by
     /// their triggers).
@@ -329,7 +332,8 @@ impl HingeTrigger {
     }
 
     /// What is left of crease c's budget at the positions whose `CandidateList::now` is
-    /// `now`, m: the crease cannot have closed if it is positive.
+    /// `now`, m: if it is positive, the crease cannot have closed on the side it was evaluated
+    /// for.
     fn left(&self, model: &Model, c: usize, now: &[f64]) -> f64 {
         let n: f64 = model.crease_nodes[c].iter().map(|&p| now[p as usize]).sum();
         self.budget - (n - self.reference)
@@ -345,7 +349,7 @@ impl HingeTrigger {
     }
 
     /// Lowers the node triggers of crease c to `now` plus a quarter of `left` (m): while no
-    /// node travels that far, the crease's travel stays within its budget.
+    /// node's `now` reaches its trigger, the crease's travel stays within its budget.
     fn arm_nodes(model: &Model, c: usize, left: f64, now: &[f64], node_trigger: &mut [f64]) {
         for p in model.crease_nodes[c].map(|p| p as usize) {
             // (The least over its creases: the same in any order.)
@@ -744,7 +748,6 @@ impl ContactWorkspace {
                 self.fired.push((p as u32, tiers));
             }
             if now >= self.hinge_trigger[p] {
-                self.hinge_trigger[p] = f64::INFINITY;
                 self.hinge_fired.push(p as u32);
             }
         }
@@ -913,7 +916,9 @@ fn detect_hinges(
     bits.clear();
     bits.resize(n.div_ceil(64), 0);
     for &p in hinge_fired.iter() {
+        // (Reset here, not in `fire`: only the pass that re-arms its creases may clear it.)
         let p = p as usize;
+        node_trigger[p] = f64::INFINITY;
         for &c in &cm.creases_of[cm.creases_start[p] as usize..cm.creases_start[p + 1] as usize] {
             bits[c as usize / 64] |= 1 << (c % 64);
         }
