@@ -198,10 +198,10 @@ pub struct ContactWorkspace {
     /// creases set it again.
     hinge_trigger: Vec<f64>,
     /// Particles that reached their hinge trigger at the last `fire` (of this round, or of
-    /// its restart).
-    hinge_fired: Vec<u32>,
-    /// (⌈creases/64⌉ words) a bit per crease: those of the particles in `hinge_fired`.
-    crease_bits: Vec<u64>,
+    /// its restart), each with tier bit 0 set (for [`collect_in_order`]).
+    hinge_fired: Vec<(u32, u8)>,
+    /// The creases of the particles in `hinge_fired`, each once, sorted.
+    fired_creases: Vec<u32>,
     /// Scratch: the creases a first pass evaluates.
     hinge_todo: Vec<u32>,
     /// Scratch (per `hinge_todo` entry): its closing event and its new trigger.
@@ -216,7 +216,8 @@ pub struct ContactWorkspace {
     fired: Vec<(u32, u8)>,
     /// Generation stamps per candidate id, to collect each once.
     stamp: (u32, Vec<u32>),
-    /// A bit per candidate id, to collect the first pass's candidates in id order.
+    /// Scratch for [`collect_in_order`]: a bit per candidate id (or crease), to collect the
+    /// first pass's candidates (and the fired particles' creases) in order.
     bits: Vec<u64>,
     events: Vec<Event>,
     /// With a mobility (rigid bars): the events the last pass of this round solved, which the
@@ -348,12 +349,30 @@ impl HingeTrigger {
         }
     }
 
-    /// Lowers the node triggers of crease c to `now` plus a quarter of `left` (m): while no
-    /// node's `now` reaches its trigger, the crease's travel stays within its budget.
-    fn arm_nodes(model: &Model, c: usize, left: f64, now: &[f64], node_trigger: &mut [f64]) {
-        for p in model.crease_nodes[c].map(|p| p as usize) {
-            // (The least over its creases: the same in any order.)
-            node_trigger[p] = node_trigger[p].min(now[p] + 0.25 * left);
+    /// Whether `code` arms a crease on side `side` (beyond a quarter turn of closing, `None`:
+    /// either side).
+    fn armed_for(code: u8, side: Option<bool>) -> bool {
+        side.map_or(code != 0, |near_zero| code == Self::armed_code(near_zero))
+    }
+
+    /// Arms crease c with `code` if `left` (m) is positive, lowering its nodes' triggers to
+    /// `now` plus a quarter of it: while no node's `now` reaches its trigger, the crease's
+    /// travel stays within its budget. Else disarms it.
+    fn arm(
+        model: &Model,
+        c: usize,
+        (left, code): (f64, u8),
+        now: &[f64],
+        (armed, node_trigger): (&mut [u8], &mut [f64]),
+    ) {
+        if left > 0.0 {
+            armed[c] = code;
+            for p in model.crease_nodes[c].map(|p| p as usize) {
+                // (The least over its creases: the same in any order.)
+                node_trigger[p] = node_trigger[p].min(now[p] + 0.25 * left);
+            }
+        } else {
+            armed[c] = 0;
         }
     }
 }
@@ -378,6 +397,9 @@ impl ContactWorkspace {
             is_touched: vec![false; model.particles()],
             dirty: vec![false; model.particles()],
             corrected: vec![0.0; model.particles()],
+            hinge_armed: vec![0; model.creases()],
+            hinge_triggers: vec![HingeTrigger::default(); model.creases()],
+            hinge_trigger: vec![f64::INFINITY; model.particles()],
             released: usize::MAX,
             zones: impact_zones::Zones::new(model.particles()),
             list: CandidateList {
@@ -739,7 +761,6 @@ impl ContactWorkspace {
         let list = &mut self.list;
         self.fired.clear();
         self.hinge_fired.clear();
-        self.hinge_trigger.resize(list.now.len(), f64::INFINITY);
         let ([near, far], all) = (&list.trigger, self.exhaustive);
         // (A plain scan: a comparison per particle costs less than a parallel loop's start.)
         for (p, &now) in list.now.iter().enumerate() {
@@ -748,7 +769,7 @@ impl ContactWorkspace {
                 self.fired.push((p as u32, tiers));
             }
             if now >= self.hinge_trigger[p] {
-                self.hinge_fired.push(p as u32);
+                self.hinge_fired.push((p as u32, 1));
             }
         }
         for &(p, tiers) in &self.fired {
@@ -897,62 +918,43 @@ fn detect_hinges(
     }
     // Triggers need the travel the vertex–panel layer keeps.
     let triggered = cm.vertex_panel && !cw.exhaustive;
-    let n = theta0.len();
-    cw.hinge_armed.resize(n, 0);
-    cw.hinge_triggers.resize(n, HingeTrigger::default());
-    cw.hinge_trigger.resize(x1.len(), f64::INFINITY);
     let ContactWorkspace {
         hinge_armed: armed,
         hinge_triggers: triggers,
         hinge_trigger: node_trigger,
         hinge_fired,
-        crease_bits: bits,
+        fired_creases,
+        bits,
         hinge_todo: todo,
         hinge_found: found,
         list,
         ..
     } = &mut *cw;
     let (travel, now) = (&list.travel[..], &list.now[..]);
-    bits.clear();
-    bits.resize(n.div_ceil(64), 0);
-    for &p in hinge_fired.iter() {
-        // (Reset here, not in `fire`: only the pass that re-arms its creases may clear it.)
-        let p = p as usize;
-        node_trigger[p] = f64::INFINITY;
-        for &c in &cm.creases_of[cm.creases_start[p] as usize..cm.creases_start[p + 1] as usize] {
-            bits[c as usize / 64] |= 1 << (c % 64);
-        }
-    }
     // The creases of the particles that reached their trigger: those with budget left give
     // their nodes triggers again, the others are disarmed.
-    for (w, &word) in bits.iter().enumerate() {
-        let mut word = word;
-        while word != 0 {
-            let c = w * 64 + word.trailing_zeros() as usize;
-            word &= word - 1;
-            let armed_here = side(c).map_or(armed[c] != 0, |near_zero| {
-                armed[c] == HingeTrigger::armed_code(near_zero)
-            });
-            let left = if armed_here {
-                triggers[c].left(model, c, now)
-            } else {
-                0.0
-            };
-            if left > 0.0 {
-                HingeTrigger::arm_nodes(model, c, left, now, node_trigger);
-            } else {
-                armed[c] = 0;
-            }
-        }
+    let csr = (&cm.creases_start[..], &cm.creases_of[..], theta0.len(), |_| false);
+    collect_in_order(hinge_fired, csr, bits, fired_creases);
+    for &(p, _) in hinge_fired.iter() {
+        // (Reset here, not in `fire`: only the pass that re-arms its creases may clear it.)
+        node_trigger[p as usize] = f64::INFINITY;
+    }
+    for &c in fired_creases.iter() {
+        let c = c as usize;
+        let code = armed[c];
+        let left = if HingeTrigger::armed_for(code, side(c)) {
+            triggers[c].left(model, c, now)
+        } else {
+            0.0
+        };
+        HingeTrigger::arm(model, c, (left, code), now, (armed, node_trigger));
     }
     // Every crease within a quarter turn of closing not armed for its side (all of them
     // without triggers): a comparison or two per crease.
     todo.clear();
     for (c, &code) in armed.iter().enumerate() {
-        let Some(near_zero) = side(c) else {
-            continue;
-        };
-        if !triggered || code != HingeTrigger::armed_code(near_zero) {
+        let s = side(c);
+        if s.is_some() && (!triggered || !HingeTrigger::armed_for(code, s)) {
             todo.push(c as u32);
         }
     }
@@ -980,14 +982,8 @@ fn detect_hinges(
             let (c, near_zero) = (c as usize, side(c as usize) == Some(true));
             let left = trigger.left(model, c, now);
             triggers[c] = trigger;
-            armed[c] = if left > 0.0 {
-                HingeTrigger::armed_code(near_zero)
-            } else {
-                0
-            };
-            if left > 0.0 {
-                HingeTrigger::arm_nodes(model, c, left, now, node_trigger);
-            }
+            let code = HingeTrigger::armed_code(near_zero);
+            HingeTrigger::arm(model, c, (left, code), now, (armed, node_trigger));
         }
     }
     cw.hinge_checks += found.len() as u64;
