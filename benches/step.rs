@@ -11,7 +11,7 @@
 //!   loops, elastic bars at 1 ms; and for 8 loops, elastic bars with and without contact for 1 s from
 //!   t = 3 s (stacks opening, about 100 contact events per step), from t = 20 s (the quiet
 //!   middle of the unfolding, no contact event) and from t = 48 s (late, a few contacts
-//!   resting every step: 6 events per step in 2 passes).
+//!   sustained every step: 6 events per step in 2 passes).
 //!
 //! Targets: 8 loops ≤ 100 µs on 2 cores; contact ≤ +30% on 8 loops.
 
@@ -71,7 +71,7 @@ fn bench_step(c: &mut Criterion) {
     // (loops, threads (0: all), case, window start in steps): the physical-mass windows run
     // from 1 to 6 ms, past the release of the folded stacks in the first steps (one solve of
     // ~18 000 contact rows, once per run); the paper-regime ones from 0, 3 s (stacks opening),
-    // 20 s (quiet) and 48 s (resting contacts), for 1 s (20 s with rigid bars).
+    // 20 s (quiet) and 48 s (sustained late contacts), for 1 s (20 s with rigid bars).
     let cases = [
         (1, 0, off, 200),
         (3, 0, off, 200),
