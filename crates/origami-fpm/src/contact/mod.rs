@@ -211,6 +211,8 @@ pub struct ContactWorkspace {
     pub hinge_checks: u64,
     /// Edge–edge candidate ids of the particles that reached their trigger, sorted.
     edge_ids: Vec<u32>,
+    /// Scratch (per candidate a first pass checks): what its check found.
+    checked: Vec<Checked>,
     /// Particles that reached a trigger this step, with the tiers they reached (bit 0 near,
     /// bit 1 far).
     fired: Vec<(u32, u8)>,
@@ -581,8 +583,8 @@ pub fn resolve_round(
             detect_hinges(model, cm, x1, theta0, cw, &mut events);
         }
         if cm.vertex_panel {
-            detect_pairs(model, cm, x0, x1, cw, &mut events);
-            detect_edges(model, cm, x0, x1, cw, &mut events);
+            detect_pairs(model, cm, (x0, x1), cw, &mut events, false);
+            detect_pairs(model, cm, (x0, x1), cw, &mut events, true);
         }
         cw.events = events;
         if cw.events.is_empty() {
@@ -967,15 +969,8 @@ fn detect_hinges(
             .then(|| HingeTrigger::new(model, c, x1, (gap, cm.tolerance, near_zero), (travel, now)));
         (event, trigger)
     };
-    found.clear();
-    if list.parallel && todo.len() >= 2 * broad_phase::ITEMS_PER_TASK {
-        use rayon::prelude::*;
-        // (Collected in crease order: the events come as in the serial loop.)
-        let evaluate = todo.par_iter().with_min_len(broad_phase::ITEMS_PER_TASK);
-        evaluate.map(check).collect_into_vec(found);
-    } else {
-        found.extend(todo.iter().map(check));
-    }
+    // (In crease order on any number of threads: the events come as in a serial loop.)
+    check_all(todo, list.parallel, found, check);
     for (&c, &(event, trigger)) in todo.iter().zip(found.iter()) {
         events.extend(event);
         if let Some(trigger) = trigger {
@@ -989,13 +984,58 @@ fn detect_hinges(
     cw.hinge_checks += found.len() as u64;
 }
 
+/// What the check of one vertex–panel or edge–edge pair in a pass found.
+#[derive(Clone, Copy, Debug)]
+struct Checked {
+    /// A lower bound on the pair's distance at the start of the step (m) to take as its new
+    /// [`broad_phase::Bound`] (which lowers its particles' triggers), if the pass re-takes it.
+    refer: Option<f64>,
+    /// How far corrections may move its particles (summed, m) before it can become an event,
+    /// if the first pass of a round found it clear ([`Clearances`]).
+    clear: Option<f64>,
+    /// Its event, if it is one.
+    event: Option<Event>,
+}
+
+impl Checked {
+    /// A pair clear by `clear` (m, recorded in a first pass only), re-taking `refer` as its
+    /// bound (in a first pass only, unless `always`).
+    fn clear(all: bool, refer: f64, always: bool, clear: f64) -> Checked {
+        Checked {
+            refer: (all || always).then_some(refer),
+            clear: all.then_some(clear),
+            event: None,
+        }
+    }
+}
+
+/// `check` of every item of `ids`, in their order, into `out`: on the rayon pool when `parallel`
+/// and there are many (each item's check reads only shared data, so the results are the same
+/// on any number of threads), else in a plain loop.
+fn check_all<T: Send>(ids: &[u32], parallel: bool, out: &mut Vec<T>, check: impl Fn(&u32) -> T + Sync + Send) {
+    out.clear();
+    if parallel && ids.len() >= 2 * broad_phase::ITEMS_PER_TASK {
+        use rayon::prelude::*;
+        let items = ids.par_iter().with_min_len(broad_phase::ITEMS_PER_TASK);
+        items.map(check).collect_into_vec(out);
+    } else {
+        out.extend(ids.iter().map(check));
+    }
+}
+
+/// The vertex–panel events at `x1` (or, with `edges`, the edge–edge ones): in the first pass
+/// of a round, those of the candidates the triggers fired (`ContactWorkspace::fire`), checked
+/// in parallel on large models when there are many (a first pass's checks read only what none
+/// of them changes, so the results are the same); in later ones, those of the particles the
+/// last pass moved that their clearances do not skip, in a plain loop (a later pass's bounds
+/// lower the triggers its skip tests read).
 fn detect_pairs(
     model: &Model,
     cm: &ContactModel,
-    x0: &[Vector3<f64>],
-    x1: &[Vector3<f64>],
+    (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
     cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
+    edges: bool,
 ) {
     let ContactWorkspace {
         exhaustive,
@@ -1003,77 +1043,133 @@ fn detect_pairs(
         all,
         dirty_list,
         ids,
+        edge_ids,
         stamp,
         round,
         corrected,
         clear,
+        checked,
         ..
     } = cw;
-    if !*all {
-        collect(dirty_list, &list.vf_start, &list.vf_of, stamp, ids);
+    let (all, round, clear, exhaustive) = (*all, *round, &mut clear[edges as usize], *exhaustive);
+    let ids = match (all, edges) {
+        (true, false) => ids,
+        (true, true) => edge_ids,
+        (false, false) => {
+            collect(dirty_list, &list.vf_start, &list.vf_of, stamp, ids);
+            ids
+        }
+        (false, true) => {
+            collect(dirty_list, &list.ee_start, &list.ee_of, stamp, ids);
+            ids
+        }
+    };
+    let particles = |list: &CandidateList, k: usize| {
+        let ps = if edges {
+            list.edge_candidates[k].particles(model)
+        } else {
+            list.candidates[k].particles(model)
+        };
+        ps.map(|p| p as usize)
+    };
+    let check = |list: &CandidateList, k: usize| {
+        if edges {
+            check_edge(model, cm, (x0, x1), list, k, all)
+        } else {
+            check_pair(model, cm, (x0, x1), list, k, all)
+        }
+    };
+    let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
+        if let Some(d) = found.refer {
+            let bound = list.refer(particles(list, k), d, cm.thickness);
+            if edges {
+                list.edge_candidates[k].bound = bound;
+            } else {
+                list.candidates[k].bound = bound;
+            }
+        }
+        if let Some(c) = found.clear {
+            clear.set(k, round, c);
+        }
+        events.extend(found.event);
+    };
+    if all && list.parallel && ids.len() >= 2 * broad_phase::ITEMS_PER_TASK {
+        let shared = &*list;
+        check_all(ids, true, checked, |&k| check(shared, k as usize));
+        for (&k, &found) in ids.iter().zip(checked.iter()) {
+            record(list, clear, k as usize, found);
+        }
+        return;
     }
-    let (all, round, clear, exhaustive) = (*all, *round, &mut clear[0], *exhaustive);
-    let near = cm.thickness;
     for &k in ids.iter() {
         let k = k as usize;
-        let cand = list.candidates[k];
-        let ps = cand.particles(model).map(|p| p as usize);
-        if !all && clear.later_pass_skips((k, round), (ps, cand.bound.far), list, corrected, exhaustive) {
-            continue;
-        }
-        let [v, a, b, c] = ps;
-        let lower = cand.bound.now(list.travel_of(ps));
-        let reach = &list.reach;
-        let far = reach[v] + reach[a].max(reach[b]).max(reach[c]);
-        if cand.distance > far + near {
-            // (The first pass re-takes every bound it passes: the triggers it reset need them.)
-            if all {
-                list.candidates[k].bound = list.refer(ps, lower.max(cand.distance - far), near);
-                clear.set(k, round, cand.distance - far - near);
-            }
-            continue;
-        }
-        let dv = x1[v] - x0[v];
-        let motion = relative_motion([dv], [a, b, c].map(|q| x1[q] - x0[q]));
-        if lower - motion >= near {
-            if all {
-                list.candidates[k].bound = list.refer(ps, lower, near);
-                clear.set(k, round, lower - motion - near);
-            }
-            continue;
-        }
-        let sweep = Sweep {
-            p: [x0[v], x1[v]],
-            tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
-        };
-        let (w0, d0) = sweep.closest_at(0.0);
-        list.candidates[k].bound = list.refer(ps, d0, near);
-        let normal = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0);
-        if let Some(sep) = normal.map(|n| separation(n, &sweep.tri, &[sweep.p])) {
-            if sep >= near {
-                if all {
-                    clear.set(k, round, sep - near);
-                }
+        if !all {
+            let far = if edges {
+                list.edge_candidates[k].bound.far
+            } else {
+                list.candidates[k].bound.far
+            };
+            if clear.later_pass_skips((k, round), (particles(list, k), far), list, corrected, exhaustive) {
                 continue;
             }
         }
-        let end = sweep.closest_at(1.0);
-        if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
-            if all {
-                clear.set(k, round, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
-            }
-            continue;
+        let found = check(list, k);
+        record(list, clear, k, found);
+    }
+}
+
+/// The check of vertex–panel candidate k over the step x0 → x1, in the first pass of a round
+/// (`all`) or a later one, cheapest bounds first: the reaches, the distance bound less the
+/// relative motion, the separating plane along the start direction, the distances at the ends
+/// of the step, and only then the swept narrow phase ([`pair_event`]).
+fn check_pair(
+    model: &Model,
+    cm: &ContactModel,
+    (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
+    list: &CandidateList,
+    k: usize,
+    all: bool,
+) -> Checked {
+    let near = cm.thickness;
+    let cand = list.candidates[k];
+    let ps = cand.particles(model).map(|p| p as usize);
+    let [v, a, b, c] = ps;
+    let lower = cand.bound.now(list.travel_of(ps));
+    let reach = &list.reach;
+    let far = reach[v] + reach[a].max(reach[b]).max(reach[c]);
+    if cand.distance > far + near {
+        // (The first pass re-takes every bound it passes: the triggers it reset need them.)
+        return Checked::clear(all, lower.max(cand.distance - far), false, cand.distance - far - near);
+    }
+    let dv = x1[v] - x0[v];
+    let motion = relative_motion([dv], [a, b, c].map(|q| x1[q] - x0[q]));
+    if lower - motion >= near {
+        return Checked::clear(all, lower, false, lower - motion - near);
+    }
+    let sweep = Sweep {
+        p: [x0[v], x1[v]],
+        tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
+    };
+    let (w0, d0) = sweep.closest_at(0.0);
+    let normal = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0);
+    if let Some(sep) = normal.map(|n| separation(n, &sweep.tri, &[sweep.p])) {
+        if sep >= near {
+            return Checked::clear(all, d0, true, sep - near);
         }
-        let Some(normal) = normal else {
-            continue;
-        };
-        let deep = |w: [f64; 3], n: Vector3<f64>| {
-            let e = Event::Pair(k as u32, w, n);
-            (pair_depth(model, cm, x1, &list.candidates, &e) > cm.slack).then_some(e)
-        };
-        if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
-            events.push(e);
-        }
+    }
+    let end = sweep.closest_at(1.0);
+    if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
+        return Checked::clear(all, d0, true, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
+    }
+    let deep = |w: [f64; 3], n: Vector3<f64>| {
+        let e = Event::Pair(k as u32, w, n);
+        (pair_depth(model, cm, x1, &list.candidates, &e) > cm.slack).then_some(e)
+    };
+    let event = normal.and_then(|normal| pair_event(&sweep, (normal, d0), end, motion, near, deep));
+    Checked {
+        refer: Some(d0),
+        clear: None,
+        event,
     }
 }
 
@@ -1220,96 +1316,56 @@ fn start_direction(r: Vector3<f64>, d: f64) -> Option<Vector3<f64>> {
     (d > 0.0).then(|| r / d).filter(|n| n.iter().all(|c| c.is_finite()))
 }
 
-fn detect_edges(
+/// The check of edge–edge candidate k, as [`check_pair`] checks a vertex–panel one.
+fn check_edge(
     model: &Model,
     cm: &ContactModel,
-    x0: &[Vector3<f64>],
-    x1: &[Vector3<f64>],
-    cw: &mut ContactWorkspace,
-    events: &mut Vec<Event>,
-) {
-    let ContactWorkspace {
-        exhaustive,
-        list,
-        all,
-        dirty_list,
-        ids,
-        edge_ids,
-        stamp,
-        round,
-        corrected,
-        clear,
-        ..
-    } = cw;
-    let ids = if *all {
-        edge_ids
-    } else {
-        collect(dirty_list, &list.ee_start, &list.ee_of, stamp, ids);
-        ids
-    };
-    let (all, round, clear, exhaustive) = (*all, *round, &mut clear[1], *exhaustive);
+    (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
+    list: &CandidateList,
+    k: usize,
+    all: bool,
+) -> Checked {
     let near = cm.thickness;
-    for &k in ids.iter() {
-        let k = k as usize;
-        let cand = list.edge_candidates[k];
-        let ps = cand.particles(model).map(|p| p as usize);
-        if !all && clear.later_pass_skips((k, round), (ps, cand.bound.far), list, corrected, exhaustive) {
-            continue;
+    let cand = list.edge_candidates[k];
+    let ps = cand.particles(model).map(|p| p as usize);
+    let [p0, p1, q0, q1] = ps;
+    let lower = cand.bound.now(list.travel_of(ps));
+    let reach = &list.reach;
+    let far = reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]);
+    if cand.distance > far + near {
+        return Checked::clear(all, lower.max(cand.distance - far), false, cand.distance - far - near);
+    }
+    let d = |v: usize| x1[v] - x0[v];
+    let motion = relative_motion([d(p0), d(p1)], [d(q0), d(q1)]);
+    if lower - motion >= near {
+        return Checked::clear(all, lower, false, lower - motion - near);
+    }
+    let at = |v: usize| [x0[v], x1[v]];
+    let sweep = EdgeSweep {
+        p: [at(p0), at(p1)],
+        q: [at(q0), at(q1)],
+    };
+    let (s0, u0, d0) = sweep.closest_at(0.0);
+    let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
+    let normal = start_direction(r0, d0);
+    if let Some(sep) = normal.map(|n| separation(n, &sweep.p, &sweep.q)) {
+        if sep >= near {
+            return Checked::clear(all, d0, true, sep - near);
         }
-        let [p0, p1, q0, q1] = ps;
-        let lower = cand.bound.now(list.travel_of(ps));
-        let reach = &list.reach;
-        let far = reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]);
-        if cand.distance > far + near {
-            if all {
-                list.edge_candidates[k].bound = list.refer(ps, lower.max(cand.distance - far), near);
-                clear.set(k, round, cand.distance - far - near);
-            }
-            continue;
-        }
-        let d = |v: usize| x1[v] - x0[v];
-        let motion = relative_motion([d(p0), d(p1)], [d(q0), d(q1)]);
-        if lower - motion >= near {
-            if all {
-                list.edge_candidates[k].bound = list.refer(ps, lower, near);
-                clear.set(k, round, lower - motion - near);
-            }
-            continue;
-        }
-        let at = |v: usize| [x0[v], x1[v]];
-        let sweep = EdgeSweep {
-            p: [at(p0), at(p1)],
-            q: [at(q0), at(q1)],
-        };
-        let (s0, u0, d0) = sweep.closest_at(0.0);
-        list.edge_candidates[k].bound = list.refer(ps, d0, near);
-        let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
-        let normal = start_direction(r0, d0);
-        if let Some(sep) = normal.map(|n| separation(n, &sweep.p, &sweep.q)) {
-            if sep >= near {
-                if all {
-                    clear.set(k, round, sep - near);
-                }
-                continue;
-            }
-        }
-        let end = Swept::closest(&sweep, 1.0);
-        if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
-            if all {
-                clear.set(k, round, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
-            }
-            continue;
-        }
-        let Some(normal) = normal else {
-            continue;
-        };
-        let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
-            let e = Event::Edge(k as u32, s, u, n);
-            (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.slack).then_some(e)
-        };
-        if let Some(e) = pair_event(&sweep, (normal, d0), end, motion, near, deep) {
-            events.push(e);
-        }
+    }
+    let end = Swept::closest(&sweep, 1.0);
+    if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
+        return Checked::clear(all, d0, true, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
+    }
+    let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
+        let e = Event::Edge(k as u32, s, u, n);
+        (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.slack).then_some(e)
+    };
+    let event = normal.and_then(|normal| pair_event(&sweep, (normal, d0), end, motion, near, deep));
+    Checked {
+        refer: Some(d0),
+        clear: None,
+        event,
     }
 }
 
