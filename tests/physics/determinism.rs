@@ -11,8 +11,8 @@ fn one_and_two_threads_agree_to_the_bit() {
 
 /// With contact, whose per-particle and per-crease passes and first-pass pair checks also run
 /// on the pool: 8 loops, the first 600 steps of the ballistic unfolding (the release of the
-/// folded stacks, about 72 000 events; 1 185 of its first passes check their pairs on the pool
-/// with two threads, scratch counter).
+/// folded stacks, about 72 000 events; with two threads, many of its first passes check more
+/// than 512 pairs of a layer, so they check them on the pool).
 #[test]
 fn one_and_two_threads_agree_to_the_bit_with_contact() {
     agree_to_the_bit(ContactMode::On, 600);

@@ -169,7 +169,7 @@ pub struct ContactWorkspace {
     dirty: Vec<bool>,
     /// Particles flagged in `dirty`.
     dirty_list: Vec<u32>,
-    /// Whether this pass checks every pair (the first pass of a step).
+    /// Whether this pass checks every pair the triggers fired (the first pass of a round).
     all: bool,
     /// Particles moved by the corrections of the current pass.
     moved_now: Vec<u32>,
@@ -181,9 +181,9 @@ pub struct ContactWorkspace {
     corrected_list: Vec<u32>,
     /// Vertex–panel and edge–edge pairs found clear in this round's first pass.
     clear: [Clearances; 2],
-    /// Candidate ids to check in this pass: in the first pass of a step those of the particles
-    /// that reached their trigger (sorted), in later ones those of the particles the last pass
-    /// moved.
+    /// Candidate ids to check in this pass: in the first pass of a round the vertex–panel ones
+    /// of the particles that reached their trigger (sorted; the edge–edge ones are in
+    /// `edge_ids`), in later ones those of the particles the last pass moved.
     ids: Vec<u32>,
     /// Creases to check in a later pass (those of the particles the last pass moved), sorted.
     crease_ids: Vec<u32>,
@@ -211,7 +211,7 @@ pub struct ContactWorkspace {
     pub hinge_checks: u64,
     /// Edge–edge candidate ids of the particles that reached their trigger, sorted.
     edge_ids: Vec<u32>,
-    /// Scratch (per candidate a first pass checks): what its check found.
+    /// Scratch (per candidate a first pass checks on the pool): what its check found.
     checked: Vec<Checked>,
     /// Particles that reached a trigger this step, with the tiers they reached (bit 0 near,
     /// bit 1 far).
@@ -1025,10 +1025,11 @@ fn check_all<T: Send>(ids: &[u32], parallel: bool, out: &mut Vec<T>, check: impl
 
 /// The vertex–panel events at `x1` (or, with `edges`, the edge–edge ones): in the first pass
 /// of a round, those of the candidates the triggers fired (`ContactWorkspace::fire`), checked
-/// in parallel on large models when there are many (a first pass's checks read only what none
-/// of them changes, so the results are the same); in later ones, those of the particles the
-/// last pass moved that their clearances do not skip, in a plain loop (a later pass's bounds
-/// lower the triggers its skip tests read).
+/// in parallel on large models when there are many (a first-pass check reads nothing an
+/// earlier record changes: records lower triggers and set their own pair's bound and
+/// clearance, so the results are the same); in later ones, those of the particles the last
+/// pass moved that neither their clearances nor the triggers' slack skip, in a plain loop (a
+/// later pass's bounds lower the triggers its skip tests read).
 fn detect_pairs(
     model: &Model,
     cm: &ContactModel,
