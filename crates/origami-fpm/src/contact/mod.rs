@@ -1073,13 +1073,7 @@ fn detect_pairs(
         };
         ps.map(|p| p as usize)
     };
-    let check = |list: &CandidateList, k: usize| {
-        if edges {
-            check_edge(model, cm, (x0, x1), list, k, all)
-        } else {
-            check_pair(model, cm, (x0, x1), list, k, all)
-        }
-    };
+    let check = |list: &CandidateList, k: usize| check_candidate(model, cm, (x0, x1), list, k, (all, edges));
     let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
         if let Some(d) = found.refer {
             let bound = list.refer(particles(list, k), d, cm.thickness);
@@ -1119,54 +1113,101 @@ fn detect_pairs(
     }
 }
 
-/// The check of vertex–panel candidate k over the step x0 → x1, in the first pass of a round
-/// (`all`) or a later one, cheapest bounds first: the reaches, the distance bound less the
-/// relative motion, the separating plane along the start direction, the distances at the ends
-/// of the step, and only then the swept narrow phase ([`pair_event`]).
-fn check_pair(
+/// The check of candidate k (vertex–panel, or edge–edge with `edges`) over the step x0 → x1,
+/// in the first pass of a round (`all`) or a later one, cheapest bounds first: the reaches, the
+/// distance bound less the relative motion, the separating plane along the start direction,
+/// the distances at the ends of the step ([`swept_check`]), and only then the swept narrow
+/// phase ([`pair_event`]).
+fn check_candidate(
     model: &Model,
     cm: &ContactModel,
     (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
     list: &CandidateList,
     k: usize,
-    all: bool,
+    (all, edges): (bool, bool),
 ) -> Checked {
     let near = cm.thickness;
-    let cand = list.candidates[k];
-    let ps = cand.particles(model).map(|p| p as usize);
-    let [v, a, b, c] = ps;
-    let lower = cand.bound.now(list.travel_of(ps));
+    // Its particles: the vertex then the panel's corners, or the two edges' ends.
+    let (distance, bound, ps) = if edges {
+        let cand = &list.edge_candidates[k];
+        (cand.distance, cand.bound, cand.particles(model))
+    } else {
+        let cand = &list.candidates[k];
+        (cand.distance, cand.bound, cand.particles(model))
+    };
+    let ps = ps.map(|p| p as usize);
+    let [p0, p1, p2, p3] = ps;
+    let lower = bound.now(list.travel_of(ps));
     let reach = &list.reach;
-    let far = reach[v] + reach[a].max(reach[b]).max(reach[c]);
-    if cand.distance > far + near {
+    let far = if edges {
+        reach[p0].max(reach[p1]) + reach[p2].max(reach[p3])
+    } else {
+        reach[p0] + reach[p1].max(reach[p2]).max(reach[p3])
+    };
+    if distance > far + near {
         // (The first pass re-takes every bound it passes: the triggers it reset need them.)
-        return Checked::clear(all, lower.max(cand.distance - far), false, cand.distance - far - near);
+        return Checked::clear(all, lower.max(distance - far), false, distance - far - near);
     }
-    let dv = x1[v] - x0[v];
-    let motion = relative_motion([dv], [a, b, c].map(|q| x1[q] - x0[q]));
+    let d = |v: usize| x1[v] - x0[v];
+    let motion = if edges {
+        relative_motion([d(p0), d(p1)], [d(p2), d(p3)])
+    } else {
+        relative_motion([d(p0)], [d(p1), d(p2), d(p3)])
+    };
     if lower - motion >= near {
         return Checked::clear(all, lower, false, lower - motion - near);
     }
-    let sweep = Sweep {
-        p: [x0[v], x1[v]],
-        tri: [[x0[a], x1[a]], [x0[b], x1[b]], [x0[c], x1[c]]],
-    };
-    let (w0, d0) = sweep.closest_at(0.0);
-    let normal = start_direction(x0[v] - (x0[a] * w0[0] + x0[b] * w0[1] + x0[c] * w0[2]), d0);
-    if let Some(sep) = normal.map(|n| separation(n, &sweep.tri, &[sweep.p])) {
-        if sep >= near {
-            return Checked::clear(all, d0, true, sep - near);
-        }
+    let at = |v: usize| [x0[v], x1[v]];
+    if edges {
+        let sweep = EdgeSweep {
+            p: [at(p0), at(p1)],
+            q: [at(p2), at(p3)],
+        };
+        let (s0, u0, d0) = sweep.closest_at(0.0);
+        let r0 = (x0[p2] + (x0[p3] - x0[p2]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
+        let normal = start_direction(r0, d0);
+        let sep = normal.map(|n| separation(n, &sweep.p, &sweep.q));
+        let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
+            let e = Event::Edge(k as u32, s, u, n);
+            (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.slack).then_some(e)
+        };
+        swept_check(&sweep, (normal, sep, d0), motion, (near, all), deep)
+    } else {
+        let sweep = Sweep {
+            p: at(p0),
+            tri: [at(p1), at(p2), at(p3)],
+        };
+        let (w0, d0) = sweep.closest_at(0.0);
+        let normal = start_direction(x0[p0] - (x0[p1] * w0[0] + x0[p2] * w0[1] + x0[p3] * w0[2]), d0);
+        let sep = normal.map(|n| separation(n, &sweep.tri, &[sweep.p]));
+        let deep = |w: [f64; 3], n: Vector3<f64>| {
+            let e = Event::Pair(k as u32, w, n);
+            (pair_depth(model, cm, x1, &list.candidates, &e) > cm.slack).then_some(e)
+        };
+        swept_check(&sweep, (normal, sep, d0), motion, (near, all), deep)
     }
-    let end = sweep.closest_at(1.0);
+}
+
+/// The rest of a pair's check once its features are swept, from their start distance `d0`
+/// (m), the unit direction between their closest points then (`normal`; none if they touch)
+/// and the separation along it over the step (`sep`, [`separation`]): clear if the separating
+/// plane or the distances at both ends of the step keep them h apart, else the narrow phase's
+/// event, made by `deep` ([`pair_event`]). Every outcome re-takes d0 as the pair's bound.
+fn swept_check<S: Swept>(
+    sweep: &S,
+    (normal, sep, d0): (Option<Vector3<f64>>, Option<f64>, f64),
+    motion: f64,
+    (near, all): (f64, bool),
+    deep: impl Fn(S::At, Vector3<f64>) -> Option<Event>,
+) -> Checked {
+    if let Some(sep) = sep.filter(|&sep| sep >= near) {
+        return Checked::clear(all, d0, true, sep - near);
+    }
+    let end = sweep.closest(1.0);
     if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
         return Checked::clear(all, d0, true, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
     }
-    let deep = |w: [f64; 3], n: Vector3<f64>| {
-        let e = Event::Pair(k as u32, w, n);
-        (pair_depth(model, cm, x1, &list.candidates, &e) > cm.slack).then_some(e)
-    };
-    let event = normal.and_then(|normal| pair_event(&sweep, (normal, d0), end, motion, near, deep));
+    let event = normal.and_then(|normal| pair_event(sweep, (normal, d0), end, motion, near, deep));
     Checked {
         refer: Some(d0),
         clear: None,
@@ -1315,59 +1356,6 @@ fn first_close(distance: impl Fn(f64) -> f64, d0: f64, motion: f64, near: f64) -
 /// `d`, m); none for features that start in touch (the invariant h apart was broken).
 fn start_direction(r: Vector3<f64>, d: f64) -> Option<Vector3<f64>> {
     (d > 0.0).then(|| r / d).filter(|n| n.iter().all(|c| c.is_finite()))
-}
-
-/// The check of edge–edge candidate k, as [`check_pair`] checks a vertex–panel one.
-fn check_edge(
-    model: &Model,
-    cm: &ContactModel,
-    (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
-    list: &CandidateList,
-    k: usize,
-    all: bool,
-) -> Checked {
-    let near = cm.thickness;
-    let cand = list.edge_candidates[k];
-    let ps = cand.particles(model).map(|p| p as usize);
-    let [p0, p1, q0, q1] = ps;
-    let lower = cand.bound.now(list.travel_of(ps));
-    let reach = &list.reach;
-    let far = reach[p0].max(reach[p1]) + reach[q0].max(reach[q1]);
-    if cand.distance > far + near {
-        return Checked::clear(all, lower.max(cand.distance - far), false, cand.distance - far - near);
-    }
-    let d = |v: usize| x1[v] - x0[v];
-    let motion = relative_motion([d(p0), d(p1)], [d(q0), d(q1)]);
-    if lower - motion >= near {
-        return Checked::clear(all, lower, false, lower - motion - near);
-    }
-    let at = |v: usize| [x0[v], x1[v]];
-    let sweep = EdgeSweep {
-        p: [at(p0), at(p1)],
-        q: [at(q0), at(q1)],
-    };
-    let (s0, u0, d0) = sweep.closest_at(0.0);
-    let r0 = (x0[q0] + (x0[q1] - x0[q0]) * u0) - (x0[p0] + (x0[p1] - x0[p0]) * s0);
-    let normal = start_direction(r0, d0);
-    if let Some(sep) = normal.map(|n| separation(n, &sweep.p, &sweep.q)) {
-        if sep >= near {
-            return Checked::clear(all, d0, true, sep - near);
-        }
-    }
-    let end = Swept::closest(&sweep, 1.0);
-    if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
-        return Checked::clear(all, d0, true, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
-    }
-    let deep = |(s, u): (f64, f64), n: Vector3<f64>| {
-        let e = Event::Edge(k as u32, s, u, n);
-        (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.slack).then_some(e)
-    };
-    let event = normal.and_then(|normal| pair_event(&sweep, (normal, d0), end, motion, near, deep));
-    Checked {
-        refer: Some(d0),
-        clear: None,
-        event,
-    }
 }
 
 /// For a vertex–panel event: how far the vertex is inside the half-space h beyond the panel
