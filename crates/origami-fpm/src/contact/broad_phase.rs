@@ -220,6 +220,29 @@ impl CandidateList {
         0.5 * (cm.margin - cm.thickness)
     }
 
+    /// Candidate k of a layer (vertex–panel, or edge–edge with `edges`): its distance at the
+    /// build (m), its bound, and its particles (the vertex then the panel's corners, or the two
+    /// edges' ends).
+    pub fn pair(&self, model: &Model, edges: bool, k: usize) -> (f64, Bound, [usize; 4]) {
+        let (distance, bound, ps) = if edges {
+            let cand = &self.edge_candidates[k];
+            (cand.distance, cand.bound, cand.particles(model))
+        } else {
+            let cand = &self.candidates[k];
+            (cand.distance, cand.bound, cand.particles(model))
+        };
+        (distance, bound, ps.map(|p| p as usize))
+    }
+
+    /// The bound of candidate k of a layer, as in [`CandidateList::pair`].
+    pub fn bound_mut(&mut self, edges: bool, k: usize) -> &mut Bound {
+        if edges {
+            &mut self.edge_candidates[k].bound
+        } else {
+            &mut self.candidates[k].bound
+        }
+    }
+
     /// Sums the travel of `particles`, m.
     pub fn travel_of(&self, particles: [usize; 4]) -> f64 {
         particles.iter().map(|&p| self.travel[p]).sum()

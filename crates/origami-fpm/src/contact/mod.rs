@@ -1009,12 +1009,17 @@ impl Checked {
     }
 }
 
-/// `check` of every item of `ids`, in their order, into `out`: on the rayon pool when `parallel`
-/// and there are many (each item's check reads only shared data, so the results are the same
-/// on any number of threads), else in a plain loop.
+/// Whether `items` checks of a model that runs in parallel (`parallel`) are worth the pool.
+fn on_pool(parallel: bool, items: usize) -> bool {
+    parallel && items >= 2 * broad_phase::ITEMS_PER_TASK
+}
+
+/// `check` of every item of `ids`, in their order, into `out`: on the rayon pool when
+/// [`on_pool`] (each item's check reads only shared data, so the results are the same on any
+/// number of threads), else in a plain loop.
 fn check_all<T: Send>(ids: &[u32], parallel: bool, out: &mut Vec<T>, check: impl Fn(&u32) -> T + Sync + Send) {
     out.clear();
-    if parallel && ids.len() >= 2 * broad_phase::ITEMS_PER_TASK {
+    if on_pool(parallel, ids.len()) {
         use rayon::prelude::*;
         let items = ids.par_iter().with_min_len(broad_phase::ITEMS_PER_TASK);
         items.map(check).collect_into_vec(out);
@@ -1065,30 +1070,18 @@ fn detect_pairs(
             ids
         }
     };
-    let particles = |list: &CandidateList, k: usize| {
-        let ps = if edges {
-            list.edge_candidates[k].particles(model)
-        } else {
-            list.candidates[k].particles(model)
-        };
-        ps.map(|p| p as usize)
-    };
     let check = |list: &CandidateList, k: usize| check_candidate(model, cm, (x0, x1), list, k, (all, edges));
     let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
         if let Some(d) = found.refer {
-            let bound = list.refer(particles(list, k), d, cm.thickness);
-            if edges {
-                list.edge_candidates[k].bound = bound;
-            } else {
-                list.candidates[k].bound = bound;
-            }
+            let ps = list.pair(model, edges, k).2;
+            *list.bound_mut(edges, k) = list.refer(ps, d, cm.thickness);
         }
         if let Some(c) = found.clear {
             clear.set(k, round, c);
         }
         events.extend(found.event);
     };
-    if all && list.parallel && ids.len() >= 2 * broad_phase::ITEMS_PER_TASK {
+    if all && on_pool(list.parallel, ids.len()) {
         let shared = &*list;
         check_all(ids, true, checked, |&k| check(shared, k as usize));
         for (&k, &found) in ids.iter().zip(checked.iter()) {
@@ -1099,12 +1092,8 @@ fn detect_pairs(
     for &k in ids.iter() {
         let k = k as usize;
         if !all {
-            let far = if edges {
-                list.edge_candidates[k].bound.far
-            } else {
-                list.candidates[k].bound.far
-            };
-            if clear.later_pass_skips((k, round), (particles(list, k), far), list, corrected, exhaustive) {
+            let (_, bound, ps) = list.pair(model, edges, k);
+            if clear.later_pass_skips((k, round), (ps, bound.far), list, corrected, exhaustive) {
                 continue;
             }
         }
@@ -1127,15 +1116,7 @@ fn check_candidate(
     (all, edges): (bool, bool),
 ) -> Checked {
     let near = cm.thickness;
-    // Its particles: the vertex then the panel's corners, or the two edges' ends.
-    let (distance, bound, ps) = if edges {
-        let cand = &list.edge_candidates[k];
-        (cand.distance, cand.bound, cand.particles(model))
-    } else {
-        let cand = &list.candidates[k];
-        (cand.distance, cand.bound, cand.particles(model))
-    };
-    let ps = ps.map(|p| p as usize);
+    let (distance, bound, ps) = list.pair(model, edges, k);
     let [p0, p1, p2, p3] = ps;
     let lower = bound.now(list.travel_of(ps));
     let reach = &list.reach;
