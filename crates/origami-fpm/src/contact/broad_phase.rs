@@ -112,6 +112,10 @@ pub struct CandidateList {
     /// (particles) `travel` plus the step's predicted motion, m, as the triggers were checked
     /// against it at the start of the step's first pass.
     pub now: Vec<f64>,
+    /// (2 layers × ⌈candidates/64⌉) a bit per candidate, vertex–panel then edge–edge: its
+    /// `Bound::far`, for `ContactWorkspace::fire` to collect a tier without reading the
+    /// candidates.
+    pub far: [Vec<u64>; 2],
     /// Trigger share (m) from which a pair is in the far tier: `FAR_SHARE` of the margin.
     pub far_share: f64,
     /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
@@ -234,13 +238,22 @@ impl CandidateList {
         (distance, bound, ps.map(|p| p as usize))
     }
 
-    /// The bound of candidate k of a layer, as in [`CandidateList::pair`].
-    pub fn bound_mut(&mut self, edges: bool, k: usize) -> &mut Bound {
+    /// Sets the bound of candidate k of a layer (as in [`CandidateList::pair`]), and its tier
+    /// bit.
+    pub fn set_bound(&mut self, edges: bool, k: usize, bound: Bound) {
         if edges {
-            &mut self.edge_candidates[k].bound
+            self.edge_candidates[k].bound = bound;
         } else {
-            &mut self.candidates[k].bound
+            self.candidates[k].bound = bound;
         }
+        let (word, bit) = (&mut self.far[edges as usize][k / 64], 1 << (k % 64));
+        *word = if bound.far { *word | bit } else { *word & !bit };
+    }
+
+    /// Whether candidate k of a layer is in the far tier (its `Bound::far`, read from a bit
+    /// array that stays in cache where the candidates do not).
+    pub fn is_far(&self, edges: bool, k: u32) -> bool {
+        self.far[edges as usize][k as usize / 64] >> (k % 64) & 1 == 1
     }
 
     /// Sums the travel of `particles`, m.
@@ -310,22 +323,35 @@ impl CandidateList {
     fn update_reach(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> f64 {
         self.reach.resize(x1.len(), 0.0);
         self.now.resize(x1.len(), 0.0);
-        let (anchor, travel) = (&self.anchor, &self.travel);
-        let reach = |(p, (r, now)): (usize, (&mut f64, &mut f64))| {
-            *now = travel[p] + (x1[p] - x0[p]).norm();
-            *r = (x1[p] - anchor[p]).norm().max((x0[p] - anchor[p]).norm());
-            *r
+        let (anchor, travel) = (&self.anchor[..], &self.travel[..]);
+        // (Chunks of plain loops; the largest of the same values in any grouping, so the same
+        // on any number of threads.)
+        let chunk = |(i, (reach, now)): (usize, (&mut [f64], &mut [f64]))| {
+            let span = i * ITEMS_PER_TASK..i * ITEMS_PER_TASK + reach.len();
+            let ends = x0[span.clone()].iter().zip(&x1[span.clone()]);
+            let from = anchor[span.clone()].iter().zip(&travel[span]);
+            let mut largest = 0.0f64;
+            for (((r, n), (a, b)), (o, t)) in reach.iter_mut().zip(now.iter_mut()).zip(ends).zip(from) {
+                *n = t + (b - a).norm();
+                // (sqrt is monotone and correctly rounded: the root of the larger square is the
+                // larger of the two distances, bit for bit.)
+                *r = (b - o).norm_squared().max((a - o).norm_squared()).sqrt();
+                largest = largest.max(*r);
+            }
+            largest
         };
-        // (The largest of the same values in any grouping: the same on any number of threads.)
         if self.parallel {
-            let r = self.reach.par_iter_mut().zip(self.now.par_iter_mut());
-            r.with_min_len(ITEMS_PER_TASK)
+            let r = self.reach.par_chunks_mut(ITEMS_PER_TASK);
+            r.zip(self.now.par_chunks_mut(ITEMS_PER_TASK))
                 .enumerate()
-                .map(reach)
+                .map(chunk)
                 .reduce(|| 0.0, f64::max)
         } else {
-            let r = self.reach.iter_mut().zip(self.now.iter_mut());
-            r.enumerate().map(reach).fold(0.0, f64::max)
+            let r = self.reach.chunks_mut(ITEMS_PER_TASK);
+            r.zip(self.now.chunks_mut(ITEMS_PER_TASK))
+                .enumerate()
+                .map(chunk)
+                .fold(0.0, f64::max)
         }
     }
 
@@ -403,13 +429,23 @@ impl CandidateList {
             trigger.resize(np, f64::INFINITY);
         }
         let near = cm.thickness;
+        for (far, count) in self
+            .far
+            .iter_mut()
+            .zip([self.candidates.len(), self.edge_candidates.len()])
+        {
+            far.clear();
+            far.resize(count.div_ceil(64), 0);
+        }
         for i in 0..self.candidates.len() {
             let c = self.candidates[i];
-            self.candidates[i].bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+            let bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+            self.set_bound(false, i, bound);
         }
         for i in 0..self.edge_candidates.len() {
             let c = self.edge_candidates[i];
-            self.edge_candidates[i].bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+            let bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
+            self.set_bound(true, i, bound);
         }
     }
 

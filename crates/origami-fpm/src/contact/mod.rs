@@ -221,6 +221,9 @@ pub struct ContactWorkspace {
     /// Scratch for [`collect_in_order`]: a bit per candidate id (or crease), to collect the
     /// first pass's candidates (and the fired particles' creases) in order.
     bits: Vec<u64>,
+    /// Scratch: a flag byte per particle (what `fire` found) or crease (whether a first pass
+    /// evaluates it).
+    flags: Vec<u8>,
     events: Vec<Event>,
     /// With a mobility (rigid bars): the events the last pass of this round solved, which the
     /// next pass's solves keep as inequalities. The bars couple every particle, so a pass that
@@ -764,16 +767,24 @@ impl ContactWorkspace {
         self.fired.clear();
         self.hinge_fired.clear();
         let ([near, far], all) = (&list.trigger, self.exhaustive);
-        // (A plain scan: a comparison per particle costs less than a parallel loop's start.)
-        for (p, &now) in list.now.iter().enumerate() {
-            let tiers = (all || now >= near[p]) as u8 | ((all || now >= far[p]) as u8) << 1;
-            if tiers != 0 {
-                self.fired.push((p as u32, tiers));
+        // (A plain scan, a flag byte per particle that the compiler vectorises, read back eight
+        // at a time: a comparison per particle costs less than a parallel loop's start.)
+        let triggers = near.iter().zip(far).zip(&self.hinge_trigger);
+        let flag = |(&now, ((&near, &far), &hinge)): (&f64, ((&f64, &f64), &f64))| {
+            (all || now >= near) as u8 | ((all || now >= far) as u8) << 1 | ((now >= hinge) as u8) << 2
+        };
+        self.flags.clear();
+        self.flags.extend(list.now.iter().zip(triggers).map(flag));
+        debug_assert!(self.flags.len() == list.now.len());
+        let (fired, hinge_fired) = (&mut self.fired, &mut self.hinge_fired);
+        for_flagged(&self.flags, |p, flag| {
+            if flag & 3 != 0 {
+                fired.push((p, flag & 3));
             }
-            if now >= self.hinge_trigger[p] {
-                self.hinge_fired.push((p as u32, 1));
+            if flag & 4 != 0 {
+                hinge_fired.push((p, 1));
             }
-        }
+        });
         for &(p, tiers) in &self.fired {
             for (tier, trigger) in list.trigger.iter_mut().enumerate() {
                 if tiers >> tier & 1 == 1 {
@@ -781,14 +792,16 @@ impl ContactWorkspace {
                 }
             }
         }
-        let (vf, ee) = (&list.candidates, &list.edge_candidates);
-        let far_vf = |k: u32| vf[k as usize].bound.far;
-        let vf_csr = (&list.vf_start[..], &list.vf_of[..], vf.len(), far_vf);
+        let list = &self.list;
+        let vf_csr = (&list.vf_start[..], &list.vf_of[..], list.candidates.len(), |k| {
+            list.is_far(false, k)
+        });
         collect_in_order(&self.fired, vf_csr, &mut self.bits, &mut self.ids);
-        let far_ee = |k: u32| ee[k as usize].bound.far;
         collect_in_order(
             &self.fired,
-            (&list.ee_start, &list.ee_of, ee.len(), far_ee),
+            (&list.ee_start, &list.ee_of, list.edge_candidates.len(), |k| {
+                list.is_far(true, k)
+            }),
             &mut self.bits,
             &mut self.edge_ids,
         );
@@ -819,6 +832,27 @@ fn collect_in_order(
         while word != 0 {
             ids.push((w * 64) as u32 + word.trailing_zeros());
             word &= word - 1;
+        }
+    }
+}
+
+/// Calls `f(i, flag)` for every nonzero `flags[i]`, in increasing i, skipping eight zero
+/// flags at a time.
+fn for_flagged(flags: &[u8], mut f: impl FnMut(u32, u8)) {
+    let mut chunks = flags.chunks_exact(8);
+    for (w, chunk) in chunks.by_ref().enumerate() {
+        if u64::from_ne_bytes(chunk.try_into().expect("a chunk of eight")) != 0 {
+            for (i, &flag) in chunk.iter().enumerate() {
+                if flag != 0 {
+                    f((8 * w + i) as u32, flag);
+                }
+            }
+        }
+    }
+    let rest = flags.len() / 8 * 8;
+    for (i, &flag) in chunks.remainder().iter().enumerate() {
+        if flag != 0 {
+            f((rest + i) as u32, flag);
         }
     }
 }
@@ -927,6 +961,7 @@ fn detect_hinges(
         hinge_fired,
         fired_creases,
         bits,
+        flags,
         hinge_todo: todo,
         hinge_found: found,
         list,
@@ -952,14 +987,16 @@ fn detect_hinges(
         HingeTrigger::arm(model, c, (left, code), now, (armed, node_trigger));
     }
     // Every crease within a quarter turn of closing not armed for its side (all of them
-    // without triggers): a comparison or two per crease.
+    // without triggers): a flag per crease as in `fire`'s scan, the code its side would arm (1
+    // near 0, 2 near 2π) unless it is armed for that side already.
+    let wanted = |(&code, &t): (&u8, &f64)| {
+        let want = (t < FRAC_PI_2) as u8 | ((t > TAU - FRAC_PI_2) as u8) << 1;
+        want * (!triggered || code != want) as u8
+    };
+    flags.clear();
+    flags.extend(armed.iter().zip(theta0).map(wanted));
     todo.clear();
-    for (c, &code) in armed.iter().enumerate() {
-        let s = side(c);
-        if s.is_some() && (!triggered || !HingeTrigger::armed_for(code, s)) {
-            todo.push(c as u32);
-        }
-    }
+    for_flagged(flags, |c, _| todo.push(c));
     // (crease) → (its closing event, its new trigger).
     let check = |&c: &u32| {
         let (c, near_zero) = (c as usize, side(c as usize) == Some(true));
@@ -1074,7 +1111,8 @@ fn detect_pairs(
     let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
         if let Some(d) = found.refer {
             let ps = list.pair(model, edges, k).2;
-            *list.bound_mut(edges, k) = list.refer(ps, d, cm.thickness);
+            let bound = list.refer(ps, d, cm.thickness);
+            list.set_bound(edges, k, bound);
         }
         if let Some(c) = found.clear {
             clear.set(k, round, c);
