@@ -741,11 +741,8 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
         for _ in 0..2000 {
             step(&model, &mut state, &mut ws);
             let list = &ws.contact.as_ref().unwrap().list;
-            let far = [
-                list.candidates.iter().filter(|c| c.bound.far).count(),
-                list.edge_candidates.iter().filter(|c| c.bound.far).count(),
-            ];
             let len = [list.candidates.len(), list.edge_candidates.len()];
+            let far = [0, 1].map(|kind| (0..len[kind]).filter(|&k| list.is_far(kind == 1, k as u32)).count());
             for kind in 0..2 {
                 tiers[kind][0] = tiers[kind][0].max(len[kind] - far[kind]);
                 tiers[kind][1] = tiers[kind][1].max(far[kind]);

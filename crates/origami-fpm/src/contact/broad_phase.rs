@@ -49,10 +49,6 @@ pub struct Bound {
     pub distance: f64,
     /// Sum of the pair's particles' `CandidateList::travel` when it held, m.
     pub travel: f64,
-    /// Whether the pair is in the far tier (its trigger share at least
-    /// `CandidateList::far_share`): it lowers its particles' far triggers, and is visited
-    /// only when one of them reaches its far trigger.
-    pub far: bool,
 }
 
 impl Bound {
@@ -100,7 +96,7 @@ pub struct CandidateList {
     /// it bounds how far a particle can have come toward any feature since a pair's bound.
     pub travel: Vec<f64>,
     /// (2 tiers × particles) travel at which one of a particle's pairs of that tier (near, far:
-    /// `Bound::far`) may come within the thickness: at most `travel` (when the pair's bound
+    /// `CandidateList::is_far`) may come within the thickness: at most `travel` (when the pair's bound
     /// was taken) + (bound − thickness)/2 over them. A pair's features move relative to each
     /// other by at most the largest travel on one side plus the largest on the other, so a
     /// step whose travel (start, plus the predicted motion) stays below the trigger for all
@@ -112,9 +108,10 @@ pub struct CandidateList {
     /// (particles) `travel` plus the step's predicted motion, m, as the triggers were checked
     /// against it at the start of the step's first pass.
     pub now: Vec<f64>,
-    /// (2 layers × ⌈candidates/64⌉) a bit per candidate, vertex–panel then edge–edge: its
-    /// `Bound::far`, for `ContactWorkspace::fire` to collect a tier without reading the
-    /// candidates.
+    /// (2 layers × ⌈candidates/64⌉) a bit per candidate, vertex–panel then edge–edge: whether
+    /// it is in the far tier (its trigger share at least `far_share`: it lowers its particles'
+    /// far triggers, and is visited only when one of them reaches its far trigger). A bit array
+    /// stays in cache for `ContactWorkspace::fire`, where the candidates do not.
     pub far: [Vec<u64>; 2],
     /// Trigger share (m) from which a pair is in the far tier: `FAR_SHARE` of the margin.
     pub far_share: f64,
@@ -238,20 +235,8 @@ impl CandidateList {
         (distance, bound, ps.map(|p| p as usize))
     }
 
-    /// Sets the bound of candidate k of a layer (as in [`CandidateList::pair`]), and its tier
-    /// bit.
-    pub fn set_bound(&mut self, edges: bool, k: usize, bound: Bound) {
-        if edges {
-            self.edge_candidates[k].bound = bound;
-        } else {
-            self.candidates[k].bound = bound;
-        }
-        let (word, bit) = (&mut self.far[edges as usize][k / 64], 1 << (k % 64));
-        *word = if bound.far { *word | bit } else { *word & !bit };
-    }
-
-    /// Whether candidate k of a layer is in the far tier (its `Bound::far`, read from a bit
-    /// array that stays in cache where the candidates do not).
+    /// Whether candidate k of a layer (as in [`CandidateList::pair`]) is in the far tier
+    /// (`far`).
     pub fn is_far(&self, edges: bool, k: u32) -> bool {
         self.far[edges as usize][k as usize / 64] >> (k % 64) & 1 == 1
     }
@@ -261,9 +246,10 @@ impl CandidateList {
         particles.iter().map(|&p| self.travel[p]).sum()
     }
 
-    /// Records `distance` (m) as a pair's lower bound at the start of this step, puts it in
-    /// its tier, and lowers its particles' triggers of that tier to match.
-    pub fn refer(&mut self, particles: [usize; 4], distance: f64, thickness: f64) -> Bound {
+    /// Records `distance` (m) as the lower bound at the start of this step of candidate k of a
+    /// layer (as in [`CandidateList::pair`]), of particles `particles`, puts it in its tier,
+    /// and lowers its particles' triggers of that tier to match.
+    pub fn refer(&mut self, (edges, k): (bool, usize), particles: [usize; 4], distance: f64, thickness: f64) {
         // (A NaN distance, of a degenerate feature, fires its particles every step.)
         let share = if distance.is_nan() {
             f64::NEG_INFINITY
@@ -275,11 +261,17 @@ impl CandidateList {
         for &p in &particles {
             trigger[p] = trigger[p].min(self.travel[p] + share);
         }
-        Bound {
+        let bound = Bound {
             distance,
             travel: self.travel_of(particles),
-            far,
+        };
+        if edges {
+            self.edge_candidates[k].bound = bound;
+        } else {
+            self.candidates[k].bound = bound;
         }
+        let (word, bit) = (&mut self.far[edges as usize][k / 64], 1 << (k % 64));
+        *word = if far { *word | bit } else { *word & !bit };
     }
 
     /// How far corrections may move a pair of this tier with these particles (summed, m)
@@ -439,13 +431,11 @@ impl CandidateList {
         }
         for i in 0..self.candidates.len() {
             let c = self.candidates[i];
-            let bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
-            self.set_bound(false, i, bound);
+            self.refer((false, i), c.particles(model).map(|p| p as usize), c.distance, near);
         }
         for i in 0..self.edge_candidates.len() {
             let c = self.edge_candidates[i];
-            let bound = self.refer(c.particles(model).map(|p| p as usize), c.distance, near);
-            self.set_bound(true, i, bound);
+            self.refer((true, i), c.particles(model).map(|p| p as usize), c.distance, near);
         }
     }
 

@@ -1111,8 +1111,7 @@ fn detect_pairs(
     let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
         if let Some(d) = found.refer {
             let ps = list.pair(model, edges, k).2;
-            let bound = list.refer(ps, d, cm.thickness);
-            list.set_bound(edges, k, bound);
+            list.refer((edges, k), ps, d, cm.thickness);
         }
         if let Some(c) = found.clear {
             clear.set(k, round, c);
@@ -1130,8 +1129,8 @@ fn detect_pairs(
     for &k in ids.iter() {
         let k = k as usize;
         if !all {
-            let (_, bound, ps) = list.pair(model, edges, k);
-            if clear.later_pass_skips((k, round), (ps, bound.far), list, corrected, exhaustive) {
+            let (ps, far) = (list.pair(model, edges, k).2, list.is_far(edges, k as u32));
+            if clear.later_pass_skips((k, round), (ps, far), list, corrected, exhaustive) {
                 continue;
             }
         }
