@@ -105,7 +105,7 @@ fn project_onto_symmetric(group: &[Vec<u32>], state: &mut State) -> f64 {
     moved
 }
 
-/// Diagnostic (ignored; README, "Why the mirrors break"): `examples/resch-3-paper.toml` with
+/// Diagnostic (ignored; docs/contact.md, "Why the mirrors break"): `examples/resch-3-paper.toml` with
 /// `SYMMETRY_CASE="loops:θN:t_end"` (default 6:120:300, θN in degrees, t_end in s), contact
 /// auto, run twice in lockstep: free, and projected onto the D3-symmetric states every 10
 /// steps. Every `PRINT_EVERY` s (default 25) it prints, for each, the deviations from the

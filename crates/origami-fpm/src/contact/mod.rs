@@ -64,7 +64,7 @@ const MAX_ZONE_ROUNDS: usize = 200;
 
 /// What the scene asked for. The default, `Auto`, keeps panels from passing through each
 /// other wherever the scene can make them; `Off` trades that for speed (contact costs several
-/// times the step on large folded patterns while they open: README, "What contact costs").
+/// times the step on large folded patterns while they open: docs/contact-cost.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactMode {
