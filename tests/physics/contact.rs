@@ -723,7 +723,9 @@ fn auto_follows_its_rule() {
 /// every first pass, and in later passes every pair of a moved particle not found clear (no
 /// trigger slack), and evaluating every hinge within a quarter turn of closing, gives bitwise
 /// the same trajectory (4 loops at 104.05°, physical masses, 2000 steps of the contact-heavy
-/// start, with pairs in both trigger tiers), while the hinge triggers skip many evaluations.
+/// start, with pairs in both trigger tiers and pairs resting on their separating planes, many
+/// of which later fail their plane and are checked in full), while the hinge triggers skip
+/// many evaluations.
 #[test]
 fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
     use origami_fpm::forces::Workspace;
@@ -736,11 +738,16 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
         let mut ws = Workspace::new(&model);
         ws.contact.as_mut().unwrap().exhaustive = exhaustive;
         let mut state = State::new(&model);
-        // The most vertex–panel and edge–edge pairs seen in the near and in the far tier.
+        // The most vertex–panel and edge–edge pairs seen in the near and in the far tier, and
+        // resting on their planes.
         let mut tiers = [[0usize; 2]; 2];
+        let mut resting = [0usize; 2];
         for _ in 0..2000 {
             step(&model, &mut state, &mut ws);
             let list = &ws.contact.as_ref().unwrap().list;
+            for (most, rest) in resting.iter_mut().zip(&list.resting) {
+                *most = (*most).max(rest.len());
+            }
             let len = [list.candidates.len(), list.edge_candidates.len()];
             let far = [0, 1].map(|kind| (0..len[kind]).filter(|&k| list.is_far(kind == 1, k as u32)).count());
             for kind in 0..2 {
@@ -748,9 +755,10 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
                 tiers[kind][1] = tiers[kind][1].max(far[kind]);
             }
         }
-        (state, tiers, ws.contact.as_ref().unwrap().hinge_checks)
+        let cw = ws.contact.as_ref().unwrap();
+        (state, (tiers, resting, cw.rest_wakes), cw.hinge_checks)
     };
-    let ((gated, tiers, checks), (all, _, all_checks)) = (go(false), go(true));
+    let ((gated, (tiers, resting, wakes), checks), (all, (_, all_resting, _), all_checks)) = (go(false), go(true));
     // The hinge triggers skip evaluations of the creases within a quarter turn of closing: about
     // half in this ballistic start (136 356 of 282 447), 99% in the quiet middle of the 8-loop
     // paper-regime run (4 of 735 per step).
@@ -761,6 +769,10 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
     assert!(
         tiers.iter().flatten().all(|&n| n > 100),
         "most near and far pairs (vertex-panel, edge-edge): {tiers:?}"
+    );
+    assert!(
+        resting.iter().all(|&n| n > 100) && wakes > 1000 && all_resting == [0, 0],
+        "most resting pairs (vertex-panel, edge-edge) {resting:?} ({all_resting:?} visiting all), {wakes} woken"
     );
     assert!(gated.contact_events > 1000, "{} events", gated.contact_events);
     assert_eq!(gated.contact_events, all.contact_events);

@@ -12,6 +12,7 @@
 //! the same overlapping boxes, so the list is the same either way; only the time differs).
 
 use super::narrow_phase::{closest_point, segment_closest};
+use super::separation;
 use super::ContactModel;
 use crate::model::Model;
 use nalgebra::{Point3, Vector3};
@@ -113,6 +114,16 @@ pub struct CandidateList {
     /// far triggers, and is visited only when one of them reaches its far trigger). A bit array
     /// stays in cache for `ContactWorkspace::fire`, where the candidates do not.
     pub far: [Vec<u64>; 2],
+    /// (2 layers) the pairs *resting* on a separating plane, with its unit normal (from the
+    /// first feature to the second, as in `separation`): pairs found clear by that plane when
+    /// they were within a near-tier share of h. Every first pass tests each against its plane
+    /// over the step (a few dot products) instead of through the triggers, to which they do
+    /// not contribute: a pair resting h apart and sliding would otherwise fire its particles,
+    /// and with them all their pairs, every step. One that fails its plane is checked in full
+    /// and leaves the set.
+    pub resting: [Vec<(u32, Vector3<f64>)>; 2],
+    /// (2 layers × ⌈candidates/64⌉) a bit per candidate: whether it is in `resting`.
+    pub resting_bits: [Vec<u64>; 2],
     /// Trigger share (m) from which a pair is in the far tier: `FAR_SHARE` of the margin.
     pub far_share: f64,
     /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
@@ -239,6 +250,54 @@ impl CandidateList {
     /// (`far`).
     pub fn is_far(&self, edges: bool, k: u32) -> bool {
         self.far[edges as usize][k as usize / 64] >> (k % 64) & 1 == 1
+    }
+
+    /// Whether candidate k of a layer (as in [`CandidateList::pair`]) is resting on its plane
+    /// (`resting`).
+    pub fn is_resting(&self, edges: bool, k: u32) -> bool {
+        self.resting_bits[edges as usize][k as usize / 64] >> (k % 64) & 1 == 1
+    }
+
+    /// Puts candidate k of a layer to rest on the plane of unit normal `n` (`resting`).
+    pub fn rest(&mut self, edges: bool, k: u32, n: Vector3<f64>) {
+        self.resting[edges as usize].push((k, n));
+        self.resting_bits[edges as usize][k as usize / 64] |= 1 << (k % 64);
+    }
+
+    /// The resting pairs of a layer that the plane no longer holds over the step x0 → x1 (the
+    /// least separation along it below `near`), taken out of `resting` into `woken` (sorted);
+    /// `clear(k, c)` gets each one it holds with its clearance c = separation − near (m).
+    pub fn wake(
+        &mut self,
+        model: &Model,
+        edges: bool,
+        (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
+        near: f64,
+        woken: &mut Vec<u32>,
+        mut clear: impl FnMut(usize, f64),
+    ) {
+        woken.clear();
+        let layer = edges as usize;
+        let (resting, bits) = (&mut self.resting[layer], &mut self.resting_bits[layer]);
+        let (candidates, edge_candidates) = (&self.candidates, &self.edge_candidates);
+        let at = |p: u32| [x0[p as usize], x1[p as usize]];
+        resting.retain(|&(k, n)| {
+            let sep = if edges {
+                let [a, b, c, d] = edge_candidates[k as usize].particles(model);
+                separation(n, &[at(a), at(b)], &[at(c), at(d)])
+            } else {
+                let [v, a, b, c] = candidates[k as usize].particles(model);
+                separation(n, &[at(a), at(b), at(c)], &[at(v)])
+            };
+            if sep >= near {
+                clear(k as usize, sep - near);
+                return true;
+            }
+            bits[k as usize / 64] &= !(1 << (k % 64));
+            woken.push(k);
+            false
+        });
+        woken.sort_unstable();
     }
 
     /// Sums the travel of `particles`, m.
@@ -421,14 +480,18 @@ impl CandidateList {
             trigger.resize(np, f64::INFINITY);
         }
         let near = cm.thickness;
-        for (far, count) in self
+        for ((far, resting), count) in self
             .far
             .iter_mut()
+            .zip(&mut self.resting_bits)
             .zip([self.candidates.len(), self.edge_candidates.len()])
         {
             far.clear();
             far.resize(count.div_ceil(64), 0);
+            resting.clear();
+            resting.resize(count.div_ceil(64), 0);
         }
+        self.resting.iter_mut().for_each(Vec::clear);
         for i in 0..self.candidates.len() {
             let c = self.candidates[i];
             self.refer((false, i), c.particles(model).map(|p| p as usize), c.distance, near);

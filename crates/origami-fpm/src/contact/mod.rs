@@ -14,7 +14,10 @@
 //!   near pairs and one for its far ones) let the first pass of a step visit only the pairs
 //!   of particles that travelled far enough to matter, and the triggers' slack lets later
 //!   passes skip the pairs the first left out; those visited get the exact swept narrow phase
-//!   of [`narrow_phase`].
+//!   of [`narrow_phase`]. A pair that a separating plane keeps clear while it is within a
+//!   near-tier share of h *rests* on that plane (`CandidateList::resting`): every first pass
+//!   tests it against the plane, and it adds nothing to the triggers, so pairs resting h apart
+//!   and sliding along each other do not fire their particles, and all their pairs, every step.
 //!
 //! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
 //! 1e-6 of the shortest bar): a pair is an event when it comes closer than h during the step
@@ -213,6 +216,13 @@ pub struct ContactWorkspace {
     edge_ids: Vec<u32>,
     /// Scratch (per candidate a first pass checks on the pool): what its check found.
     checked: Vec<Checked>,
+    /// Scratch: the resting pairs a first pass found no longer held by their planes.
+    woken: Vec<u32>,
+    /// Resting pairs that first passes found no longer held by their planes, summed over the
+    /// steps (each was then checked in full).
+    pub rest_wakes: u64,
+    /// Scratch: the pairs a first pass checks, with those merged in.
+    merged: Vec<u32>,
     /// Particles that reached a trigger this step, with the tiers they reached (bit 0 near,
     /// bit 1 far).
     fired: Vec<(u32, u8)>,
@@ -793,14 +803,23 @@ impl ContactWorkspace {
             }
         }
         let list = &self.list;
+        // (Resting pairs are tested against their planes instead: tier 2, which no particle
+        // reaches.)
+        let tier = |edges: bool, k: u32| {
+            if list.is_resting(edges, k) {
+                2
+            } else {
+                list.is_far(edges, k) as u8
+            }
+        };
         let vf_csr = (&list.vf_start[..], &list.vf_of[..], list.candidates.len(), |k| {
-            list.is_far(false, k)
+            tier(false, k)
         });
         collect_in_order(&self.fired, vf_csr, &mut self.bits, &mut self.ids);
         collect_in_order(
             &self.fired,
             (&list.ee_start, &list.ee_of, list.edge_candidates.len(), |k| {
-                list.is_far(true, k)
+                tier(true, k)
             }),
             &mut self.bits,
             &mut self.edge_ids,
@@ -808,12 +827,12 @@ impl ContactWorkspace {
     }
 }
 
-/// The candidates (CSR `start`, `of`, `count` of them; `far` gives a candidate's tier) of the
-/// tiers each of the `particles` reached, each once, in id order (a bit per candidate, read
-/// back word by word).
+/// The candidates (CSR `start`, `of`, `count` of them; `tier` gives a candidate's tier: 0 near,
+/// 1 far, 2 none) of the tiers each of the `particles` reached, each once, in id order (a bit
+/// per candidate, read back word by word).
 fn collect_in_order(
     particles: &[(u32, u8)],
-    (start, of, count, far): (&[u32], &[u32], usize, impl Fn(u32) -> bool),
+    (start, of, count, tier): (&[u32], &[u32], usize, impl Fn(u32) -> u8),
     bits: &mut Vec<u64>,
     ids: &mut Vec<u32>,
 ) {
@@ -821,7 +840,7 @@ fn collect_in_order(
     bits.resize(count.div_ceil(64), 0);
     for &(p, tiers) in particles {
         for &k in &of[start[p as usize] as usize..start[p as usize + 1] as usize] {
-            if tiers >> far(k) as u8 & 1 == 1 {
+            if tiers >> tier(k) & 1 == 1 {
                 bits[k as usize / 64] |= 1 << (k % 64);
             }
         }
@@ -970,7 +989,7 @@ fn detect_hinges(
     let (travel, now) = (&list.travel[..], &list.now[..]);
     // The creases of the particles that reached their trigger: those with budget left give
     // their nodes triggers again, the others are disarmed.
-    let csr = (&cm.creases_start[..], &cm.creases_of[..], theta0.len(), |_| false);
+    let csr = (&cm.creases_start[..], &cm.creases_of[..], theta0.len(), |_| 0);
     collect_in_order(hinge_fired, csr, bits, fired_creases);
     for &(p, _) in hinge_fired.iter() {
         // (Reset here, not in `fire`: only the pass that re-arms its creases may clear it.)
@@ -1032,6 +1051,9 @@ struct Checked {
     clear: Option<f64>,
     /// Its event, if it is one.
     event: Option<Event>,
+    /// The normal of the separating plane it now rests on, if the first pass puts it to rest
+    /// (`CandidateList::resting`; it then re-takes no bound).
+    rest: Option<Vector3<f64>>,
 }
 
 impl Checked {
@@ -1042,6 +1064,7 @@ impl Checked {
             refer: (all || always).then_some(refer),
             clear: all.then_some(clear),
             event: None,
+            rest: None,
         }
     }
 }
@@ -1092,6 +1115,9 @@ fn detect_pairs(
         corrected,
         clear,
         checked,
+        woken,
+        merged,
+        rest_wakes,
         ..
     } = cw;
     let (all, round, clear, exhaustive) = (*all, *round, &mut clear[edges as usize], *exhaustive);
@@ -1107,11 +1133,27 @@ fn detect_pairs(
             ids
         }
     };
-    let check = |list: &CandidateList, k: usize| check_candidate(model, cm, (x0, x1), list, k, (all, edges));
+    // A first pass tests the resting pairs against their planes; those no longer held join
+    // the pairs to check, in id order.
+    if all {
+        list.wake(model, edges, (x0, x1), cm.thickness, woken, |k, c| {
+            clear.set(k, round, c)
+        });
+        *rest_wakes += woken.len() as u64;
+        if !woken.is_empty() {
+            merge_sorted(ids, woken, merged);
+            std::mem::swap(ids, merged);
+        }
+    }
+    let rest = (all && !exhaustive).then_some(cm.thickness + 2.0 * list.far_share);
+    let check = |list: &CandidateList, k: usize| check_candidate(model, cm, (x0, x1), list, k, (all, edges, rest));
     let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
         if let Some(d) = found.refer {
             let ps = list.pair(model, edges, k).2;
             list.refer((edges, k), ps, d, cm.thickness);
+        }
+        if let Some(n) = found.rest {
+            list.rest(edges, k as u32, n);
         }
         if let Some(c) = found.clear {
             clear.set(k, round, c);
@@ -1130,13 +1172,32 @@ fn detect_pairs(
         let k = k as usize;
         if !all {
             let (ps, far) = (list.pair(model, edges, k).2, list.is_far(edges, k as u32));
-            if clear.later_pass_skips((k, round), (ps, far), list, corrected, exhaustive) {
+            // (A resting pair adds nothing to the triggers: only its clearance can skip it.)
+            let exact = exhaustive || list.is_resting(edges, k as u32);
+            if clear.later_pass_skips((k, round), (ps, far), list, corrected, exact) {
                 continue;
             }
         }
         let found = check(list, k);
         record(list, clear, k, found);
     }
+}
+
+/// The sorted union of the sorted, disjoint `a` and `b`, into `out`.
+fn merge_sorted(a: &[u32], b: &[u32], out: &mut Vec<u32>) {
+    out.clear();
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        if a[i] < b[j] {
+            out.push(a[i]);
+            i += 1;
+        } else {
+            out.push(b[j]);
+            j += 1;
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
 }
 
 /// The check of candidate k (vertex–panel, or edge–edge with `edges`) over the step x0 → x1,
@@ -1150,7 +1211,7 @@ fn check_candidate(
     (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
     list: &CandidateList,
     k: usize,
-    (all, edges): (bool, bool),
+    (all, edges, rest): (bool, bool, Option<f64>),
 ) -> Checked {
     let near = cm.thickness;
     let (distance, bound, ps) = list.pair(model, edges, k);
@@ -1189,7 +1250,7 @@ fn check_candidate(
             let e = Event::Edge(k as u32, s, u, n);
             (edge_depth(model, cm, x1, &list.edge_candidates, &e) > cm.slack).then_some(e)
         };
-        swept_check(&sweep, (normal, sep, d0), motion, (near, all), deep)
+        swept_check(&sweep, (normal, sep, d0), motion, (near, all, rest), deep)
     } else {
         let sweep = Sweep {
             p: at(p0),
@@ -1202,7 +1263,7 @@ fn check_candidate(
             let e = Event::Pair(k as u32, w, n);
             (pair_depth(model, cm, x1, &list.candidates, &e) > cm.slack).then_some(e)
         };
-        swept_check(&sweep, (normal, sep, d0), motion, (near, all), deep)
+        swept_check(&sweep, (normal, sep, d0), motion, (near, all, rest), deep)
     }
 }
 
@@ -1210,15 +1271,25 @@ fn check_candidate(
 /// (m), the unit direction between their closest points then (`normal`; none if they touch)
 /// and the separation along it over the step (`sep`, [`separation`]): clear if the separating
 /// plane or the distances at both ends of the step keep them h apart, else the narrow phase's
-/// event, made by `deep` ([`pair_event`]). Every outcome re-takes d0 as the pair's bound.
+/// event, made by `deep` ([`pair_event`]). Every outcome re-takes d0 as the pair's bound,
+/// except a pair the plane keeps clear that starts closer than `rest` (m, given in first passes
+/// only): it is put to rest on that plane instead.
 fn swept_check<S: Swept>(
     sweep: &S,
     (normal, sep, d0): (Option<Vector3<f64>>, Option<f64>, f64),
     motion: f64,
-    (near, all): (f64, bool),
+    (near, all, rest): (f64, bool, Option<f64>),
     deep: impl Fn(S::At, Vector3<f64>) -> Option<Event>,
 ) -> Checked {
     if let Some(sep) = sep.filter(|&sep| sep >= near) {
+        if rest.is_some_and(|below| d0 < below) && normal.is_some() {
+            return Checked {
+                refer: None,
+                clear: Some(sep - near),
+                event: None,
+                rest: normal,
+            };
+        }
         return Checked::clear(all, d0, true, sep - near);
     }
     let end = sweep.closest(1.0);
@@ -1230,6 +1301,7 @@ fn swept_check<S: Swept>(
         refer: Some(d0),
         clear: None,
         event,
+        rest: None,
     }
 }
 
