@@ -98,7 +98,7 @@ pub struct CandidateList {
     pub travel: Vec<f64>,
     /// (2 tiers × particles) travel at which one of a particle's pairs of that tier (near, far:
     /// `CandidateList::is_far`) may come within the thickness: at most `travel` (when the pair's bound
-    /// was taken) + (bound − thickness)/2 over them. A pair's features move relative to each
+    /// was taken) + (bound − thickness)/2 over its pairs that are not resting (`resting`). A pair's features move relative to each
     /// other by at most the largest travel on one side plus the largest on the other, so a
     /// step whose travel (start, plus the predicted motion) stays below the trigger for all
     /// four particles of a pair cannot bring that pair within the thickness: the first pass of
@@ -115,7 +115,8 @@ pub struct CandidateList {
     /// stays in cache for `ContactWorkspace::fire`, where the candidates do not.
     pub far: [Vec<u64>; 2],
     /// (2 layers) the pairs *resting* on a separating plane, with its unit normal (from the
-    /// first feature to the second, as in `separation`): pairs found clear by that plane when
+    /// panel to the vertex, from the first edge to the second, as in `separation`): pairs found
+    /// clear by that plane when
     /// they were within a near-tier share of h. Every first pass tests each against its plane
     /// over the step (a few dot products) instead of through the triggers, to which they do
     /// not contribute: a pair resting h apart and sliding would otherwise fire its particles,

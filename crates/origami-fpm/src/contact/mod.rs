@@ -16,7 +16,7 @@
 //!   passes skip the pairs the first left out; those visited get the exact swept narrow phase
 //!   of [`narrow_phase`]. A pair that a separating plane keeps clear while it is within a
 //!   near-tier share of h *rests* on that plane (`CandidateList::resting`): every first pass
-//!   tests it against the plane, and it adds nothing to the triggers, so pairs resting h apart
+//!   tests it against the plane, and it does not lower the triggers, so pairs resting h apart
 //!   and sliding along each other do not fire their particles, and all their pairs, every step.
 //!
 //! Every such pair is kept at least the contact thickness h apart (`ContactModel::thickness`,
@@ -136,9 +136,10 @@ pub struct StepContact {
 /// Scratch and history of the contact solver, owned by the stepper.
 #[derive(Clone, Debug, Default)]
 pub struct ContactWorkspace {
-    /// Visit every pair in the first pass of each step, ignoring the triggers, and in later
-    /// passes every pair of a moved particle that the first did not find clear, ignoring the
-    /// triggers' slack (slower; the result must be bitwise the same, which a test checks).
+    /// Visit every pair in the first pass of each step, ignoring the triggers and the resting
+    /// planes, and in later passes every pair of a moved particle that the first did not find
+    /// clear, ignoring the triggers' slack (slower; the result must be bitwise the same, which a
+    /// test checks).
     pub exhaustive: bool,
     /// Layer (b) candidates.
     pub list: CandidateList,
@@ -288,17 +289,18 @@ impl Clearances {
 
     /// Whether a later pass of round r may skip pair k, of particles `ps` in trigger tier
     /// `far`, after corrections that moved each particle by `corrected` (m): its clearance
-    /// from the round's first pass holds, or (unless `exhaustive`) the triggers' slack does.
+    /// from the round's first pass holds, or (unless `exact`: visiting exhaustively, or a
+    /// resting pair, which is not part of the triggers) the triggers' slack does.
     fn later_pass_skips(
         &self,
         (k, r): (usize, u32),
         (ps, far): ([usize; 4], bool),
         list: &CandidateList,
         corrected: &[f64],
-        exhaustive: bool,
+        exact: bool,
     ) -> bool {
         let moved = ps.iter().map(|&p| corrected[p]).sum();
-        self.holds(k, r, moved) || (!exhaustive && list.slack(ps, far) > moved)
+        self.holds(k, r, moved) || (!exact && list.slack(ps, far) > moved)
     }
 }
 
@@ -770,8 +772,9 @@ impl ContactWorkspace {
     /// The particles whose travel over the step to the prediction (`CandidateList::now`, set
     /// with the reaches) reaches a trigger, and their candidates of the tiers reached, in id
     /// order (the order of the full list, so the events of a pass come in the same order
-    /// whichever pairs the triggers leave out). Those triggers are reset; the first pass lowers
-    /// them again from every pair it visits.
+    /// whichever pairs the triggers leave out; resting pairs are not among them). Those
+    /// triggers are reset; the first pass lowers them again from every pair it visits and does
+    /// not put to rest.
     fn fire(&mut self) {
         let list = &mut self.list;
         self.fired.clear();
@@ -1089,12 +1092,15 @@ fn check_all<T: Send>(ids: &[u32], parallel: bool, out: &mut Vec<T>, check: impl
 }
 
 /// The vertex–panel events at `x1` (or, with `edges`, the edge–edge ones): in the first pass
-/// of a round, those of the candidates the triggers fired (`ContactWorkspace::fire`), checked
-/// in parallel on large models when there are many (a first-pass check reads nothing an
-/// earlier record changes: records lower triggers and set their own pair's bound and
-/// clearance, so the results are the same); in later ones, those of the particles the last
-/// pass moved that neither their clearances nor the triggers' slack skip, in a plain loop (a
-/// later pass's bounds lower the triggers its skip tests read).
+/// of a round, those of the candidates the triggers fired (`ContactWorkspace::fire`) and of the
+/// resting pairs their planes no longer hold (`CandidateList::wake`; the others are clear),
+/// checked in parallel on large models when there are many (a first-pass check reads nothing
+/// an earlier record changes: records lower triggers, set their own pair's bound and
+/// clearance, and put it to rest, so the results are the same); in later ones, those of the
+/// particles the last pass moved that neither their clearances nor the triggers' slack skip
+/// (a resting pair only its clearance), in a plain loop (a later pass's bounds lower the
+/// triggers its skip tests read). With `exhaustive`, every resting pair is woken and none is
+/// put to rest.
 fn detect_pairs(
     model: &Model,
     cm: &ContactModel,
@@ -1136,9 +1142,9 @@ fn detect_pairs(
     // A first pass tests the resting pairs against their planes; those no longer held join
     // the pairs to check, in id order.
     if all {
-        list.wake(model, edges, (x0, x1), cm.thickness, woken, |k, c| {
-            clear.set(k, round, c)
-        });
+        // (Exhaustively, every resting pair is woken: none is left to its plane.)
+        let holds = if exhaustive { f64::INFINITY } else { cm.thickness };
+        list.wake(model, edges, (x0, x1), holds, woken, |k, c| clear.set(k, round, c));
         *rest_wakes += woken.len() as u64;
         if !woken.is_empty() {
             merge_sorted(ids, woken, merged);
@@ -1273,7 +1279,7 @@ fn check_candidate(
 /// plane or the distances at both ends of the step keep them h apart, else the narrow phase's
 /// event, made by `deep` ([`pair_event`]). Every outcome re-takes d0 as the pair's bound,
 /// except a pair the plane keeps clear that starts closer than `rest` (m, given in first passes
-/// only): it is put to rest on that plane instead.
+/// only, and not when visiting exhaustively): it is put to rest on that plane instead.
 fn swept_check<S: Swept>(
     sweep: &S,
     (normal, sep, d0): (Option<Vector3<f64>>, Option<f64>, f64),
