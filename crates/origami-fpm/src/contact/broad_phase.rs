@@ -97,14 +97,15 @@ pub struct CandidateList {
     /// it bounds how far a particle can have come toward any feature since a pair's bound.
     pub travel: Vec<f64>,
     /// (2 tiers × particles) travel at which one of a particle's pairs of that tier (near, far:
-    /// `CandidateList::is_far`) may come within the thickness: at most `travel` (when the pair's bound
-    /// was taken) + (bound − thickness)/2 over its pairs that are not resting (`resting`). A pair's features move relative to each
-    /// other by at most the largest travel on one side plus the largest on the other, so a
-    /// step whose travel (start, plus the predicted motion) stays below the trigger for all
-    /// four particles of a pair cannot bring that pair within the thickness: the first pass of
-    /// a step visits only the pairs of the tier whose trigger a particle reached. The tiers
-    /// keep a particle resting on one feature (its near trigger reached every step) from
-    /// revisiting all its other, farther pairs every step.
+    /// `CandidateList::is_far`) may come within the thickness: at most `travel` (when the pair's
+    /// bound was taken) + (bound − thickness)/2 over its pairs that are not resting
+    /// (`resting`). A pair's features move relative to each other by at most the largest travel
+    /// on one side plus the largest on the other, so a step whose travel (start, plus the
+    /// predicted motion) stays below the trigger for all four particles of a pair cannot bring
+    /// that pair within the thickness: the first pass of a step visits only the pairs of the
+    /// tier whose trigger a particle reached. The tiers keep a particle resting on one feature
+    /// (its near trigger reached every step) from revisiting all its other, farther pairs every
+    /// step.
     pub trigger: [Vec<f64>; 2],
     /// (particles) `travel` plus the step's predicted motion, m, as the triggers were checked
     /// against it at the start of the step's first pass.
@@ -116,12 +117,11 @@ pub struct CandidateList {
     pub far: [Vec<u64>; 2],
     /// (2 layers) the pairs *resting* on a separating plane, with its unit normal (from the
     /// panel to the vertex, from the first edge to the second, as in `separation`): pairs found
-    /// clear by that plane when
-    /// they were within a near-tier share of h. Every first pass tests each against its plane
-    /// over the step (a few dot products) instead of through the triggers, to which they do
-    /// not contribute: a pair resting h apart and sliding would otherwise fire its particles,
-    /// and with them all their pairs, every step. One that fails its plane is checked in full
-    /// and leaves the set.
+    /// clear by that plane when they were within a near-tier share of h. Every first pass tests
+    /// each against its plane over the step (a few dot products) instead of through the
+    /// triggers, to which they do not contribute: a pair resting h apart and sliding would
+    /// otherwise fire its particles, and with them all their pairs, every step. One that fails
+    /// its plane is checked in full and leaves the set.
     pub resting: [Vec<(u32, Vector3<f64>)>; 2],
     /// (2 layers × ⌈candidates/64⌉) a bit per candidate: whether it is in `resting`.
     pub resting_bits: [Vec<u64>; 2],
@@ -164,6 +164,21 @@ fn fitted<'t>(tree: &'t mut Bvh, boxes: &[Aabb], fresh: bool) -> &'t Bvh {
         tree.refit_without_opt();
     }
     tree
+}
+
+/// Bit k of a packed bit array (a bit per candidate: `CandidateList::far`, `resting_bits`).
+pub(super) fn bit(words: &[u64], k: usize) -> bool {
+    words[k / 64] >> (k % 64) & 1 == 1
+}
+
+/// Sets bit k of a packed bit array to `on`.
+pub(super) fn set_bit(words: &mut [u64], k: usize, on: bool) {
+    let mask = 1 << (k % 64);
+    words[k / 64] = if on {
+        words[k / 64] | mask
+    } else {
+        words[k / 64] & !mask
+    };
 }
 
 /// Fraction of the margin from which a pair's trigger share puts it in the far tier.
@@ -250,19 +265,19 @@ impl CandidateList {
     /// Whether candidate k of a layer (as in [`CandidateList::pair`]) is in the far tier
     /// (`far`).
     pub fn is_far(&self, edges: bool, k: u32) -> bool {
-        self.far[edges as usize][k as usize / 64] >> (k % 64) & 1 == 1
+        bit(&self.far[edges as usize], k as usize)
     }
 
     /// Whether candidate k of a layer (as in [`CandidateList::pair`]) is resting on its plane
     /// (`resting`).
     pub fn is_resting(&self, edges: bool, k: u32) -> bool {
-        self.resting_bits[edges as usize][k as usize / 64] >> (k % 64) & 1 == 1
+        bit(&self.resting_bits[edges as usize], k as usize)
     }
 
     /// Puts candidate k of a layer to rest on the plane of unit normal `n` (`resting`).
     pub fn rest(&mut self, edges: bool, k: u32, n: Vector3<f64>) {
         self.resting[edges as usize].push((k, n));
-        self.resting_bits[edges as usize][k as usize / 64] |= 1 << (k % 64);
+        set_bit(&mut self.resting_bits[edges as usize], k as usize, true);
     }
 
     /// The resting pairs of a layer that the plane no longer holds over the step x0 → x1 (the
@@ -294,7 +309,7 @@ impl CandidateList {
                 clear(k as usize, sep - near);
                 return true;
             }
-            bits[k as usize / 64] &= !(1 << (k % 64));
+            set_bit(bits, k as usize, false);
             woken.push(k);
             false
         });
@@ -330,8 +345,7 @@ impl CandidateList {
         } else {
             self.candidates[k].bound = bound;
         }
-        let (word, bit) = (&mut self.far[edges as usize][k / 64], 1 << (k % 64));
-        *word = if far { *word | bit } else { *word & !bit };
+        set_bit(&mut self.far[edges as usize], k, far);
     }
 
     /// How far corrections may move a pair of this tier with these particles (summed, m)

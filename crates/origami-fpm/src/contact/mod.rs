@@ -844,7 +844,7 @@ fn collect_in_order(
     for &(p, tiers) in particles {
         for &k in &of[start[p as usize] as usize..start[p as usize + 1] as usize] {
             if tiers >> tier(k) & 1 == 1 {
-                bits[k as usize / 64] |= 1 << (k % 64);
+                broad_phase::set_bit(bits, k as usize, true);
             }
         }
     }
