@@ -35,14 +35,17 @@ python-env:
 	$(PYTHON) -m venv $(VENV)-test
 	$(call PIP_INSTALL,$(VENV)-test) ".[test]"
 
-# Every test: formatting, lints as errors, docs as errors, the Rust suites (optimized), then the
-# Python suite in a fresh virtual environment.
+# Every test: formatting, lints as errors, docs as errors, the Rust suites (optimized), then, in
+# a fresh virtual environment, the Python type checks (mypy --strict on the package; stubtest:
+# the extension's stub against the compiled module) and the Python suite.
 test:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
 	set -o pipefail; $(CARGO) test --release --workspace 2>&1 | tee .test.log
 	$(MAKE) --no-print-directory python-env
+	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy
+	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy.stubtest --mypy-config-file pyproject.toml origami_fpm._core
 	set -o pipefail; $(VENV)-test/bin/python -m pytest -q -p no:cacheprovider python/tests 2>&1 | tee -a .test.log
 	@awk '/^test result:/ {p += $$4; f += $$6} \
 	      /[0-9]+ passed/ && !/^test result:/ {for (i = 1; i < NF; i++) {if ($$(i+1) ~ /^passed/) p += $$i; if ($$(i+1) ~ /^failed/) f += $$i}} \

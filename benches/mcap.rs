@@ -3,9 +3,9 @@
 //! second (a frame every 17 steps) written to a temporary file. Target: ≤ +10%.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use origami_fpm::contact::ContactMode;
 use origami_fpm::io::mcap_log::McapLog;
-use origami_fpm::{run, Model, NoObserver, Scene, State};
+use origami_fpm::model::ContactMode;
+use origami_fpm::{run, NoObserver, Scene, State};
 use std::time::Instant;
 
 fn scene() -> Scene {
@@ -21,7 +21,7 @@ fn scene() -> Scene {
 }
 
 fn bench_mcap(c: &mut Criterion) {
-    let model = Model::build(&scene()).expect("bench scene builds");
+    let model = origami_fpm::compile(&scene()).expect("bench scene builds");
     let path = std::env::temp_dir().join(format!("origami-fpm-bench-{}.mcap", std::process::id()));
     let mut group = c.benchmark_group("run-3-loop-paper-20s");
     group.sample_size(10);

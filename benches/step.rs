@@ -16,10 +16,10 @@
 //! Targets: 8 loops ≤ 100 µs on 2 cores; contact ≤ +30% on 8 loops.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use origami_fpm::contact::ContactMode;
-use origami_fpm::forces::Workspace;
 use origami_fpm::integrator::step;
-use origami_fpm::io::scene::BarMode;
+use origami_fpm::integrator::Workspace;
+use origami_fpm::model::ContactMode;
+use origami_fpm::scene::BarMode;
 use origami_fpm::{Model, Scene, State};
 use std::time::Instant;
 
@@ -58,7 +58,7 @@ fn resch(loops: u32, case: Case) -> Model {
             }
         }
     }
-    Model::build(&scene).expect("bench scene builds")
+    origami_fpm::compile(&scene).expect("bench scene builds")
 }
 
 /// Steps per window: the snapshot is restored after this many.

@@ -1,39 +1,22 @@
-"""``python -m origami_fpm run SCENE.toml [--summary OUT.json] [--state OUT.json]``: the CLI's
-``run``, from Python. Outputs are written to a temporary name and renamed."""
+"""``python -m origami_fpm run SCENE.toml [--summary OUT.json] [--state OUT.json] ...``: the
+CLI's ``run``, from Python. The output files are written by the core, as the CLI writes them."""
 
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
-import tempfile
 from typing import List, Optional
 
 from .errors import OrigamiError, UnstableError
 from .runner import Result, run
 from .scene import Scene
+from .types import Summary
 
 
-def _write_atomic(path: str, text: str) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=os.path.basename(path))
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _outputs(result: Result, args: argparse.Namespace) -> None:
-    if args.summary:
-        _write_atomic(args.summary, json.dumps(result.summary, indent=2))
-    if args.state:
-        _write_atomic(args.state, json.dumps(result.state_dict()))
-    s, e = result.summary["solver"], result.summary["energy"]
+def _report(summary: Summary) -> None:
+    for warning in summary["warnings"]:
+        print(f"warning: {warning}", file=sys.stderr)
+    s, e = summary["solver"], summary["energy"]
     print(
         f"stopped: {s['stop_reason']} after {s['steps']} steps, t = {s['sim_time']:.4f} s simulated, "
         f"{s['wall_time_s']:.2f} s wall; balance error {e['balance_error']:.3e}"
@@ -47,6 +30,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--summary", help="write the JSON summary here")
     p.add_argument("--state", help="write the final state (positions, panels) as JSON here")
+    p.add_argument("--fold", help="write the pattern with its start and final states here (FOLD 1.2)")
+    p.add_argument("--obj", help="write the final shape here (Wavefront OBJ)")
+    p.add_argument("--vtk", help="write the final shape here (legacy VTK, panel kinds and curvature)")
     p.add_argument("--threads", type=int, help="worker threads (0 = all cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
@@ -55,12 +41,20 @@ def main(argv: Optional[List[str]] = None) -> int:
         if args.threads is not None:
             scene = scene.with_(**{"solver.threads": args.threads})
         try:
-            result = run(scene, progress=False if args.quiet else None)
+            result: Result = run(
+                scene,
+                progress=False if args.quiet else None,
+                summary=args.summary,
+                state=args.state,
+                fold=args.fold,
+                obj=args.obj,
+                vtk=args.vtk,
+            )
         except UnstableError as err:
             if err.result is not None:
-                _outputs(err.result, args)
+                _report(err.result.summary)
             raise
-        _outputs(result, args)
+        _report(result.summary)
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         return 130

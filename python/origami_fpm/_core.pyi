@@ -1,21 +1,39 @@
-"""Type stubs of the Rust extension module (see crates/origami-fpm-py/src/lib.rs)."""
+"""Type stubs of the Rust extension module (crates/origami-fpm-py). Scenes go in as nested
+tables (validated by the core: a bad value raises SceneError naming its dotted field), records
+come back as the typed dicts of :mod:`origami_fpm.types`."""
 
-from typing import Any, Callable, Dict, List, Optional
+import os
+from typing import Callable, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .types import Check, MeshCurvature, RunOutput, SceneDict, SweepRow
+
+_Path = Union[str, os.PathLike[str]]
+
+__all__ = ["default_scene", "normalize_scene", "load_scene", "check", "run", "sweep", "mesh_curvature", "__version__"]
 
 __version__: str
 
-def default_scene() -> str: ...
-def normalize_scene(json: str) -> str: ...
-def load_scene(path: str) -> str: ...
-def check(json: str) -> str: ...
+def default_scene() -> SceneDict: ...
+def normalize_scene(scene: Mapping[str, object]) -> SceneDict: ...
+def load_scene(path: _Path) -> SceneDict: ...
+def check(scene: Mapping[str, object]) -> Check: ...
 def run(
-    json: str,
+    scene: Mapping[str, object],
     frame_interval: Optional[float] = None,
-    progress: Optional[Callable[[float, float], Any]] = None,
-) -> Dict[str, Any]: ...
+    progress: Optional[Callable[[float, float], object]] = None,
+    *,
+    summary: Optional[_Path] = None,
+    state: Optional[_Path] = None,
+    fold: Optional[_Path] = None,
+    obj: Optional[_Path] = None,
+    vtk: Optional[_Path] = None,
+) -> RunOutput: ...
 def sweep(
-    jsons: List[str],
+    scenes: Sequence[Mapping[str, object]],
     threads: int = 0,
-    progress: Optional[Callable[[int, int], Any]] = None,
-) -> List[str]: ...
-def mesh_curvature(points: Any, faces: Any) -> Dict[str, Any]: ...
+    progress: Optional[Callable[[int, int], object]] = None,
+) -> List[SweepRow]: ...
+def mesh_curvature(points: NDArray[np.float64], faces: NDArray[np.int64]) -> MeshCurvature: ...

@@ -3,9 +3,22 @@
 from __future__ import annotations
 
 import sys
-from typing import Any, Callable, Optional, Tuple, Union
+from typing import Callable, Optional, Protocol, Tuple, Union
 
-ProgressArg = Union[None, bool, Callable[[float, float], Any]]
+Progress = Callable[[float, float], object]
+"""A progress callback ``f(done, total)``: simulated seconds of a run, or finished cases."""
+
+ProgressArg = Union[None, bool, Progress]
+
+
+class Bar(Protocol):
+    """What is used of a tqdm bar."""
+
+    n: float
+
+    def refresh(self) -> object: ...
+
+    def close(self) -> object: ...
 
 
 def _interactive() -> bool:
@@ -15,11 +28,11 @@ def _interactive() -> bool:
         return False
 
 
-def make_bar(progress: ProgressArg, total: float, unit: str) -> Tuple[Optional[Any], Optional[Callable[[float, float], Any]]]:
+def make_bar(progress: ProgressArg, total: float, unit: str) -> Tuple[Optional[Bar], Optional[Progress]]:
     """A tqdm bar (or None) and the callback ``f(done, total)`` the core calls every 20 ms."""
-    if callable(progress) and not isinstance(progress, bool):
+    if callable(progress):
         return None, progress
-    wanted = _interactive() if progress is None else bool(progress)
+    wanted = _interactive() if progress is None else progress
     if not wanted:
         return None, None
     try:
@@ -28,7 +41,7 @@ def make_bar(progress: ProgressArg, total: float, unit: str) -> Tuple[Optional[A
         if progress:
             raise ImportError("progress=True needs tqdm: pip install 'origami-fpm[progress]'") from None
         return None, None
-    bar = tqdm(total=total, unit=unit, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} {unit} [{elapsed}<{remaining}]")
+    bar: Bar = tqdm(total=total, unit=unit, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} {unit} [{elapsed}<{remaining}]")
 
     def update(done: float, _total: float) -> None:
         bar.n = min(done, total)

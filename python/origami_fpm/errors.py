@@ -1,8 +1,12 @@
-"""The exceptions of origami_fpm: one base class, and one class per kind of failure."""
+"""The exceptions of origami_fpm: one base class, and one class per kind of failure. The Rust
+core raises them (``crates/origami-fpm-py/src/errors.rs``)."""
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Optional
+
+if TYPE_CHECKING:
+    from .runner import Result
 
 
 class OrigamiError(Exception):
@@ -23,8 +27,9 @@ class SceneError(OrigamiError, ValueError):
 class UnstableError(OrigamiError, RuntimeError):
     """The solver stopped a run before its numbers went non-finite or unphysical.
 
-    ``step``, ``time`` (s), ``element`` (e.g. ``"bar 17"``) and ``suggested_dt`` (s) say where
-    and what to try; ``result`` holds the run up to its last good sample, when there is one.
+    The message is the core's: where, what was detected, and what to try. ``step``, ``time``
+    (s), ``element`` (e.g. ``"bar 17"``) and ``suggested_dt`` (s) are the same as data;
+    ``result`` holds the run up to its last good sample, when there is one.
     """
 
     def __init__(
@@ -35,7 +40,7 @@ class UnstableError(OrigamiError, RuntimeError):
         time: Optional[float] = None,
         element: Optional[str] = None,
         suggested_dt: Optional[float] = None,
-        result: Any = None,
+        result: Optional[Result] = None,
     ) -> None:
         super().__init__(message)
         self.step = step

@@ -5,11 +5,23 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, List
+from typing import Any, Callable, Dict, List, Optional, TypedDict
 
 import numpy as np
 
+from .types import CreaseKind, EnergyHistory, FloatArray, IntArray
+
 ENERGY_KEYS = ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact", "actuation")
+
+
+class McapCrease(TypedDict):
+    """One crease of the ``model`` metadata record: wing tips and hinge particles in ``nodes``
+    (i, j, k, l: hinge j-k)."""
+
+    id: int
+    kind: CreaseKind
+    tuck: Optional[int]
+    nodes: List[int]
 
 
 class McapResult:
@@ -24,9 +36,22 @@ class McapResult:
         creases: the crease table of the ``model`` metadata record.
     """
 
-    def __init__(self, **fields: Any) -> None:
-        for k, v in fields.items():
-            setattr(self, k, v)
+    def __init__(
+        self,
+        *,
+        time: FloatArray,
+        positions: FloatArray,
+        dihedral_deg: FloatArray,
+        energy: EnergyHistory,
+        panels: IntArray,
+        creases: List[McapCrease],
+    ) -> None:
+        self.time = time
+        self.positions = positions
+        self.dihedral_deg = dihedral_deg
+        self.energy = energy
+        self.panels = panels
+        self.creases = creases
 
     @property
     def frames(self) -> int:
@@ -40,23 +65,28 @@ def load_mcap(path: "os.PathLike[str] | str") -> McapResult:
     from mcap_protobuf.decoder import DecoderFactory
 
     decode_protobuf = DecoderFactory()
-    decoders: Dict[int, Any] = {}
+    decoders: Dict[int, Callable[[bytes], Any]] = {}
     with open(path, "rb") as f:
         reader = make_reader(f)
         meta = {m.name: m.metadata for m in reader.iter_metadata()}["model"]
         panels = np.array(json.loads(meta["panels"]), dtype=np.int64)
         n = int(meta["particles"])
-        sheet: List[np.ndarray] = []
+        sheet: List[FloatArray] = []
         times: List[float] = []
         dihedral: List[List[float]] = []
         energy: Dict[str, List[float]] = {k: [] for k in ENERGY_KEYS + ("time",)}
         for schema, channel, message in reader.iter_messages(log_time_order=True):
             t = message.log_time / 1e9
             if channel.topic == "/sheet":
+                if schema is None:
+                    raise ValueError(f"{os.fspath(path)}: /sheet has no schema")
                 if schema.id not in decoders:
-                    decoders[schema.id] = decode_protobuf.decoder_for(channel.message_encoding, schema)
+                    found = decode_protobuf.decoder_for(channel.message_encoding, schema)
+                    if found is None:
+                        raise ValueError(f"{os.fspath(path)}: no decoder for /sheet's {schema.name}")
+                    decoders[schema.id] = found
                 tri = decoders[schema.id](message.data).entities[0].triangles
-                xyz = np.array([[p.x, p.y, p.z] for p in tri[0].points])
+                xyz = np.array([[p.x, p.y, p.z] for p in tri[0].points], dtype=np.float64)
                 if len(tri[0].indices):  # shared points: every particle in model order
                     pos = xyz
                 else:  # three points per panel
@@ -71,11 +101,22 @@ def load_mcap(path: "os.PathLike[str] | str") -> McapResult:
                 energy["time"].append(t)
                 for k in ENERGY_KEYS:
                     energy[k].append(e[k])
+    columns = {k: np.array(v, dtype=np.float64) for k, v in energy.items()}
     return McapResult(
-        time=np.array(times),
-        positions=np.array(sheet),
-        dihedral_deg=np.array(dihedral),
-        energy={k: np.array(v) for k, v in energy.items()},
+        time=np.array(times, dtype=np.float64),
+        positions=np.array(sheet, dtype=np.float64),
+        dihedral_deg=np.array(dihedral, dtype=np.float64),
+        energy={
+            "time": columns["time"],
+            "stored": columns["stored"],
+            "released": columns["released"],
+            "remaining": columns["remaining"],
+            "strain": columns["strain"],
+            "kinetic": columns["kinetic"],
+            "damping": columns["damping"],
+            "contact": columns["contact"],
+            "actuation": columns["actuation"],
+        },
         panels=panels,
         creases=json.loads(meta["creases"]),
     )

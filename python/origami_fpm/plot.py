@@ -6,22 +6,27 @@ renders to a file with no display: ``fig.savefig("shape.png")``.
 
 from __future__ import annotations
 
-from typing import Any, Dict, List, Optional, Tuple
+from typing import TYPE_CHECKING, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
 from .runner import Result
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+Colour = Union[str, Tuple[float, float, float, float]]
+
 KIND_COLOURS = {"y": "#d62728", "axis": "#1f77b4", "tuck_edge": "#2ca02c", "fold": "#9467bd"}
 
 
-def _figure(**kw: Any) -> Any:
+def _figure(figsize: Tuple[float, float]) -> Figure:
     from matplotlib.figure import Figure
 
-    return Figure(**kw)
+    return Figure(figsize=figsize)
 
 
-def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Optional[str] = None) -> Any:
+def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Optional[str] = None) -> Figure:
     """The folded shape at ``frame``: panels coloured by ``"kind"`` (top triangles / tuck
     panels) or by ``"tuck"`` (one colour per tuck, top triangles grey)."""
     from matplotlib import colormaps
@@ -31,7 +36,7 @@ def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Option
     tuck = result.panel_tuck
     in_tuck = tuck >= 0
     if color_by == "kind":
-        colours: List[Any] = ["#f2c14e" if t else "#4a90d9" for t in in_tuck]
+        colours: List[Colour] = ["#f2c14e" if t else "#4a90d9" for t in in_tuck]
     elif color_by == "tuck":
         cmap = colormaps["tab20"]
         colours = [cmap(int(t) % 20) if t >= 0 else "#cccccc" for t in tuck]
@@ -54,7 +59,7 @@ def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Option
     return fig
 
 
-def energy(result: Result, title: Optional[str] = None) -> Any:
+def energy(result: Result, title: Optional[str] = None) -> Figure:
     """Energy histories (J): released, remaining, kinetic, damping, strain, contact, ramp work,
     and the balance ΔW_strain + W_kin + W_damp + W_con − W_act against W_rel (paper Fig. 4)."""
     e = result.energy
@@ -80,7 +85,7 @@ def energy(result: Result, title: Optional[str] = None) -> Any:
     return fig
 
 
-def dihedrals(result: Result, kind: str = "y", title: Optional[str] = None) -> Any:
+def dihedrals(result: Result, kind: str = "y", title: Optional[str] = None) -> Figure:
     """Dihedral histories (degrees) of every crease of ``kind``, coloured by ring (Fig. 5)."""
     from matplotlib import colormaps
 
@@ -105,7 +110,7 @@ def dihedrals(result: Result, kind: str = "y", title: Optional[str] = None) -> A
     return fig
 
 
-def crease_pattern(result: Result, title: Optional[str] = None) -> Any:
+def crease_pattern(result: Result, title: Optional[str] = None) -> Figure:
     """The flat crease pattern: creases coloured by kind, the boundary in black."""
     from matplotlib.collections import LineCollection
 
@@ -132,22 +137,23 @@ def crease_pattern(result: Result, title: Optional[str] = None) -> Any:
     return fig
 
 
-def curvature_map(result: Result, frame: int = -1, field: str = "mean", title: Optional[str] = None) -> Any:
+def curvature_map(result: Result, frame: int = -1, field: str = "mean", title: Optional[str] = None) -> Figure:
     """The top surface at ``frame`` coloured by its ``"mean"`` (1/m) or ``"gaussian"`` (1/m²)
     curvature per vertex (paper Fig. 6(g) style), seen from above."""
     if field not in ("mean", "gaussian"):
         raise ValueError(f"field must be 'mean' or 'gaussian', not {field!r}")
+    from matplotlib.tri import Triangulation
+
     c = result.curvature(frame)
-    values = c[field]
+    values = c["mean"] if field == "mean" else c["gaussian"]
     x = c["vertices"] * 1e3
     fig = _figure(figsize=(6.5, 5.5))
     ax = fig.add_subplot()
     finite = np.isfinite(values)
-    lim = np.nanmax(np.abs(values)) if finite.any() else 1.0
-    shade = ax.tripcolor(
-        x[:, 0], x[:, 1], result.top_faces, np.where(finite, values, 0.0), shading="gouraud", cmap="coolwarm", vmin=-lim, vmax=lim
-    )
-    ax.triplot(x[:, 0], x[:, 1], result.top_faces, color="k", lw=0.2)
+    lim = float(np.nanmax(np.abs(values))) if finite.any() else 1.0
+    mesh = Triangulation(x[:, 0], x[:, 1], result.top_faces)
+    shade = ax.tripcolor(mesh, np.where(finite, values, 0.0), shading="gouraud", cmap="coolwarm", vmin=-lim, vmax=lim)
+    ax.triplot(mesh, color="k", lw=0.2)
     unit = "1/m" if field == "mean" else "1/m²"
     fig.colorbar(shade, ax=ax, label=f"{field} curvature [{unit}] (boundary: 0)")
     ax.set_aspect("equal")

@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-import json
 import os
-from typing import Any, Callable, Dict, List, Mapping, Optional, Union
+from typing import List, Optional, Union
 
 import numpy as np
 
 from . import _core
 from ._progress import ProgressArg, make_bar
-from .errors import UnstableError
-from .scene import Scene, as_scene
+from .scene import Scene, SceneLike, as_scene
+from .types import BoolArray, CreaseKind, EnergyHistory, FloatArray, IntArray, RunOutput, Summary, SurfaceCurvature
 
-SceneLike = Union[Scene, Mapping[str, Any], str, "os.PathLike[str]"]
+PathLike = Union[str, "os.PathLike[str]"]
 
 
 class Result:
@@ -27,7 +26,7 @@ class Result:
         energy: named (samples,) arrays, J: ``time`` (s), ``stored``, ``released``,
             ``remaining``, ``strain``, ``kinetic``, ``damping``, ``contact``, ``actuation``
             (work of neutral-angle ramps).
-        crease_kind: (creases,) ``"y"``, ``"axis"``, ``"tuck_edge"`` or ``"fold"``.
+        crease_kind: (creases,) ``"y"``, ``"axis"``, ``"tuck_edge"``, ``"fold"`` or ``"facet"``.
         crease_tuck, crease_ring: (creases,) tuck and ring of each crease, -1 where none.
         crease_group: (creases,) the crease group of each Y crease, which is its tuck's id
             (a tuck's three Y creases form one group), -1 for other creases.
@@ -39,30 +38,27 @@ class Result:
         top_vertex_particles: (tucks, 3) the particles averaged into each vertex of the
             top-surface mesh (a tuck's three edge midpoints); empty without tucks.
         top_faces: (faces, 3) the top-surface mesh's triangles (one per inner top triangle).
-        summary: the same dict as the CLI's ``--summary`` JSON.
+        summary: the record the CLI's ``--summary`` JSON holds, as a dict.
+        scene: the scene that was run.
     """
 
-    time: np.ndarray
-    positions: np.ndarray
-    dihedral_deg: np.ndarray
-    energy: Dict[str, np.ndarray]
-    crease_kind: List[str]
-    crease_tuck: np.ndarray
-    crease_ring: np.ndarray
-    crease_group: np.ndarray
-    crease_locked: np.ndarray
-    crease_nodes: np.ndarray
-    panels: np.ndarray
-    panel_tuck: np.ndarray
-    flat_positions: np.ndarray
-    top_vertex_particles: np.ndarray
-    top_faces: np.ndarray
-    summary: Dict[str, Any]
-
-    def __init__(self, raw: Dict[str, Any], scene: Scene) -> None:
-        for key, value in raw.items():
-            setattr(self, key, value)
-        self.summary = json.loads(raw["summary"])
+    def __init__(self, raw: RunOutput, scene: Scene) -> None:
+        self.time: FloatArray = raw["time"]
+        self.positions: FloatArray = raw["positions"]
+        self.dihedral_deg: FloatArray = raw["dihedral_deg"]
+        self.energy: EnergyHistory = raw["energy"]
+        self.crease_kind: List[CreaseKind] = raw["crease_kind"]
+        self.crease_tuck: IntArray = raw["crease_tuck"]
+        self.crease_ring: IntArray = raw["crease_ring"]
+        self.crease_group: IntArray = raw["crease_group"]
+        self.crease_locked: BoolArray = raw["crease_locked"]
+        self.crease_nodes: IntArray = raw["crease_nodes"]
+        self.panels: IntArray = raw["panels"]
+        self.panel_tuck: IntArray = raw["panel_tuck"]
+        self.flat_positions: FloatArray = raw["flat_positions"]
+        self.top_vertex_particles: IntArray = raw["top_vertex_particles"]
+        self.top_faces: IntArray = raw["top_faces"]
+        self.summary: Summary = raw["summary"]
         self.scene = scene
 
     @property
@@ -71,25 +67,27 @@ class Result:
         return int(self.time.shape[0])
 
     @property
-    def final_dihedral_deg(self) -> np.ndarray:
+    def final_dihedral_deg(self) -> FloatArray:
         """(creases,) dihedrals at the end of the run, degrees."""
-        return self.dihedral_deg[-1]
+        final: FloatArray = self.dihedral_deg[-1]
+        return final
 
     @property
     def balance_error(self) -> float:
         """The run's energy balance error (see the README)."""
-        return float(self.summary["energy"]["balance_error"])
+        return self.summary["energy"]["balance_error"]
 
     @property
     def stop_reason(self) -> str:
         """``"rest"``, ``"t_end"``, ``"interrupted"`` or ``"unstable"``."""
-        return str(self.summary["solver"]["stop_reason"])
+        return self.summary["solver"]["stop_reason"]
 
-    def top_surface(self, frame: int = -1) -> np.ndarray:
+    def top_surface(self, frame: int = -1) -> FloatArray:
         """(vertices, 3) the top-surface mesh's vertices (tuck axes) at ``frame``, m."""
-        return self.positions[frame][self.top_vertex_particles].mean(axis=1)
+        vertices: FloatArray = self.positions[frame][self.top_vertex_particles].mean(axis=1)
+        return vertices
 
-    def curvature(self, frame: int = -1) -> Dict[str, Any]:
+    def curvature(self, frame: int = -1) -> SurfaceCurvature:
         """Curvature of the top surface at ``frame``: ``gaussian`` (1/m²) and ``mean`` (1/m)
         per vertex (NaN on the boundary), ``k1``, ``k2`` (1/m, quadric fit), ``radius`` (m),
         ``class`` (dome / saddle / cylinder / flat) and ``vertices``. Signs: a dome bulging
@@ -97,13 +95,16 @@ class Result:
         if len(self.top_faces) == 0:
             raise ValueError("this pattern has no top-surface mesh (it needs tucks with inner top triangles)")
         points = np.ascontiguousarray(self.top_surface(frame))
-        out = dict(_core.mesh_curvature(points, np.ascontiguousarray(self.top_faces)))
-        out["vertices"] = points
-        return out
-
-    def state_dict(self) -> Dict[str, Any]:
-        """The final state as the CLI's ``--state`` JSON: positions and panels."""
-        return {"positions": self.positions[-1].tolist(), "panels": self.panels.tolist()}
+        c = _core.mesh_curvature(points, np.ascontiguousarray(self.top_faces))
+        return {
+            "gaussian": c["gaussian"],
+            "mean": c["mean"],
+            "k1": c["k1"],
+            "k2": c["k2"],
+            "radius": c["radius"],
+            "class": c["class"],
+            "vertices": points,
+        }
 
     def __repr__(self) -> str:
         s = self.summary["solver"]
@@ -115,6 +116,11 @@ def run(
     *,
     progress: ProgressArg = None,
     frame_interval: Optional[float] = None,
+    summary: Optional[PathLike] = None,
+    state: Optional[PathLike] = None,
+    fold: Optional[PathLike] = None,
+    obj: Optional[PathLike] = None,
+    vtk: Optional[PathLike] = None,
 ) -> Result:
     """Runs a scene to rest or ``solver.t_end``, releasing the GIL while it runs.
 
@@ -124,36 +130,36 @@ def run(
             or a callable ``f(t, t_end)`` called every 20 ms.
         frame_interval: simulated seconds between recorded frames (default: t_end/200, at
             least ``solver.sample_interval``); the last state is always a frame.
+        summary: write the summary here as JSON (the CLI's ``--summary``).
+        state: write the final state here as JSON: positions and panels (``--state``).
+        fold: write the pattern with its start and final states here as FOLD 1.2 (``--fold``).
+        obj: write the final shape here as a Wavefront OBJ mesh (``--obj``).
+        vtk: write the final shape here as a legacy VTK mesh with panel kinds and curvature
+            (``--vtk``).
+
+    The files are written by the same code as the CLI's, byte for byte, each through a
+    temporary name and a rename, once the run has ended: also for a run stopped as unstable
+    (of its last good sample) or interrupted (``stop_reason = "interrupted"``).
 
     Raises:
         SceneError: a bad scene value (names the field).
-        UnstableError: the solver stopped the run as unstable (``err.result`` holds the run
-            up to its last good sample).
-        KeyboardInterrupt: Ctrl-C, within a fraction of a second; nothing is left half-written.
+        UnstableError: the solver stopped the run as unstable; its message says where and
+            what to try, ``err.result`` holds the run up to its last good sample.
+        KeyboardInterrupt: Ctrl-C, within a fraction of a second.
+        OSError: an output file could not be written.
     """
     scene = as_scene(scene)
-    bar, callback = make_bar(progress, total=float(scene.get("solver.t_end")), unit="s")
+    bar, callback = make_bar(progress, total=float(scene.tables["solver"]["t_end"]), unit="s")
     try:
-        raw = _core.run(scene.to_json(), frame_interval, callback)
+        raw = _core.run(
+            scene.tables, frame_interval, callback, summary=summary, state=state, fold=fold, obj=obj, vtk=vtk
+        )
     finally:
         if bar is not None:
             bar.close()
     result = Result(raw, scene)
-    instability = result.summary["solver"].get("instability")
-    if instability is not None:
-        what = instability["what"]
-        # As the core's message: a detector that names the fix is not given the generic one.
-        remedy = "" if "; use " in what else f"; try solver.dt = {instability['suggested_dt']:.3e} s"
-        raise UnstableError(
-            f"unstable at step {instability['step']} (t = {instability['time']:.6e} s), "
-            f"{instability['element']}: {what}{remedy}",
-            step=instability["step"],
-            time=instability["time"],
-            element=instability["element"],
-            suggested_dt=instability["suggested_dt"],
-            result=result,
-        )
+    unstable = raw["unstable"]
+    if unstable is not None:
+        unstable.result = result
+        raise unstable
     return result
-
-
-Callback = Callable[[float, float], Any]

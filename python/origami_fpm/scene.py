@@ -8,12 +8,12 @@ value raises :class:`~origami_fpm.errors.SceneError` naming its dotted field.
 from __future__ import annotations
 
 import copy
-import json
 import os
-from typing import Any, Dict, Mapping, Optional
+from typing import Any, Dict, Mapping, Union, cast
 
 from . import _core
 from .errors import SceneError
+from .types import Check, SceneDict
 
 _TABLES = ("pattern", "material", "creases", "solver", "contact", "output")
 # Arrays of tables (`[[crease_group]]`, `[[support]]`): an override replaces the whole list.
@@ -21,7 +21,7 @@ _LISTS = ("crease_group", "support")
 
 
 def _default() -> Dict[str, Any]:
-    return json.loads(_core.default_scene())
+    return cast(Dict[str, Any], _core.default_scene())
 
 
 class Scene:
@@ -31,7 +31,7 @@ class Scene:
     __slots__ = ("_data",)
 
     def __init__(self, data: Mapping[str, Any]) -> None:
-        self._data: Dict[str, Any] = json.loads(_core.normalize_scene(json.dumps(data)))
+        self._data: SceneDict = _core.normalize_scene(data)
 
     # -- construction -------------------------------------------------------------------
     @classmethod
@@ -57,7 +57,7 @@ class Scene:
     def load(cls, path: "os.PathLike[str] | str") -> "Scene":
         """Reads a scene TOML file (the CLI's format)."""
         scene = cls.__new__(cls)
-        scene._data = json.loads(_core.load_scene(os.fspath(path)))
+        scene._data = _core.load_scene(path)
         return scene
 
     @classmethod
@@ -74,29 +74,31 @@ class Scene:
     def with_(self, **overrides: Any) -> "Scene":
         """A copy with overrides: dotted keys (``**{"solver.damping": 0.8}``) or whole tables
         (``solver={"damping": 0.8}``)."""
-        data = copy.deepcopy(self._data)
+        data = self.to_dict()
         _apply(data, overrides)
         return Scene(data)
 
     def to_dict(self) -> Dict[str, Any]:
-        """The scene's nested tables (a copy)."""
-        return copy.deepcopy(self._data)
+        """The scene's nested tables (a copy, free to change)."""
+        return cast(Dict[str, Any], copy.deepcopy(self._data))
 
-    def to_json(self) -> str:
-        """The scene as JSON text (what the Rust core reads)."""
-        return json.dumps(self._data)
+    @property
+    def tables(self) -> SceneDict:
+        """The validated tables, as the core normalised them (read-only: not a copy)."""
+        return self._data
 
     def get(self, dotted: str) -> Any:
         """One value by dotted name, e.g. ``scene.get("solver.dt")``."""
         table, _, key = dotted.partition(".")
+        tables: Mapping[str, Any] = self._data
         try:
-            return self._data[table][key]
+            return tables[table][key]
         except KeyError:
             raise SceneError(f"scene has no field `{dotted}`", field=dotted) from None
 
-    def check(self) -> Dict[str, Any]:
+    def check(self) -> Check:
         """Model sizes, the time step and the critical step (like ``origami-fpm check``)."""
-        return json.loads(_core.check(self.to_json()))
+        return _core.check(self._data)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scene) and self._data == other._data
@@ -130,7 +132,11 @@ def _apply(data: Dict[str, Any], overrides: Mapping[str, Any]) -> None:
             )
 
 
-def as_scene(scene: "Scene | Mapping[str, Any] | str | os.PathLike[str]", source: Optional[str] = None) -> Scene:
+SceneLike = Union["Scene", Mapping[str, Any], str, "os.PathLike[str]"]
+"""What :func:`origami_fpm.run` and :func:`origami_fpm.sweep` accept as a scene."""
+
+
+def as_scene(scene: SceneLike) -> Scene:
     """A Scene from a Scene, nested tables, or a scene file path."""
     if isinstance(scene, Scene):
         return scene

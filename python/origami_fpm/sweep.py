@@ -3,16 +3,28 @@
 from __future__ import annotations
 
 import itertools
-import json
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from concurrent.futures import Executor, Future
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Protocol, Sequence, Union
 
 from . import _core
 from ._progress import ProgressArg, make_bar
 from .errors import SceneError
-from .scene import Scene, as_scene
+from .scene import SceneLike, as_scene
+from .types import CaseError, SceneDict, SweepRow
+
+if TYPE_CHECKING:
+    import pandas
 
 Grid = Mapping[str, Sequence[Any]]
 Cases = Union[Grid, Sequence[Mapping[str, Any]]]
+Row = Dict[str, Any]
+"""One row of a sweep: the case's overrides, then :func:`figures` of its summary."""
+
+
+class Cluster(Protocol):
+    """A cluster client that hands out an executor (Dask's ``distributed.Client``)."""
+
+    def get_executor(self) -> Executor: ...
 
 
 def expand(cases: Cases) -> List[Dict[str, Any]]:
@@ -23,18 +35,18 @@ def expand(cases: Cases) -> List[Dict[str, Any]]:
     return [dict(c) for c in cases]
 
 
-def run_case(scene_json: str) -> str:
-    """Runs one scene (JSON) on one thread and returns its summary JSON: the unit of work sent
-    to an executor's workers."""
-    return _core.sweep([scene_json], 1, None)[0]
+def run_case(scene: SceneDict) -> SweepRow:
+    """Runs one scene on one thread and returns its summary (or why it has none): the unit of
+    work sent to an executor's workers."""
+    return _core.sweep([scene], 1, None)[0]
 
 
-def figures(summary: Mapping[str, Any]) -> Dict[str, Any]:
+def figures(row: SweepRow) -> Row:
     """The figures of one case: how it ended, its energies and its final dihedrals (degrees)."""
-    if "error" in summary:
-        return {"stop_reason": "error", "error": summary["error"], "error_field": summary.get("field")}
-    s, e = summary["solver"], summary["energy"]
-    row: Dict[str, Any] = {
+    if "error" in row:
+        return {"stop_reason": "error", "error": row["error"], "error_field": row["field"]}
+    s, e = row["solver"], row["energy"]
+    out: Row = {
         "stop_reason": s["stop_reason"],
         "steps": s["steps"],
         "sim_time": s["sim_time"],
@@ -42,30 +54,31 @@ def figures(summary: Mapping[str, Any]) -> Dict[str, Any]:
         "dt": s["dt"],
         "balance_error": e["balance_error"],
     }
+    energies: Mapping[str, object] = e
     for key in ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact", "actuation"):
-        row[f"energy_{key}"] = e[key]
+        out[f"energy_{key}"] = energies[key]
     by_kind: Dict[str, List[float]] = {}
-    for c in summary["creases"]:
+    for c in row["creases"]:
         by_kind.setdefault(c["kind"], []).append(c["dihedral_deg"])
     for kind, values in sorted(by_kind.items()):
-        row[f"{kind}_dihedral_min"] = min(values)
-        row[f"{kind}_dihedral_max"] = max(values)
-        row[f"{kind}_dihedral_mean"] = sum(values) / len(values)
-    row["dihedral_deg"] = [c["dihedral_deg"] for c in summary["creases"]]
+        out[f"{kind}_dihedral_min"] = min(values)
+        out[f"{kind}_dihedral_max"] = max(values)
+        out[f"{kind}_dihedral_mean"] = sum(values) / len(values)
+    out["dihedral_deg"] = [c["dihedral_deg"] for c in row["creases"]]
     if "instability" in s:
-        row["instability"] = s["instability"]
-    return row
+        out["instability"] = s["instability"]
+    return out
 
 
 def sweep(
-    scene: Union[Scene, Mapping[str, Any], str],
+    scene: SceneLike,
     cases: Cases,
     *,
-    executor: Any = None,
+    executor: Union[Executor, Cluster, None] = None,
     progress: ProgressArg = None,
     threads: int = 0,
     as_frame: Optional[bool] = None,
-) -> Any:
+) -> Union[List[Row], "pandas.DataFrame"]:
     """Runs ``scene`` with each case's overrides and returns one row per case.
 
     Args:
@@ -81,25 +94,25 @@ def sweep(
 
     Rows hold the case's overrides, then :func:`figures` of its summary. A case that fails
     (a bad value, say) gives a row with ``stop_reason = "error"`` instead of stopping the sweep.
+    Cases write no MCAP log.
     """
     base = as_scene(scene)
     overrides = expand(cases)
     # A case whose overrides are invalid becomes an error row; the others still run.
-    jsons: List[str] = []
-    bad: Dict[int, str] = {}
+    scenes: List[SceneDict] = []
+    refused: Dict[int, CaseError] = {}
     for k, o in enumerate(overrides):
         try:
-            jsons.append(base.with_(**o).to_json())
+            scenes.append(base.with_(**o).tables)
         except SceneError as err:
-            bad[k] = json.dumps({"error": str(err), "field": err.field})
-            jsons.append(base.to_json())
-    bar, callback = make_bar(progress, total=len(jsons), unit="case")
+            refused[k] = {"error": str(err), "field": err.field}
+    bar, callback = make_bar(progress, total=len(scenes), unit="case")
     try:
         if executor is None:
-            summaries = _core.sweep(jsons, threads, callback)
+            summaries = _core.sweep(scenes, threads, callback)
         else:
-            pool = executor.get_executor() if hasattr(executor, "get_executor") else executor
-            futures = [pool.submit(run_case, j) for j in jsons]
+            pool = executor if isinstance(executor, Executor) else executor.get_executor()
+            futures: List[Future[SweepRow]] = [pool.submit(run_case, s) for s in scenes]
             summaries = []
             for i, f in enumerate(futures):
                 summaries.append(f.result())
@@ -108,8 +121,8 @@ def sweep(
     finally:
         if bar is not None:
             bar.close()
-    summaries = [bad.get(k, s) for k, s in enumerate(summaries)]
-    rows = [{**o, **figures(json.loads(s))} for o, s in zip(overrides, summaries)]
+    ran = iter(summaries)
+    rows = [{**o, **figures(refused[k] if k in refused else next(ran))} for k, o in enumerate(overrides)]
     if as_frame is None or as_frame:
         try:
             import pandas as pd

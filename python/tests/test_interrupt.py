@@ -1,8 +1,9 @@
-"""Ctrl-C (SIGINT) during a long run raises KeyboardInterrupt in well under a second and
-leaves no half-written output."""
+"""Ctrl-C (SIGINT) during a long run raises KeyboardInterrupt in well under a second; the run
+stops cleanly, as the CLI's does, and leaves no half-written output."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -51,7 +52,7 @@ def test_sigint_raises_keyboard_interrupt_within_a_second():
     assert caught - sent < 1.0, f"KeyboardInterrupt after {caught - sent:.3f} s"
 
 
-def test_sigint_during_python_m_run_leaves_no_partial_output(tmp_path):
+def test_sigint_during_python_m_run_writes_the_interrupted_run_whole(tmp_path):
     scene = tmp_path / "long.toml"
     # (Contact off: samples, where a signal is acted on, come 2000 steps apart.)
     scene.write_text('[pattern]\nkind = "resch"\nloops = 4\nside = 0.03\n[solver]\ndt = 5e-6\nt_end = 1e4\nthreads = 1\n[contact]\nmode = "off"\n')
@@ -64,5 +65,6 @@ def test_sigint_during_python_m_run_leaves_no_partial_output(tmp_path):
     assert time.monotonic() - sent < 5.0
     assert proc.returncode == 130, (out, err)
     assert "interrupted" in err
-    assert not summary.exists()
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".tmp-")]
+    # The outputs are of the run up to the interrupt, each written whole (temporary name, rename).
+    assert json.loads(summary.read_text())["solver"]["stop_reason"] == "interrupted"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["long.toml", "summary.json"]

@@ -1,4 +1,5 @@
-"""python -m origami_fpm run mirrors the CLI."""
+"""python -m origami_fpm run and origami_fpm.run(summary=...) write the CLI's files: the same
+bytes, from the same Rust code (all but the wall-clock time of the run)."""
 
 from __future__ import annotations
 
@@ -6,25 +7,113 @@ import json
 import subprocess
 import sys
 
+import pytest
+
+import origami_fpm as of
 from conftest import ROOT
 
+SCENES = {
+    # The paper's 1-loop unit, cut short.
+    "resch-1": ("resch-1-paper.toml", "t_end = 100.0", "t_end = 20.0"),
+    # Three loops with contact on ("auto"), curvature and symmetry figures, cut short.
+    "resch-3": ("resch-3-paper.toml", "t_end = 60.0", "t_end = 2.0"),
+}
+FILES = ("summary", "state", "fold", "obj", "vtk")
 
-def test_python_m_run_writes_the_cli_summary(tmp_path, cli):
-    scene = ROOT / "examples" / "resch-1-paper.toml"
-    ours, theirs = tmp_path / "py.json", tmp_path / "cli.json"
-    state = tmp_path / "state.json"
+
+def _scene(tmp_path, name):
+    source, old, new = SCENES[name]
+    text = (ROOT / "examples" / source).read_text()
+    assert old in text
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+def _without_wall_time(text):
+    """The summary JSON text less the line of `wall_time_s` (the one value two runs differ in)."""
+    lines = text.splitlines(keepends=True)
+    kept = [line for line in lines if '"wall_time_s":' not in line]
+    assert len(kept) == len(lines) - 1
+    return "".join(kept)
+
+
+def _parsed_without_wall_time(summary):
+    summary = json.loads(json.dumps(summary))  # a deep copy
+    del summary["solver"]["wall_time_s"]
+    return summary
+
+
+def _lines(text, prefix):
+    return [line for line in text.splitlines() if line.startswith(prefix)]
+
+
+def _flags(folder):
+    out = []
+    for name in FILES:
+        out += [f"--{name}", str(folder / f"out.{name}")]
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(SCENES))
+def test_python_m_run_writes_the_cli_files_byte_for_byte(tmp_path, cli, name):
+    scene = _scene(tmp_path, name)
+    ours, theirs, direct = tmp_path / "py", tmp_path / "cli", tmp_path / "run"
+    for folder in (ours, theirs, direct):
+        folder.mkdir()
+    subprocess.run([str(cli), "run", "--quiet", *_flags(theirs), str(scene)], check=True, capture_output=True)
     done = subprocess.run(
-        [sys.executable, "-m", "origami_fpm", "run", "--quiet", "--summary", str(ours), "--state", str(state), str(scene)],
-        capture_output=True,
-        text=True,
+        [sys.executable, "-m", "origami_fpm", "run", "--quiet", *_flags(ours), str(scene)], capture_output=True, text=True
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("stopped:")
-    subprocess.run([str(cli), "run", "--quiet", "--summary", str(theirs), str(scene)], check=True, capture_output=True)
-    a, b = json.loads(ours.read_text()), json.loads(theirs.read_text())
-    assert a["creases"] == b["creases"] and a["energy"] == b["energy"]
-    s = json.loads(state.read_text())
-    assert len(s["positions"]) == 13 and len(s["panels"]) == 12
+    result = of.run(scene, progress=False, **{kind: direct / f"out.{kind}" for kind in FILES})
+
+    cli_text = (theirs / "out.summary").read_text()
+    cli_summary = json.loads(cli_text)
+    for folder in (ours, direct):
+        text = (folder / "out.summary").read_text()
+        # Parsed: equal but for the wall time.
+        assert _parsed_without_wall_time(json.loads(text)) == _parsed_without_wall_time(cli_summary)
+        # Raw: the same bytes once the wall-time line is gone (same keys, order, float format).
+        assert _without_wall_time(text) == _without_wall_time(cli_text)
+        for other in ("state", "fold", "obj", "vtk"):
+            a, b = (folder / f"out.{other}").read_bytes(), (theirs / f"out.{other}").read_bytes()
+            assert a == b, other
+    # The summary dict of run() is the CLI's record.
+    assert _parsed_without_wall_time(result.summary) == _parsed_without_wall_time(cli_summary)
+    assert isinstance(result.summary["solver"]["wall_time_s"], float)
+    # What the files hold: the final state of the run.
+    state = json.loads((ours / "out.state").read_text())
+    assert state["positions"] == result.positions[-1].tolist()
+    assert state["panels"] == result.panels.tolist()
+
+
+def test_an_unstable_run_says_the_same_as_the_cli_and_writes_its_last_good_sample(tmp_path, cli):
+    scene = tmp_path / "unstable.toml"
+    text = (ROOT / "examples" / "simple-fold.toml").read_text().replace("dt = 5e-6 ", "dt = 2e-4 ")
+    scene.write_text(text.replace("[solver]\n", "[solver]\nallow_unstable_dt = true\n"))
+    ours, theirs = tmp_path / "py.json", tmp_path / "cli.json"
+    a = subprocess.run([str(cli), "run", "--quiet", "--summary", str(theirs), str(scene)], capture_output=True, text=True)
+    b = subprocess.run(
+        [sys.executable, "-m", "origami_fpm", "run", "--quiet", "--summary", str(ours), str(scene)],
+        capture_output=True,
+        text=True,
+    )
+    assert a.returncode == b.returncode == 1, (a.stderr, b.stderr)
+    cli_error = _lines(a.stderr, "error:")
+    assert len(cli_error) == 1 and cli_error[0].startswith("error: unstable at step")
+    assert _lines(b.stderr, "error:") == cli_error  # the core's message, remedy included
+    assert _lines(b.stderr, "warning:") == _lines(a.stderr, "warning:")
+    assert _without_wall_time(ours.read_text()) == _without_wall_time(theirs.read_text())
+    summary = json.loads(ours.read_text())
+    assert summary["solver"]["stop_reason"] == "unstable"
+    with pytest.raises(of.UnstableError) as info:
+        of.run(scene, progress=False)
+    assert f"error: {info.value}" == cli_error[0]
+    i = summary["solver"]["instability"]
+    err = info.value
+    assert (err.step, err.time, err.element, err.suggested_dt) == (i["step"], i["time"], i["element"], i["suggested_dt"])
 
 
 def test_python_m_run_reports_a_bad_scene_in_one_line(tmp_path):

@@ -39,6 +39,9 @@ def test_check_reports_the_critical_step():
         ({"material.crease_stiffness": -0.1}, "material.crease_stiffness"),  # negative stiffness
         ({"pattern.loops": 0}, "pattern.loops"),  # no loops
         ({"solvers.dt": 1e-3}, "solvers.dt"),  # unknown table
+        ({"solver.allow_unstable_dt": "no"}, "solver.allow_unstable_dt"),  # not a boolean
+        ({"solver.t_end": True}, "solver.t_end"),  # a boolean for a number
+        ({"pattern.loops": 1.5}, "pattern.loops"),  # not a whole number
     ],
 )
 def test_bad_values_raise_scene_error_naming_the_field(overrides, field):
@@ -57,6 +60,17 @@ def test_a_bad_toml_file_names_the_key(tmp_path):
     assert info.value.field == "solver.damping", str(info.value)
     with pytest.raises(OSError):
         of.Scene.load(tmp_path / "missing.toml")
+
+
+def test_scenes_are_dicts_both_ways():
+    s = of.Scene.resch(loops=1, crease_group=[{"select": {"ring": 0}, "lock": True}])
+    tables = s.tables
+    assert tables["solver"]["dt"] == "auto" and tables["pattern"]["loops"] == 1
+    assert tables["crease_group"][0]["select"]["ring"] == 0 and tables["crease_group"][0]["release_at"] is None
+    assert of.Scene.from_dict(s.to_dict()) == s
+    d = s.to_dict()
+    d["solver"]["damping"] = 0.5  # a copy: the scene is unchanged
+    assert s.get("solver.damping") == 1.6
 
 
 def test_a_time_step_above_critical_is_refused_at_run():

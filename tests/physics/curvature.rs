@@ -1,12 +1,12 @@
 //! Curvature of analytic surfaces sampled on the top-surface mesh type (a triangular lattice,
 //! six triangles per vertex), and of the paper's unfolded shapes.
 
-use crate::common::resch_paper;
+use crate::support::resch_paper;
 use nalgebra::Vector3;
 use origami_fpm::analysis::curvature::{curvature, TopMesh};
 use origami_fpm::analysis::surface_curvature;
-use origami_fpm::io::scene::BarMode;
-use origami_fpm::{run, Model, NoObserver, State};
+use origami_fpm::scene::BarMode;
+use origami_fpm::{run, NoObserver, State};
 
 /// A hexagonal patch of the triangular lattice of spacing h with `rings` rings, lifted by
 /// `z(x, y)`; vertex 0 is the centre.
@@ -93,7 +93,7 @@ fn classes_of_strongly_curved_surfaces() {
 #[test]
 fn the_top_mesh_has_one_vertex_per_tuck_and_a_face_per_inner_top_triangle() {
     for (loops, tucks) in [(2u32, 7usize), (3, 19), (4, 37)] {
-        let model = Model::build(&resch_paper(loops)).unwrap();
+        let model = origami_fpm::compile(&resch_paper(loops)).unwrap();
         let mesh = TopMesh::of(&model);
         assert_eq!(mesh.vertex_particles.len(), tucks);
         assert!(mesh.vertex_particles.iter().all(|p| p.len() == 3));
@@ -110,7 +110,7 @@ fn final_curvature(loops: u32, neutral: f64) -> origami_fpm::analysis::curvature
     s.solver.threads = 0;
     s.solver.rest_tolerance = 1e-6;
     s.solver.t_end = 600.0;
-    let model = Model::build(&s).unwrap();
+    let model = origami_fpm::compile(&s).unwrap();
     let mut state = State::new(&model);
     run(&model, &mut state, &mut NoObserver).unwrap();
     surface_curvature(&model, &state).unwrap()

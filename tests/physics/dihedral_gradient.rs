@@ -1,7 +1,7 @@
 //! The B.2 gradient of the dihedral angle against central finite differences.
 
 use nalgebra::Vector3;
-use origami_fpm::forces::dihedral::{dihedral, dihedral_and_gradient};
+use origami_fpm::geometry::{dihedral, dihedral_and_gradient};
 use rand::{Rng, SeedableRng};
 
 #[test]

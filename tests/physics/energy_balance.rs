@@ -1,10 +1,10 @@
 //! Energy balance (eq. 10) of the Resch unfolding in both inertia regimes.
 
-use crate::common::{resch, resch_paper};
-use origami_fpm::{run, Model, NoObserver, Scene, State};
+use crate::support::{resch, resch_paper};
+use origami_fpm::{run, NoObserver, Scene, State};
 
 fn balance(scene: &Scene) -> (f64, f64) {
-    let model = Model::build(scene).unwrap();
+    let model = origami_fpm::compile(scene).unwrap();
     let mut state = State::new(&model);
     let report = run(&model, &mut state, &mut NoObserver).unwrap();
     let e = report.final_energy();

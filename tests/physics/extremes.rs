@@ -1,11 +1,12 @@
-//! The solver at the extremes of its parameters (issue "speed against accuracy", item 4): every
-//! case either comes to rest with the energy balance error below 1%, or stops with the typed
-//! instability error and a finite last state. Never NaN, never a panic.
+//! The solver at the extremes of its parameters (time step, damping, stiffness, neutral angle,
+//! modulus, size, pattern size): every case either comes to rest with the energy balance error
+//! below 1%, or stops with the typed instability error and a finite last state. Never NaN,
+//! never a panic.
 
-use crate::common::{resch_paper, simple_fold};
-use origami_fpm::contact::ContactMode;
-use origami_fpm::io::scene::{BarMode, OrAuto, Scene};
-use origami_fpm::{run, Model, NoObserver, State, StopReason};
+use crate::support::{resch_paper, simple_fold};
+use origami_fpm::model::ContactMode;
+use origami_fpm::scene::{BarMode, OrAuto, Scene};
+use origami_fpm::{run, NoObserver, State, StopReason};
 
 /// How a case ended.
 #[derive(Debug, PartialEq)]
@@ -20,7 +21,7 @@ enum End {
 
 /// Runs a case and checks what every case must hold: no panic, finite state and energies.
 fn outcome(name: &str, scene: &Scene) -> End {
-    let model = Model::build(scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let model = origami_fpm::compile(scene).unwrap_or_else(|e| panic!("{name}: {e}"));
     let mut state = State::new(&model);
     let report = run(&model, &mut state, &mut NoObserver).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert!(
@@ -88,7 +89,7 @@ fn at_rest(name: &str, scene: &Scene) {
 
 #[test]
 fn time_steps_from_1e7_s_to_the_bound() {
-    let bound = origami_fpm::integrator::critical_dt(&Model::build(&fold()).unwrap()).value;
+    let bound = origami_fpm::integrator::critical_dt(&origami_fpm::compile(&fold()).unwrap()).value;
     for dt in [1e-7, 1e-6, 0.5 * bound, bound] {
         let mut s = fold();
         s.solver.dt = dt.into();
@@ -98,7 +99,7 @@ fn time_steps_from_1e7_s_to_the_bound() {
     // Beyond the bound: refused, or, when allowed, the typed instability.
     let mut s = fold();
     s.solver.dt = (4.0 * bound).into();
-    assert!(Model::build(&s).is_err());
+    assert!(origami_fpm::compile(&s).is_err());
     s.solver.allow_unstable_dt = true;
     assert_eq!(outcome("dt = 4 x bound (allowed)", &s), End::Unstable);
 }
@@ -120,7 +121,7 @@ fn damping_from_zero_to_the_central_difference_limit() {
     s.solver.t_end = 2000.0;
     at_rest("mu*dt = 1.99", &s);
     s.solver.damping = 2.001 / 5e-6;
-    assert!(Model::build(&s).is_err(), "mu*dt > 2 is refused");
+    assert!(origami_fpm::compile(&s).is_err(), "mu*dt > 2 is refused");
 }
 
 /// A change to a scene.

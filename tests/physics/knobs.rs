@@ -1,10 +1,10 @@
 //! The speed–accuracy knobs: what each one does to the critical step, and what rigid bars cost
-//! in accuracy against elastic bars in each inertia regime.
+//! in accuracy against elastic bars in each inertia regime. (Their thread parity is in
+//! `thread_parity.rs`.)
 
-use crate::common::{resch, resch_paper, simple_fold};
+use crate::support::{resch, resch_paper, simple_fold, y_creases};
 use origami_fpm::integrator::critical_dt;
-use origami_fpm::io::scene::{BarMode, OrAuto};
-use origami_fpm::pattern::CreaseKind;
+use origami_fpm::scene::{BarMode, OrAuto};
 use origami_fpm::{run, Model, NoObserver, State, StopReason};
 
 #[test]
@@ -13,7 +13,7 @@ fn dt_auto_is_the_safety_fraction_of_the_critical_step() {
         let mut s = resch(3);
         s.solver.dt = OrAuto::Auto;
         s.solver.bars = bars;
-        let model = Model::build(&s).unwrap();
+        let model = origami_fpm::compile(&s).unwrap();
         let c = critical_dt(&model);
         println!("{bars:?}: dt auto = {:.4e} s, critical {:.4e} s", model.opt.dt, c.value);
         assert_eq!(model.opt.dt, 0.5 * c.value);
@@ -22,6 +22,11 @@ fn dt_auto_is_the_safety_fraction_of_the_critical_step() {
             BarMode::Rigid => {
                 assert!(c.bars.is_infinite());
                 assert_eq!(c.value, c.creases);
+                // 1.146e-5 s is the elastic bars' critical step of this scene (3 loops, physical
+                // masses), the bar bound, printed by the Elastic line of this test (`cargo test
+                // --release -p origami-fpm --test physics dt_auto_is_the_safety_fraction --
+                // --nocapture`). The crease bound that takes over with rigid bars must be over
+                // 100 times it (it is 1.4e-3 s, the Rigid line): two orders of magnitude.
                 assert!(c.creases > 100.0 * 1.146e-5, "rigid bars lift the bar limit");
             }
         }
@@ -33,8 +38,8 @@ fn mass_scaling_auto_makes_the_given_dt_the_safety_fraction() {
     let mut s = resch(3);
     s.solver.dt = 1e-3.into();
     s.solver.mass_scaling = OrAuto::Auto;
-    let model = Model::build(&s).unwrap();
-    let physical = critical_dt(&Model::build(&resch(3)).unwrap());
+    let model = origami_fpm::compile(&s).unwrap();
+    let physical = critical_dt(&origami_fpm::compile(&resch(3)).unwrap());
     let factor = model.opt.mass_scaling;
     let expected = (1e-3 / (0.5 * physical.bars.min(physical.creases))).powi(2);
     println!("mass scaling auto for dt = 1 ms: x{factor:.4e} (the paper's regime uses x4e4)");
@@ -42,18 +47,18 @@ fn mass_scaling_auto_makes_the_given_dt_the_safety_fraction() {
     // Masses scale the critical step by √factor: dt is now half of it.
     let c = critical_dt(&model);
     assert!((c.bars.min(c.creases) / 2e-3 - 1.0).abs() < 1e-9, "{c:?}");
-    let physical_mass: f64 = Model::build(&resch(3)).unwrap().particle_mass.iter().sum();
+    let physical_mass: f64 = origami_fpm::compile(&resch(3)).unwrap().particle_mass.iter().sum();
     let scaled_mass: f64 = model.particle_mass.iter().sum();
     assert!((scaled_mass / physical_mass / factor - 1.0).abs() < 1e-12);
 }
 
 #[test]
 fn bar_stiffness_scale_raises_the_bar_step_as_one_over_its_root() {
-    let base = critical_dt(&Model::build(&simple_fold(1.0, 104.05)).unwrap());
+    let base = critical_dt(&origami_fpm::compile(&simple_fold(1.0, 104.05)).unwrap());
     let mut s = simple_fold(1.0, 104.05);
     s.solver.bar_stiffness_scale = 0.01;
     s.solver.dt = OrAuto::Auto;
-    let soft = critical_dt(&Model::build(&s).unwrap());
+    let soft = critical_dt(&origami_fpm::compile(&s).unwrap());
     assert!(
         (soft.bars / base.bars - 10.0).abs() < 1e-9,
         "{} vs {}",
@@ -67,8 +72,7 @@ fn bar_stiffness_scale_raises_the_bar_step_as_one_over_its_root() {
 fn y_difference(a: &(Model, State), b: &(Model, State)) -> f64 {
     let ta = origami_fpm::analysis::crease_angles(&a.0, &a.1);
     let tb = origami_fpm::analysis::crease_angles(&b.0, &b.1);
-    (0..a.0.creases())
-        .filter(|&c| a.0.crease_kind[c] == origami_fpm::pattern::CreaseKind::Y)
+    y_creases(&a.0)
         .map(|c| (ta[c] - tb[c]).abs().to_degrees())
         .fold(0.0, f64::max)
 }
@@ -81,7 +85,7 @@ fn rigid_bars_at_20_ms_reach_the_elastic_shape_in_the_paper_regime() {
         s.solver.bars = bars;
         s.solver.dt = dt.into();
         s.solver.t_end = 60.0;
-        let model = Model::build(&s).unwrap();
+        let model = origami_fpm::compile(&s).unwrap();
         let mut state = State::new(&model);
         let report = run(&model, &mut state, &mut NoObserver).unwrap();
         let balance = report.energy.balance_error();
@@ -109,7 +113,7 @@ fn rigid_bars_with_physical_masses_run_at_one_millisecond() {
         s.solver.dt = dt.into();
         s.solver.max_step_rotation_deg = rotation_deg;
         s.solver.t_end = 30.0;
-        let model = Model::build(&s).unwrap();
+        let model = origami_fpm::compile(&s).unwrap();
         let mut state = State::new(&model);
         let report = run(&model, &mut state, &mut NoObserver).unwrap();
         let theta = origami_fpm::analysis::crease_angles(&model, &state);
@@ -121,8 +125,7 @@ fn rigid_bars_with_physical_masses_run_at_one_millisecond() {
     let (_, report, theta) = go(1e-3, 2.0);
     let rigid = report.rigid.unwrap();
     let balance = report.energy.balance_error();
-    let worst = (0..model.creases())
-        .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
+    let worst = y_creases(&model)
         .map(|c| (theta[c] - reference[c]).abs().to_degrees())
         .fold(0.0, f64::max);
     println!(
@@ -150,27 +153,4 @@ fn rigid_bars_with_physical_masses_run_at_one_millisecond() {
         .instability
         .expect("unsplit, 1 ms is too coarse with physical masses");
     println!("physical, rigid, dt 1e-3, never split: {} {}", i.element, i.what);
-}
-
-#[test]
-fn rigid_bars_are_bitwise_identical_on_one_and_two_threads() {
-    let mut finals = Vec::new();
-    for threads in [1, 2] {
-        let mut s = resch_paper(8);
-        s.solver.bars = BarMode::Rigid;
-        s.solver.dt = 2e-2.into();
-        s.solver.threads = threads;
-        s.solver.t_end = 4.0;
-        let model = Model::build(&s).unwrap();
-        let mut state = State::new(&model);
-        run(&model, &mut state, &mut NoObserver).unwrap();
-        finals.push(state);
-    }
-    assert!(finals[0].position != State::new(&Model::build(&resch_paper(8)).unwrap()).position);
-    for (x, y) in finals[0].position.iter().zip(&finals[1].position) {
-        for d in 0..3 {
-            assert_eq!(x[d].to_bits(), y[d].to_bits());
-        }
-    }
-    assert_eq!(finals[0].bar_lambda, finals[1].bar_lambda);
 }

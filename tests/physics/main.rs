@@ -1,19 +1,34 @@
 //! Physics and spec tests of the origami-fpm core; each asserts a number from physics or from
-//! the spec. Run optimized: `cargo test --release`.
+//! the spec. Run optimized: `cargo test --release -p origami-fpm --test physics`. The files are
+//! named by the behaviour they protect; their shared scene builders, observers and the
+//! independent penetration check are in `support/`.
 
-mod common;
-mod contact;
-mod crease_groups;
-mod curvature;
-mod determinism;
+mod support;
+
+// The pattern and its geometry.
 mod dihedral_gradient;
+mod pattern_geometry;
+
+// Dynamics without contact.
 mod energy_balance;
+mod simple_fold_analytic;
+mod thread_parity;
+
+// Contact.
+mod contact_events;
+mod contact_pairs;
+mod contact_rigid;
+mod contact_unfolding;
+
+// Scene features: crease groups, locks and supports; the FOLD format; the speed–accuracy knobs
+// and their extremes; scene validation.
 mod extremes;
-mod fig5_study;
-mod fold;
-mod intersection;
+mod fold_format;
 mod knobs;
-mod resch_geometry;
+mod locks_and_groups;
 mod scene_validation;
-mod simple_fold;
-mod symmetry;
+
+// The paper's results: shapes, symmetry, curvature, Fig. 5.
+mod curvature;
+mod d3_symmetry;
+mod paper_fig5;

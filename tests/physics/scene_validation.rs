@@ -1,6 +1,7 @@
 //! Bad scenes fail with an error that names the field.
 
-use origami_fpm::{Error, Model, Scene};
+use crate::support::simple_fold;
+use origami_fpm::{Error, Scene};
 use std::path::Path;
 
 fn parse(text: &str) -> Result<Scene, Error> {
@@ -40,7 +41,7 @@ fn bad_values_name_their_field() {
         "{BASE}[contact]\nmode = \"on\"\nmargin = 1e-4\nthickness = 6e-5\n"
     ))
     .unwrap();
-    let e = Model::build(&scene).unwrap_err().to_string();
+    let e = origami_fpm::compile(&scene).unwrap_err().to_string();
     assert!(e.contains("contact.thickness") && e.contains("contact.margin"), "{e}");
     let e = parse("[pattern]\nkind = \"resch\"\nloops = 0\nside = 0.03\n")
         .unwrap_err()
@@ -76,7 +77,7 @@ fn every_example_scene_builds() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-            let model = Model::build(&scene).unwrap();
+            let model = origami_fpm::compile(&scene).unwrap();
             assert!(model.creases() > 0);
             count += 1;
         }
@@ -86,9 +87,12 @@ fn every_example_scene_builds() {
 
 #[test]
 fn a_time_step_above_critical_is_refused_unless_allowed() {
-    let mut scene = crate::common::simple_fold(1.0, 104.05);
-    scene.solver.dt = 2e-4.into(); // critical step 1.6e-5 s
-    match Model::build(&scene) {
+    let mut scene = simple_fold(1.0, 104.05);
+    // The critical step is 1.6e-5 s. "1.569e-5" is it (the bar bound; 30 mm side, default
+    // material) as the error message writes it, to 4 digits; the next test asserts and prints
+    // the value itself.
+    scene.solver.dt = 2e-4.into();
+    match origami_fpm::compile(&scene) {
         Err(Error::InvalidField { field, reason, .. }) => {
             assert_eq!(field, "solver.dt");
             assert!(reason.contains("critical step 1.569e-5"), "{reason}");
@@ -99,11 +103,17 @@ fn a_time_step_above_critical_is_refused_unless_allowed() {
 
 #[test]
 fn an_allowed_unstable_time_step_stops_with_a_typed_error_and_a_finite_state() {
-    let mut scene = crate::common::simple_fold(1.0, 104.05);
+    let mut scene = simple_fold(1.0, 104.05);
     scene.solver.dt = 2e-4.into();
     scene.solver.allow_unstable_dt = true;
-    let model = Model::build(&scene).unwrap();
+    let model = origami_fpm::compile(&scene).unwrap();
     let crit = origami_fpm::integrator::critical_dt(&model).value;
+    // 1.569e-5 s: the simple fold's critical step (bar bound; 30 mm side, default material),
+    // printed here by `cargo test --release -p origami-fpm --test physics
+    // an_allowed_unstable_time_step -- --nocapture`. It follows from the geometry and the
+    // material alone (1.568929e-5 s to 7 digits); the tolerance of 1e-8 s is one unit in the
+    // last quoted digit.
+    eprintln!("simple fold: critical step {crit:.6e} s");
     assert!((crit - 1.569e-5).abs() < 1e-8, "critical dt {crit:e}");
     let mut state = origami_fpm::State::new(&model);
     let report = origami_fpm::run(&model, &mut state, &mut origami_fpm::NoObserver).unwrap();

@@ -15,11 +15,13 @@ mod progress;
 mod tradeoff;
 
 use clap::{Parser, Subcommand};
-use origami_fpm::contact::ContactMode;
 use origami_fpm::integrator::critical_dt;
-use origami_fpm::io::{scene::PatternKind, summary, svg, write_atomic};
-use origami_fpm::{Model, Scene, State, StopReason};
-use std::path::PathBuf;
+use origami_fpm::io::summary::{self, Summary};
+use origami_fpm::io::{fold, svg, write_atomic};
+use origami_fpm::model::ContactMode;
+use origami_fpm::scene::PatternKind;
+use origami_fpm::{compile, simulate, Model, Outputs, Request, Scene, StopReason};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -132,231 +134,199 @@ fn main() -> ExitCode {
     }
 }
 
+/// Runs one subcommand; an error is the one line `main` prints.
 fn execute(command: Command) -> Result<ExitCode, String> {
     match command {
         Command::Run {
             scene,
-            summary: summary_path,
-            state: state_path,
+            summary,
+            state,
             fold,
             obj,
             vtk,
             threads,
             quiet,
         } => {
-            let mut scene = Scene::load(&scene).map_err(|e| e.to_string())?;
-            if let Some(t) = threads {
-                scene.solver.threads = t;
-            }
-            let model = Model::build(&scene).map_err(|e| e.to_string())?;
-            for w in &model.warnings {
-                eprintln!("warning: {w}");
-            }
-            let mut state = State::new(&model);
-            let interrupted = Arc::new(AtomicBool::new(false));
-            let flag = interrupted.clone();
-            ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
-                .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
-            let mut bar = progress::Progress::new(model.opt.t_end, !quiet, interrupted);
-            let mut log = origami_fpm::io::mcap_log::McapLog::from_scene(&model, &scene).map_err(|e| e.to_string())?;
-            if let Some(log) = log.as_mut() {
-                log.start(&model, &state);
-            }
-            let report = match log.as_mut() {
-                Some(log) => origami_fpm::run(&model, &mut state, &mut origami_fpm::Both(&mut bar, log)),
-                None => origami_fpm::run(&model, &mut state, &mut bar),
-            }
-            .map_err(|e| e.to_string());
-            bar.finish();
-            if let Some(mut log) = log {
-                // The final state is the last frame, even if it falls between frame times.
-                if let Ok(r) = &report {
-                    log.log(&model, &state, &r.final_energy());
-                }
-                log.finish().map_err(|e| e.to_string())?;
-            }
-            let report = report?;
-            let json = summary::summary(&model, &state, &report);
-            if let Some(path) = summary_path {
-                let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
-                write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
-            }
-            if let Some(path) = state_path {
-                let text = serde_json::to_string(&summary::state_json(&model, &state)).map_err(|e| e.to_string())?;
-                write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
-            }
-            if let Some(path) = fold {
-                let end = origami_fpm::analysis::crease_angles(&model, &state);
-                let states = [
-                    ("start", &model.particle_initial[..], &model.crease_initial[..]),
-                    ("final", &state.position[..], &end[..]),
-                ];
-                let text = serde_json::to_string_pretty(&origami_fpm::io::fold::fold_json(&model, &states))
-                    .map_err(|e| e.to_string())?;
-                write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
-            }
-            if let Some(path) = obj {
-                write_atomic(&path, origami_fpm::io::mesh::obj(&model, &state.position).as_bytes())
-                    .map_err(|e| e.to_string())?;
-            }
-            if let Some(path) = vtk {
-                let title = format!("origami-fpm final state, t = {} s", state.time);
-                write_atomic(
-                    &path,
-                    origami_fpm::io::mesh::vtk(&model, &state.position, &title).as_bytes(),
-                )
-                .map_err(|e| e.to_string())?;
-            }
-            print_run(&json);
-            // An unstable run still wrote its last good sample; the one line says why.
-            let report = report.check().map_err(|e| e.to_string())?;
-            Ok(if report.stop_reason == StopReason::Interrupted {
-                ExitCode::from(130)
-            } else {
-                ExitCode::SUCCESS
-            })
+            let outputs = Outputs {
+                summary,
+                state,
+                fold,
+                obj,
+                vtk,
+            };
+            run_scene(&scene, outputs, threads, quiet)
         }
-        Command::Check { scene, json } => {
-            let scene = Scene::load(&scene).map_err(|e| e.to_string())?;
-            let model = Model::build(&scene).map_err(|e| e.to_string())?;
-            for w in &model.warnings {
-                eprintln!("warning: {w}");
-            }
-            if json {
-                let out = summary::check_json(&model);
-                say!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
-            } else {
-                let dt = critical_dt(&model);
-                let kind = match scene.pattern.kind {
-                    PatternKind::Resch => {
-                        format!("resch, {} loops", scene.pattern.loops.unwrap_or(1))
-                    }
-                    PatternKind::SimpleFold => "simple fold".to_string(),
-                    PatternKind::Fold => format!("FOLD file {}", scene.pattern.path.as_deref().unwrap_or("?")),
-                };
-                say!("scene ok: {kind}");
-                say!(
-                    "model: {} particles, {} bars, {} creases, {} panels, {} tucks",
-                    model.particles(),
-                    model.bars(),
-                    model.creases(),
-                    model.panels(),
-                    model.tucks()
-                );
-                say!(
-                    "dt = {:.3e} s; critical dt = {:.3e} s (bars {:.3e}, creases {:.3e}, damping {:.3e}){}",
-                    model.opt.dt,
-                    dt.value,
-                    dt.bars,
-                    dt.creases,
-                    dt.damping,
-                    if model.opt.dt > dt.value {
-                        "  WARNING: dt is above the critical step (allow_unstable_dt)"
-                    } else {
-                        ""
-                    }
-                );
-                say!(
-                    "bars: {}; mass scaling: {:.4e}; steps to t_end: {:.3e}",
-                    model.opt.bars.name(),
-                    model.opt.mass_scaling,
-                    model.opt.t_end / model.opt.dt
-                );
-                say!("stored spring energy = {:.6e} J", model.stored_energy());
-            }
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Check { scene, json } => check_scene(&scene, json),
         Command::Tradeoff { loops, out, quiet } => {
             tradeoff::study(&loops, &out, quiet)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Pattern {
-            kind:
-                PatternCommand::Resch {
-                    loops,
-                    side,
-                    svg: out,
-                    fold,
-                },
-        } => {
-            let mut scene = Scene::default();
-            scene.pattern.loops = Some(loops);
-            scene.pattern.side = side;
-            // (Only the crease pattern is drawn: no contact topology to build.)
-            scene.contact.mode = ContactMode::Off;
-            let model = Model::build(&scene).map_err(|e| e.to_string())?;
-            if out.is_none() && fold.is_none() {
-                return Err("pattern resch: give --svg OUT.svg and/or --fold OUT.fold".into());
-            }
-            if let Some(out) = &out {
-                write_atomic(out, svg::crease_pattern_svg(&model).as_bytes()).map_err(|e| e.to_string())?;
-                say!(
-                    "wrote {} ({} tucks, {} creases)",
-                    out.display(),
-                    model.tucks(),
-                    model.creases()
-                );
-            }
-            if let Some(path) = &fold {
-                let states = [("fully folded", &model.particle_initial[..], &model.crease_initial[..])];
-                let text = serde_json::to_string_pretty(&origami_fpm::io::fold::fold_json(&model, &states))
-                    .map_err(|e| e.to_string())?;
-                write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())?;
-                say!("wrote {} (FOLD 1.2)", path.display());
-            }
-            Ok(ExitCode::SUCCESS)
-        }
+            kind: PatternCommand::Resch { loops, side, svg, fold },
+        } => resch_pattern(loops, side, svg.as_deref(), fold.as_deref()),
     }
 }
 
+/// The scene at `path` compiled, its warnings printed.
+fn load(path: &Path, threads: Option<usize>) -> Result<(Scene, Model), String> {
+    let mut scene = Scene::load(path).map_err(|e| e.to_string())?;
+    if let Some(t) = threads {
+        scene.solver.threads = t;
+    }
+    let model = compile(&scene).map_err(|e| e.to_string())?;
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok((scene, model))
+}
+
+/// `origami-fpm run`: the scene through the one run path, a progress bar, Ctrl-C as a clean
+/// stop (exit 130), the short summary on stdout.
+fn run_scene(path: &Path, outputs: Outputs, threads: Option<usize>, quiet: bool) -> Result<ExitCode, String> {
+    let (scene, model) = load(path, threads)?;
+    let interrupted = Arc::new(AtomicBool::new(false));
+    let flag = interrupted.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
+        .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    let mut bar = progress::Progress::new(model.opt.t_end, !quiet);
+    let mut draw = |sample: &_| bar.draw(sample);
+    let request = Request {
+        outputs,
+        progress: Some(&mut draw),
+        interrupt: Some(&interrupted),
+        ..Request::default()
+    };
+    let sim = simulate(&scene, &model, request);
+    bar.finish();
+    let sim = sim.map_err(|e| e.to_string())?;
+    print_run(&sim.summary);
+    // An unstable run still wrote its last good sample; the one line says why.
+    let sim = sim.check().map_err(|e| e.to_string())?;
+    Ok(if sim.report.stop_reason == StopReason::Interrupted {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// `origami-fpm check`: model sizes and the critical time step, as text or JSON.
+fn check_scene(path: &Path, json: bool) -> Result<ExitCode, String> {
+    let (scene, model) = load(path, None)?;
+    if json {
+        let out = summary::check(&model);
+        say!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let dt = critical_dt(&model);
+    let kind = match scene.pattern.kind {
+        PatternKind::Resch => format!("resch, {} loops", scene.pattern.loops.unwrap_or(1)),
+        PatternKind::SimpleFold => "simple fold".to_string(),
+        PatternKind::Fold => format!("FOLD file {}", scene.pattern.path.as_deref().unwrap_or("?")),
+    };
+    say!("scene ok: {kind}");
+    say!(
+        "model: {} particles, {} bars, {} creases, {} panels, {} tucks",
+        model.particles(),
+        model.bars(),
+        model.creases(),
+        model.panels(),
+        model.tucks()
+    );
+    say!(
+        "dt = {:.3e} s; critical dt = {:.3e} s (bars {:.3e}, creases {:.3e}, damping {:.3e}){}",
+        model.opt.dt,
+        dt.value,
+        dt.bars,
+        dt.creases,
+        dt.damping,
+        if model.opt.dt > dt.value {
+            "  WARNING: dt is above the critical step (allow_unstable_dt)"
+        } else {
+            ""
+        }
+    );
+    say!(
+        "bars: {}; mass scaling: {:.4e}; steps to t_end: {:.3e}",
+        model.opt.bars.name(),
+        model.opt.mass_scaling,
+        model.opt.t_end / model.opt.dt
+    );
+    say!("stored spring energy = {:.6e} J", model.stored_energy());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `origami-fpm pattern resch`: the crease pattern as SVG and/or FOLD.
+fn resch_pattern(loops: u32, side: f64, svg_out: Option<&Path>, fold_out: Option<&Path>) -> Result<ExitCode, String> {
+    let mut scene = Scene::default();
+    scene.pattern.loops = Some(loops);
+    scene.pattern.side = side;
+    // (Only the crease pattern is drawn: no contact topology to build.)
+    scene.contact.mode = ContactMode::Off;
+    let model = compile(&scene).map_err(|e| e.to_string())?;
+    if svg_out.is_none() && fold_out.is_none() {
+        return Err("pattern resch: give --svg OUT.svg and/or --fold OUT.fold".into());
+    }
+    if let Some(out) = svg_out {
+        write_atomic(out, svg::crease_pattern_svg(&model).as_bytes()).map_err(|e| e.to_string())?;
+        say!(
+            "wrote {} ({} tucks, {} creases)",
+            out.display(),
+            model.tucks(),
+            model.creases()
+        );
+    }
+    if let Some(path) = fold_out {
+        let states = [("fully folded", &model.particle_initial[..], &model.crease_initial[..])];
+        let text = serde_json::to_string_pretty(&fold::fold_json(&model, &states)).map_err(|e| e.to_string())?;
+        write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())?;
+        say!("wrote {} (FOLD 1.2)", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// The short human summary of a run.
-fn print_run(json: &serde_json::Value) {
-    let s = &json["solver"];
-    let e = &json["energy"];
+fn print_run(s: &Summary) {
+    let (v, e, c) = (&s.solver, &s.energy, &s.contact);
     say!(
         "stopped: {} after {} steps, t = {:.4} s simulated, {:.2} s wall, {} thread(s)",
-        s["stop_reason"].as_str().unwrap_or("?"),
-        s["steps"],
-        s["sim_time"].as_f64().unwrap_or(0.0),
-        s["wall_time_s"].as_f64().unwrap_or(0.0),
-        s["threads"]
+        v.stop_reason,
+        v.steps,
+        v.sim_time,
+        v.wall_time_s,
+        v.threads
     );
     say!(
         "energy [J]: stored {:.4e}, released {:.4e}, remaining {:.4e}, kinetic {:.3e}, damping {:.4e}; balance error {:.3e}",
-        e["stored"].as_f64().unwrap_or(0.0),
-        e["released"].as_f64().unwrap_or(0.0),
-        e["remaining"].as_f64().unwrap_or(0.0),
-        e["kinetic"].as_f64().unwrap_or(0.0),
-        e["damping"].as_f64().unwrap_or(0.0),
-        e["balance_error"].as_f64().unwrap_or(0.0)
+        e.stored,
+        e.released,
+        e.remaining,
+        e.kinetic,
+        e.damping,
+        e.balance_error
     );
-    let c = &json["contact"];
+    let layers = serde_json::to_string(&c.layers).unwrap_or_default();
+    let mode = serde_json::to_value(c.mode).ok();
     say!(
         "contact: mode {}, layers {}, {} events, {} passes, {} steps in impact zones, {} unresolved, max penetration {:.3e} m",
-        c["mode"].as_str().unwrap_or("?"),
-        c["layers"],
-        c["events"],
-        c["passes"],
-        c["zone_steps"],
-        c["unresolved_steps"],
-        c["max_penetration"].as_f64().unwrap_or(0.0)
+        mode.as_ref().and_then(|m| m.as_str()).unwrap_or("?"),
+        layers,
+        c.events,
+        c.passes,
+        c.zone_steps,
+        c.unresolved_steps,
+        c.max_penetration
     );
-    let sym = &json["symmetry"];
-    if !sym.is_null() {
+    if let Some(sym) = &s.symmetry {
         say!(
             "symmetry: final crease angles within {:.2e} rad of the 120° rotation, {:.2e} rad of the mirror",
-            sym["rotation_rad"].as_f64().unwrap_or(f64::NAN),
-            sym["mirror_rad"].as_f64().unwrap_or(f64::NAN)
+            sym.rotation_rad,
+            sym.mirror_rad
         );
     }
-    let creases = json["creases"].as_array().cloned().unwrap_or_default();
-    let mut by_kind: std::collections::BTreeMap<String, (f64, f64)> = Default::default();
-    for c in &creases {
-        let d = c["dihedral_deg"].as_f64().unwrap_or(f64::NAN);
-        let entry = by_kind
-            .entry(c["kind"].as_str().unwrap_or("?").to_string())
-            .or_insert((f64::MAX, f64::MIN));
-        *entry = (entry.0.min(d), entry.1.max(d));
+    let mut by_kind: std::collections::BTreeMap<&str, (f64, f64)> = Default::default();
+    for c in &s.creases {
+        let entry = by_kind.entry(c.kind).or_insert((f64::MAX, f64::MIN));
+        *entry = (entry.0.min(c.dihedral_deg), entry.1.max(c.dihedral_deg));
     }
     for (kind, (lo, hi)) in by_kind {
         say!("final dihedral of {kind} creases: {lo:.3}° .. {hi:.3}°");

@@ -5,10 +5,10 @@
 //! against the wall time.
 
 use crate::plot::{self, Point};
-use origami_fpm::contact::ContactMode;
-use origami_fpm::io::scene::{BarMode, OrAuto, PatternKind, PatternSpec, Scene};
 use origami_fpm::io::write_atomic;
+use origami_fpm::model::ContactMode;
 use origami_fpm::pattern::CreaseKind;
+use origami_fpm::scene::{BarMode, OrAuto, PatternKind, PatternSpec, Scene};
 use origami_fpm::{analysis, run, Model, NoObserver, State};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -137,7 +137,7 @@ pub fn study(loops: &[u32], out: &Path, quiet: bool) -> Result<(), String> {
     for &n in loops {
         let mut reference: Option<Vec<f64>> = None;
         for case in cases(n) {
-            let model = Model::build(&case.scene).map_err(|e| format!("{}: {e}", case.setting))?;
+            let model = origami_fpm::compile(&case.scene).map_err(|e| format!("{}: {e}", case.setting))?;
             let mut state = State::new(&model);
             let report = run(&model, &mut state, &mut NoObserver).map_err(|e| e.to_string())?;
             let angles = y_angles(&model, &state);

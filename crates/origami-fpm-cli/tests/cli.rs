@@ -104,7 +104,7 @@ fn resch_summary_names_tucks_and_rings() {
         assert_eq!(c["tuck"], 0);
         assert_eq!(c["ring"], 0);
     }
-    // Paper's regime, θN = 90°, k = 0.02: α1 = 84.79° (tests/physics/fig5_study.rs).
+    // Paper's regime, θN = 90°, k = 0.02: α1 = 84.79° (tests/physics/paper_fig5.rs).
     for d in y {
         assert!((d - 84.786).abs() < 0.01, "Y dihedral {d}");
     }

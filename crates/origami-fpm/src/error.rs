@@ -18,6 +18,8 @@ pub enum Error {
     SceneSyntax {
         /// The scene file.
         path: PathBuf,
+        /// Dotted name of the offending key (e.g. `solver.dt`), where the parser points at one.
+        field: Option<String>,
         /// Parser message, with the line and the offending key.
         message: String,
     },
@@ -35,30 +37,46 @@ pub enum Error {
     #[error("pattern: {0}")]
     InvalidPattern(String),
     /// The run was stopped before its numbers went non-finite or unphysical.
-    #[error("unstable at step {step} (t = {time:.6e} s), {element}: {what}{}", remedy(.what, *.suggested_dt))]
-    Unstable {
-        /// Step at which the instability was detected.
-        step: u64,
-        /// Simulated time of that step, s.
-        time: f64,
-        /// The worst element, e.g. `bar 17`.
-        element: String,
-        /// What was detected.
-        what: String,
-        /// A time step that should be stable, s.
-        suggested_dt: f64,
-    },
+    #[error("{0}")]
+    Unstable(Instability),
     /// The solver's thread pool could not be built.
     #[error("solver.threads: could not start a thread pool: {0}")]
     ThreadPool(String),
+}
+
+/// What made the solver stop a run (NaN/Inf, energy growth, bar strain, rigid bars that do not
+/// converge), where, and a time step that should work (fields in alphabetical order: the
+/// summary's JSON keys come out sorted).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, thiserror::Error)]
+#[error("unstable at step {step} (t = {time:.6e} s), {element}: {what}{}", remedy(.what, *.suggested_dt))]
+pub struct Instability {
+    /// The worst element, e.g. `bar 17` or `particle 3`.
+    pub element: String,
+    /// Step at which it was detected.
+    pub step: u64,
+    /// A time step that should be stable: min(dt_safety × critical step, Δt/2), s.
+    pub suggested_dt: f64,
+    /// Simulated time of that step, s.
+    pub time: f64,
+    /// What was detected, with the numbers.
+    pub what: String,
 }
 
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
+    /// The dotted scene field the error names, if it names one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::InvalidField { field, .. } => Some(field),
+            Error::SceneSyntax { field, .. } => field.as_deref(),
+            _ => None,
+        }
+    }
+
     /// An [`Error::InvalidField`] from displayable parts.
-    pub fn field(field: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+    pub fn invalid(field: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
         Error::InvalidField {
             field: field.to_string(),
             value: value.to_string(),

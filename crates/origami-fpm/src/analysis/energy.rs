@@ -7,7 +7,7 @@
 //! (the opening of the folded Resch state strains the bars very slightly). Neutral-angle ramps
 //! do work on the springs, W_act = Σ ∫ ∂U/∂θN dθN, which joins the released energy.
 
-use crate::forces::Workspace;
+use crate::forces::Forces;
 use crate::model::Model;
 use crate::state::State;
 use serde::Serialize;
@@ -37,11 +37,11 @@ pub struct EnergySample {
 
 impl EnergySample {
     /// Takes the energies of the configuration the last step started from (t_{n−1}): the
-    /// potentials the last force evaluation left in `ws`, the velocity `state.velocity` that
-    /// step defined, and the damping work accumulated to that time.
-    pub fn take(model: &Model, state: &State, ws: &Workspace, stored: f64) -> EnergySample {
-        let remaining: f64 = ws.crease_energy.iter().sum();
-        let strain: f64 = ws.bar_energy.iter().sum();
+    /// potentials the last force evaluation left in `forces`, the velocity `state.velocity`
+    /// that step defined, and the damping work accumulated to that time.
+    pub fn take(model: &Model, state: &State, forces: &Forces, stored: f64) -> EnergySample {
+        let remaining: f64 = forces.crease_energy.iter().sum();
+        let strain: f64 = forces.bar_energy.iter().sum();
         let kinetic: f64 = 0.5
             * state
                 .velocity

@@ -4,7 +4,7 @@ pub mod curvature;
 pub mod energy;
 pub mod symmetry;
 
-use crate::forces::dihedral::{dihedral, unwrap_near};
+use crate::geometry::{dihedral, unwrap_near};
 use crate::model::Model;
 use crate::state::State;
 use nalgebra::Vector3;

@@ -27,7 +27,7 @@ pub fn symmetry_deviations(model: &Model, theta: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::scene::Scene;
+    use crate::scene::Scene;
 
     /// A field constant on the rotation's orbits, with different values on an orbit and its
     /// mirror image, keeps the rotation exactly and breaks the mirror by the difference.
@@ -35,7 +35,7 @@ mod tests {
     fn a_chiral_field_keeps_the_rotation_and_breaks_the_mirror() {
         let mut scene = Scene::default();
         scene.pattern.loops = Some(2);
-        let model = Model::build(&scene).unwrap();
+        let model = crate::compile(&scene).unwrap();
         let [rotation, mirror] = [&model.crease_symmetries[0], &model.crease_symmetries[1]];
         // θ_c: the smallest crease id on c's rotation orbit, in mrad.
         let n = model.creases();

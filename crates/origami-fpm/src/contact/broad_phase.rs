@@ -8,13 +8,13 @@
 //! each step and, by the contact solver, after each pass's corrections), so for most steps the
 //! broad phase costs one pass over the particles. The trees are only used at those moments,
 //! so they are not refitted every step: a list build refits the last build's trees to the new
-//! boxes, and every `TREE_BUILDS_PER_FRESH`-th builds them from scratch (a refitted tree finds
+//! boxes, and every `TREE_BUILDS_PER_FRESH`-th builds them afresh (a refitted tree finds
 //! the same overlapping boxes, so the list is the same either way; only the time differs).
 
 use super::narrow_phase::{closest_point, segment_closest};
-use super::separation;
-use super::ContactModel;
-use crate::model::Model;
+use super::pairs::separation;
+use crate::model::{ContactModel, Model};
+use crate::parallel::ITEMS_PER_TASK;
 use nalgebra::{Point3, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
@@ -24,18 +24,18 @@ use rayon::prelude::*;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Candidate {
     /// The vertex (particle).
-    pub vertex: u32,
+    pub(crate) vertex: u32,
     /// The panel.
-    pub panel: u32,
+    pub(crate) panel: u32,
     /// Distance from the vertex to the panel when the list was built, m.
-    pub distance: f64,
+    pub(crate) distance: f64,
     /// Distance bounds carried between steps ([`Bound`]).
-    pub bound: Bound,
+    pub(crate) bound: Bound,
 }
 
 impl Candidate {
     /// Its particles: the vertex, then the panel's corners.
-    pub fn particles(&self, model: &Model) -> [u32; 4] {
+    pub(crate) fn particles(&self, model: &Model) -> [u32; 4] {
         let [a, b, c] = model.panel_nodes[self.panel as usize];
         [self.vertex, a, b, c]
     }
@@ -45,16 +45,16 @@ impl Candidate {
 /// the distance changes by at most the sum of the particles' travels since, so a pair far
 /// enough apart is skipped without computing its distance, step after step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Bound {
+pub(crate) struct Bound {
     /// Lower bound on the distance, m.
-    pub distance: f64,
+    pub(crate) distance: f64,
     /// Sum of the pair's particles' `CandidateList::travel` when it held, m.
-    pub travel: f64,
+    pub(crate) travel: f64,
 }
 
 impl Bound {
     /// The lower bound it gives now, when the pair's particles' travels sum to `travel`, m.
-    pub fn now(&self, travel: f64) -> f64 {
+    pub(crate) fn now(&self, travel: f64) -> f64 {
         self.distance - (travel - self.travel)
     }
 }
@@ -63,16 +63,16 @@ impl Bound {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EdgeCandidate {
     /// The two edges (bar ids).
-    pub edges: [u32; 2],
+    pub(crate) edges: [u32; 2],
     /// Distance between the segments when the list was built, m.
-    pub distance: f64,
+    pub(crate) distance: f64,
     /// Distance bounds carried between steps ([`Bound`]).
-    pub bound: Bound,
+    pub(crate) bound: Bound,
 }
 
 impl EdgeCandidate {
     /// Its particles: the first edge's ends, then the second's.
-    pub fn particles(&self, model: &Model) -> [u32; 4] {
+    pub(crate) fn particles(&self, model: &Model) -> [u32; 4] {
         let [p, q] = self.edges.map(|e| model.bar_nodes[e as usize]);
         [p[0], p[1], q[0], q[1]]
     }
@@ -86,16 +86,16 @@ pub struct CandidateList {
     /// Edge–edge pairs closer than the margin at the last build, sorted by distance.
     pub edge_candidates: Vec<EdgeCandidate>,
     /// (particles) positions at the last build, m.
-    pub anchor: Vec<Vector3<f64>>,
+    pub(crate) anchor: Vec<Vector3<f64>>,
     /// (particles) farthest a particle has been from its build position over this step (start,
     /// prediction, corrections), m: a pair farther apart at the build than the sum of its
     /// particles' reaches plus the thickness cannot come within it.
-    pub reach: Vec<f64>,
+    pub(crate) reach: Vec<f64>,
     /// Number of builds so far.
-    pub builds: u64,
+    pub(crate) builds: u64,
     /// (particles) path length travelled, summed over the steps (start to end of each), m:
     /// it bounds how far a particle can have come toward any feature since a pair's bound.
-    pub travel: Vec<f64>,
+    pub(crate) travel: Vec<f64>,
     /// (2 tiers × particles) travel at which one of a particle's pairs of that tier (near, far:
     /// `CandidateList::is_far`) may come within the thickness: at most `travel` (when the pair's
     /// bound was taken) + (bound − thickness)/2 over its pairs that are not resting
@@ -106,15 +106,15 @@ pub struct CandidateList {
     /// tier whose trigger a particle reached. The tiers keep a particle resting on one feature
     /// (its near trigger reached every step) from revisiting all its other, farther pairs every
     /// step.
-    pub trigger: [Vec<f64>; 2],
+    pub(crate) trigger: [Vec<f64>; 2],
     /// (particles) `travel` plus the step's predicted motion, m, as the triggers were checked
     /// against it at the start of the step's first pass.
-    pub now: Vec<f64>,
+    pub(crate) now: Vec<f64>,
     /// (2 layers × ⌈candidates/64⌉) a bit per candidate, vertex–panel then edge–edge: whether
     /// it is in the far tier (its trigger share at least `far_share`: it lowers its particles'
     /// far triggers, and is visited only when one of them reaches its far trigger). A bit array
     /// stays in cache for `ContactWorkspace::fire`, where the candidates do not.
-    pub far: [Vec<u64>; 2],
+    pub(crate) far: [Vec<u64>; 2],
     /// (2 layers) the pairs *resting* on a separating plane, with its unit normal (from the
     /// panel to the vertex, from the first edge to the second, as in `separation`): pairs found
     /// clear by that plane when they were within a near-tier share of h. Every first pass tests
@@ -124,33 +124,30 @@ pub struct CandidateList {
     /// its plane is checked in full and leaves the set.
     pub resting: [Vec<(u32, Vector3<f64>)>; 2],
     /// (2 layers × ⌈candidates/64⌉) a bit per candidate: whether it is in `resting`.
-    pub resting_bits: [Vec<u64>; 2],
+    pub(crate) resting_bits: [Vec<u64>; 2],
     /// Trigger share (m) from which a pair is in the far tier: `FAR_SHARE` of the margin.
-    pub far_share: f64,
+    pub(crate) far_share: f64,
     /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
-    pub vf_start: Vec<u32>,
+    pub(crate) vf_start: Vec<u32>,
     /// Vertex–panel candidate ids by particle (vertex and panel corners).
-    pub vf_of: Vec<u32>,
+    pub(crate) vf_of: Vec<u32>,
     /// (particles + 1) CSR offsets into `ee_of`.
-    pub ee_start: Vec<u32>,
+    pub(crate) ee_start: Vec<u32>,
     /// Edge–edge candidate ids by particle (the four ends).
-    pub ee_of: Vec<u32>,
+    pub(crate) ee_of: Vec<u32>,
     /// The panels' and the edges' trees of the last build (leaf i: panel or bar i), refitted
     /// to the next build's boxes instead of built again ([`TREE_BUILDS_PER_FRESH`]).
     pub(super) trees: [Bvh; 2],
     /// Whether its per-particle passes run on the rayon pool (more than one thread, a large
     /// model): a serial pass between the force loops costs its own time and, on two threads,
     /// about as much again in the idle worker's wake-up.
-    pub parallel: bool,
+    pub(crate) parallel: bool,
 }
 
-/// Fewest items (particles, creases) a task of contact's parallel per-item passes takes.
-pub const ITEMS_PER_TASK: usize = 256;
-
-/// List builds per tree built from scratch: the others refit the last trees to the new boxes
+/// List builds per tree built afresh: the others refit the last trees to the new boxes
 /// (O(n), where a build sorts), which finds the same overlapping boxes, and so the same list,
 /// from a tree whose boxes overlap more as the pattern moves away from where it was built.
-pub const TREE_BUILDS_PER_FRESH: u64 = 8;
+const TREE_BUILDS_PER_FRESH: u64 = 8;
 
 /// `tree` fitted to `boxes` (leaf i: box i): built afresh if `fresh` or if its leaves differ,
 /// else refitted.
@@ -182,7 +179,7 @@ pub(super) fn set_bit(words: &mut [u64], k: usize, on: bool) {
 }
 
 /// Fraction of the margin from which a pair's trigger share puts it in the far tier.
-pub const FAR_SHARE: f64 = 1.0 / 128.0;
+const FAR_SHARE: f64 = 1.0 / 128.0;
 
 /// The smallest box holding `points`: (lower, upper) corners, m.
 fn span(points: impl Iterator<Item = Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
@@ -222,7 +219,13 @@ impl CandidateList {
     /// Rebuilds the list if needed for the step x0 → x1 (when a particle may have moved by
     /// `limit` = (margin − thickness)/2 since the build) and updates the reaches. True if it
     /// rebuilt.
-    pub fn maintain(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) -> bool {
+    pub(crate) fn maintain(
+        &mut self,
+        model: &Model,
+        cm: &ContactModel,
+        x0: &[Vector3<f64>],
+        x1: &[Vector3<f64>],
+    ) -> bool {
         let moved = if self.anchor.is_empty() {
             f64::INFINITY
         } else {
@@ -236,7 +239,7 @@ impl CandidateList {
     }
 
     /// Rebuilds the list for the step x0 → x1 and updates the reaches.
-    pub fn rebuild(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+    pub(crate) fn rebuild(&mut self, model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         self.build(model, cm, x0, x1);
         self.update_reach(x0, x1);
     }
@@ -244,14 +247,14 @@ impl CandidateList {
     /// How far a particle may move from its build position (or, in the step of a build, from
     /// the end of the step it was built for) before pairs left out of the list could meet, m:
     /// (margin − thickness)/2.
-    pub fn limit(cm: &ContactModel) -> f64 {
+    pub(crate) fn limit(cm: &ContactModel) -> f64 {
         0.5 * (cm.margin - cm.thickness)
     }
 
     /// Candidate k of a layer (vertex–panel, or edge–edge with `edges`): its distance at the
     /// build (m), its bound, and its particles (the vertex then the panel's corners, or the two
     /// edges' ends).
-    pub fn pair(&self, model: &Model, edges: bool, k: usize) -> (f64, Bound, [usize; 4]) {
+    pub(crate) fn pair(&self, model: &Model, edges: bool, k: usize) -> (f64, Bound, [usize; 4]) {
         let (distance, bound, ps) = if edges {
             let cand = &self.edge_candidates[k];
             (cand.distance, cand.bound, cand.particles(model))
@@ -262,7 +265,7 @@ impl CandidateList {
         (distance, bound, ps.map(|p| p as usize))
     }
 
-    /// Whether candidate k of a layer (as in [`CandidateList::pair`]) is in the far tier
+    /// Whether candidate k of a layer (as in `CandidateList::pair`) is in the far tier
     /// (`far`).
     pub fn is_far(&self, edges: bool, k: u32) -> bool {
         bit(&self.far[edges as usize], k as usize)
@@ -270,12 +273,12 @@ impl CandidateList {
 
     /// Whether candidate k of a layer (as in [`CandidateList::pair`]) is resting on its plane
     /// (`resting`).
-    pub fn is_resting(&self, edges: bool, k: u32) -> bool {
+    pub(crate) fn is_resting(&self, edges: bool, k: u32) -> bool {
         bit(&self.resting_bits[edges as usize], k as usize)
     }
 
     /// Puts candidate k of a layer to rest on the plane of unit normal `n` (`resting`).
-    pub fn rest(&mut self, edges: bool, k: u32, n: Vector3<f64>) {
+    pub(crate) fn rest(&mut self, edges: bool, k: u32, n: Vector3<f64>) {
         self.resting[edges as usize].push((k, n));
         set_bit(&mut self.resting_bits[edges as usize], k as usize, true);
     }
@@ -283,7 +286,7 @@ impl CandidateList {
     /// The resting pairs of a layer that the plane no longer holds over the step x0 → x1 (the
     /// least separation along it below `near`), taken out of `resting` into `woken` (sorted);
     /// `clear(k, c)` gets each one it holds with its clearance c = separation − near (m).
-    pub fn wake(
+    pub(crate) fn wake(
         &mut self,
         model: &Model,
         edges: bool,
@@ -317,14 +320,14 @@ impl CandidateList {
     }
 
     /// Sums the travel of `particles`, m.
-    pub fn travel_of(&self, particles: [usize; 4]) -> f64 {
+    pub(crate) fn travel_of(&self, particles: [usize; 4]) -> f64 {
         particles.iter().map(|&p| self.travel[p]).sum()
     }
 
     /// Records `distance` (m) as the lower bound at the start of this step of candidate k of a
     /// layer (as in [`CandidateList::pair`]), of particles `particles`, puts it in its tier,
     /// and lowers its particles' triggers of that tier to match.
-    pub fn refer(&mut self, (edges, k): (bool, usize), particles: [usize; 4], distance: f64, thickness: f64) {
+    pub(crate) fn refer(&mut self, (edges, k): (bool, usize), particles: [usize; 4], distance: f64, thickness: f64) {
         // (A NaN distance, of a degenerate feature, fires its particles every step.)
         let share = if distance.is_nan() {
             f64::NEG_INFINITY
@@ -353,7 +356,7 @@ impl CandidateList {
     /// particle's `now` stays below its trigger. (Each particle's motion since the pair's bound
     /// is then below its share by that margin, so the features stay that much farther apart
     /// than the thickness; negative if a particle reached its trigger.)
-    pub fn slack(&self, particles: [usize; 4], far: bool) -> f64 {
+    pub(crate) fn slack(&self, particles: [usize; 4], far: bool) -> f64 {
         let trigger = &self.trigger[far as usize];
         let least = particles
             .iter()
@@ -364,7 +367,7 @@ impl CandidateList {
 
     /// Adds the travel of the particles moved from x0 to x1 since (supports, ties, the rigid-bar
     /// projection, a caller), m: a plain scan, as most did not move.
-    pub fn add_moved_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+    pub(crate) fn add_moved_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         for ((t, a), b) in self.travel.iter_mut().zip(x0).zip(x1) {
             if a != b {
                 *t += (b - a).norm();
@@ -373,7 +376,7 @@ impl CandidateList {
     }
 
     /// Adds each particle's travel from x0 to x1, m.
-    pub fn add_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
+    pub(crate) fn add_travel(&mut self, x0: &[Vector3<f64>], x1: &[Vector3<f64>]) {
         let add = |(p, t): (usize, &mut f64)| *t += (x1[p] - x0[p]).norm();
         if self.parallel {
             let travel = self.travel.par_iter_mut().with_min_len(ITEMS_PER_TASK);
@@ -424,7 +427,7 @@ impl CandidateList {
     /// Updates the reach of particle p after a contact correction moved it to `x`. The reach
     /// never shrinks within a step, so a pair the reach test let through once in a step is let
     /// through in every later pass (and its distance bound stays current).
-    pub fn moved(&mut self, p: usize, x: &Vector3<f64>) {
+    pub(crate) fn moved(&mut self, p: usize, x: &Vector3<f64>) {
         self.reach[p] = self.reach[p].max((x - self.anchor[p]).norm());
     }
 

@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Vector3};
 
 /// The zones of one step: a union–find over the particles.
 #[derive(Clone, Debug, Default)]
-pub struct Zones {
+pub(crate) struct Zones {
     /// (particles) union–find parent; a particle in no zone is its own root.
     parent: Vec<u32>,
     /// Particles in some zone, in first-merge order.
@@ -29,7 +29,7 @@ pub struct Zones {
 
 impl Zones {
     /// No zones over `particles` particles.
-    pub fn new(particles: usize) -> Zones {
+    pub(crate) fn new(particles: usize) -> Zones {
         Zones {
             parent: (0..particles as u32).collect(),
             is_member: vec![false; particles],
@@ -38,13 +38,8 @@ impl Zones {
         }
     }
 
-    /// Whether no particle is in a zone.
-    pub fn is_empty(&self) -> bool {
-        self.members.is_empty()
-    }
-
     /// Dissolves every zone (at the end of a step).
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         for &p in &self.members {
             self.parent[p as usize] = p;
             self.is_member[p as usize] = false;
@@ -63,7 +58,7 @@ impl Zones {
     }
 
     /// Whether all of `particles` are in one zone.
-    pub fn together(&mut self, particles: &[u32]) -> bool {
+    pub(crate) fn together(&mut self, particles: &[u32]) -> bool {
         let Some((&first, rest)) = particles.split_first() else {
             return true;
         };
@@ -76,7 +71,7 @@ impl Zones {
 
     /// Puts `particles` (the particles of one event) in one zone. The root is the smallest
     /// particle index, so the zones do not depend on the order of the merges.
-    pub fn merge(&mut self, particles: &[u32]) {
+    pub(crate) fn merge(&mut self, particles: &[u32]) {
         for &p in particles {
             if !self.is_member[p as usize] {
                 self.is_member[p as usize] = true;
@@ -101,7 +96,7 @@ impl Zones {
     /// positions `x0` (m) with the momentum of its particles' motions to their predicted
     /// positions `x1` (m), with masses `mass` (kg); calls `place(particle, new x1)`, in
     /// ascending particle order per zone. Returns the number of zones moved.
-    pub fn move_rigidly(
+    pub(crate) fn move_rigidly(
         &mut self,
         mass: &[f64],
         x0: &[Vector3<f64>],

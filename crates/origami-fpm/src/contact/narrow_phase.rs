@@ -7,11 +7,11 @@ use nalgebra::Vector3;
 
 /// Start and end positions of one vertex and one triangle over a step, m.
 #[derive(Clone, Copy, Debug)]
-pub struct Sweep {
+pub(crate) struct Sweep {
     /// Vertex at t = 0 and t = 1.
-    pub p: [Vector3<f64>; 2],
+    pub(crate) p: [Vector3<f64>; 2],
     /// Triangle corners (a, b, c) at t = 0 and t = 1.
-    pub tri: [[Vector3<f64>; 2]; 3],
+    pub(crate) tri: [[Vector3<f64>; 2]; 3],
 }
 
 impl Sweep {
@@ -25,7 +25,7 @@ impl Sweep {
 
     /// Barycentric weights of the triangle's point closest to the vertex at time t, and their
     /// distance, m.
-    pub fn closest_at(&self, t: f64) -> ([f64; 3], f64) {
+    pub(crate) fn closest_at(&self, t: f64) -> ([f64; 3], f64) {
         let (p, [a, b, c]) = self.at(t);
         let (w, q) = closest_point(&p, &a, &b, &c);
         (w, (p - q).norm())
@@ -77,7 +77,7 @@ pub fn closest_point(
 
 /// Two features moving linearly over a step (a vertex and a triangle, or two edges), as the
 /// detection sees them.
-pub trait Swept {
+pub(crate) trait Swept {
     /// Where on the features their closest points lie: barycentric weights on the triangle, or
     /// the parameters (s, u) along the two edges.
     type At: Copy;
@@ -98,16 +98,16 @@ pub trait Swept {
 /// f(t) = n(t)·r(t) (cubic; zero when the features are coplanar, its sign says on which side
 /// they are) of two features moving linearly over a step, as power coefficients.
 #[derive(Clone, Copy, Debug)]
-pub struct Cubic {
+pub(crate) struct Cubic {
     /// n₀, n₁, n₂ with n(t) = n₀ + n₁·t + n₂·t², m².
-    pub n: [Vector3<f64>; 3],
+    pub(crate) n: [Vector3<f64>; 3],
     /// f₀ … f₃ with f(t) = Σ fᵢ·tⁱ, m³.
-    pub f: [f64; 4],
+    pub(crate) f: [f64; 4],
 }
 
 impl Cubic {
     /// From e1, e2 and r, each as (value at t = 0, change over the step) ([`Swept::frame`]).
-    pub fn new([e1, e2, r]: [[Vector3<f64>; 2]; 3]) -> Cubic {
+    pub(crate) fn new([e1, e2, r]: [[Vector3<f64>; 2]; 3]) -> Cubic {
         let n = [
             e1[0].cross(&e2[0]),
             e1[0].cross(&e2[1]) + e1[1].cross(&e2[0]),
@@ -123,13 +123,13 @@ impl Cubic {
     }
 
     /// The coplanarity function at time t, m³.
-    pub fn f(&self, t: f64) -> f64 {
+    pub(crate) fn f(&self, t: f64) -> f64 {
         let f = &self.f;
         f[0] + t * (f[1] + t * (f[2] + t * f[3]))
     }
 
     /// The normal at time t (not normalised), m².
-    pub fn normal(&self, t: f64) -> Vector3<f64> {
+    pub(crate) fn normal(&self, t: f64) -> Vector3<f64> {
         self.n[0] + (self.n[1] + self.n[2] * t) * t
     }
 
@@ -140,7 +140,7 @@ impl Cubic {
     /// coefficients on [0, 1] or, failing that, on both halves. It lets pairs that rest h apart
     /// and slide along each other skip the conservative advancement, whose steps shrink with
     /// their tangential motion.
-    pub fn stays_beyond(&self, near: f64) -> bool {
+    pub(crate) fn stays_beyond(&self, near: f64) -> bool {
         let (f, n) = (&self.f, &self.n);
         if !(f[0] != 0.0) {
             return false;
@@ -202,11 +202,11 @@ fn span(x: &[Vector3<f64>; 2], o: &[Vector3<f64>; 2]) -> [Vector3<f64>; 2] {
 
 /// Start and end positions of two edges over a step, m.
 #[derive(Clone, Copy, Debug)]
-pub struct EdgeSweep {
+pub(crate) struct EdgeSweep {
     /// Edge p's ends at t = 0 and t = 1.
-    pub p: [[Vector3<f64>; 2]; 2],
+    pub(crate) p: [[Vector3<f64>; 2]; 2],
     /// Edge q's ends at t = 0 and t = 1.
-    pub q: [[Vector3<f64>; 2]; 2],
+    pub(crate) q: [[Vector3<f64>; 2]; 2],
 }
 
 impl EdgeSweep {
@@ -217,13 +217,13 @@ impl EdgeSweep {
 
     /// Parameters (s, u) of the closest points of the two segments at time t, and their
     /// distance, m.
-    pub fn closest_at(&self, t: f64) -> (f64, f64, f64) {
+    pub(crate) fn closest_at(&self, t: f64) -> (f64, f64, f64) {
         let [p0, p1, q0, q1] = self.at(t);
         segment_closest(&p0, &p1, &q0, &q1)
     }
 }
 
-/// Parameters (s, u) of the closest points of two segments ([`segment_params`]) and their
+/// Parameters (s, u) of the closest points of two segments (`segment_params`) and their
 /// distance, m.
 pub fn segment_closest(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q1: &Vector3<f64>) -> (f64, f64, f64) {
     let (s, u) = segment_params(p0, p1, q0, q1);
@@ -232,7 +232,7 @@ pub fn segment_closest(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, 
 
 /// Parameters (s, u) ∈ [0, 1]² of the closest points p0 + s·(p1 − p0) and q0 + u·(q1 − q0) of
 /// two segments (Ericson, *Real-Time Collision Detection*, 5.1.9).
-pub fn segment_params(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q1: &Vector3<f64>) -> (f64, f64) {
+pub(crate) fn segment_params(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q1: &Vector3<f64>) -> (f64, f64) {
     let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
     let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
     let c = d1.dot(&r);
@@ -257,7 +257,7 @@ pub fn segment_params(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q
 /// The roots in [0, 1] of a cubic f, ascending. The cubic's coefficients come from its values
 /// at t = 0, ⅓, ⅔, 1; the zeros of its derivative split [0, 1] into monotone pieces, and each
 /// piece whose ends differ in sign holds one root, refined on f itself.
-pub fn cubic_roots(f: impl Fn(f64) -> f64) -> ([f64; 3], usize) {
+pub(crate) fn cubic_roots(f: impl Fn(f64) -> f64) -> ([f64; 3], usize) {
     let (f0, f1, f2, f3) = (f(0.0), f(1.0 / 3.0), f(2.0 / 3.0), f(1.0));
     // Forward differences with s = 3t: f = f0 + d1·s + d2·s(s−1)/2 + d3·s(s−1)(s−2)/6.
     let (d1, d2, d3) = (f1 - f0, f2 - 2.0 * f1 + f0, f3 - 3.0 * f2 + 3.0 * f1 - f0);

@@ -26,7 +26,7 @@ use nalgebra::Vector3;
 /// the rows of a pass are solved together ([`super::solve`]).
 /// A particle of a held tie group enters the row as the group's first particle, which carries
 /// the group's mass and moves the group.
-pub fn push(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], gap: Vector3<f64>) {
+pub(crate) fn push(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], gap: Vector3<f64>) {
     let (fa, fb) = (group_firsts(cw, a), group_firsts(cw, b));
     cw.rows.add(&fa[..a.len()], &fb[..b.len()], gap);
 }
@@ -43,7 +43,13 @@ fn group_firsts(cw: &ContactWorkspace, side: &[(u32, f64)]) -> [(u32, f64); 3] {
 /// The row of a contact an earlier pass of the round solved, as an inequality
 /// ([`super::solve::Rows::add_kept`]): A − B may move by at most −δ along `direction` (δ ≤ 0
 /// where the contact holds now).
-pub fn push_kept(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], direction: Vector3<f64>, delta: f64) {
+pub(crate) fn push_kept(
+    cw: &mut ContactWorkspace,
+    a: &[(u32, f64)],
+    b: &[(u32, f64)],
+    direction: Vector3<f64>,
+    delta: f64,
+) {
     let (fa, fb) = (group_firsts(cw, a), group_firsts(cw, b));
     cw.rows.add_kept(&fa[..a.len()], &fb[..b.len()], direction, delta);
 }
@@ -52,7 +58,7 @@ pub fn push_kept(cw: &mut ContactWorkspace, a: &[(u32, f64)], b: &[(u32, f64)], 
 /// gradient per particle ([`super::solve::Rows::add_gradient`]), with tie groups entering as
 /// their first particle.
 /// With `kept`, the inequality of a hinge an earlier pass of the round solved (any δ).
-pub fn push_gradient(cw: &mut ContactWorkspace, gradient: [(u32, Vector3<f64>); 4], delta: f64, kept: bool) {
+pub(crate) fn push_gradient(cw: &mut ContactWorkspace, gradient: [(u32, Vector3<f64>); 4], delta: f64, kept: bool) {
     let mapped = gradient.map(|(p, g)| (cw.group_first(p), g));
     cw.rows.add_gradient(&mapped, delta, kept);
 }

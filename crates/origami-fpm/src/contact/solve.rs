@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 /// it turns the free response u = M⁻¹·f (m per unit multiplier, every particle) into the
 /// constrained one in place. Solving the rows with it corrects contact and that constraint
 /// together, where alternating the two converges slowly on nearly conflicting contacts.
-pub trait Mobility {
+pub(crate) trait Mobility {
     /// u ← the constrained response to the forces whose free response is u.
     fn constrain(&mut self, u: &mut [Vector3<f64>]);
 }
@@ -40,9 +40,8 @@ const MAX_ROUNDS: usize = 8;
 const RELATIVE_TOLERANCE: f64 = 1e-10;
 
 /// The same with a mobility, whose iterations each cost a bar solve. The regularisation
-/// leaves every row a few per cent unmet anyway, for the next pass to remove: on 8 loops at
-/// 20 ms (100 steps) 1e-6 and 1e-4 gave the same events, passes and energies to 4 digits as
-/// 1e-10, in 63% and 60% of the time.
+/// leaves every row a few per cent unmet anyway, for the next pass to remove, so iterating
+/// further would only refine what the next pass corrects again.
 const MOBILITY_TOLERANCE: f64 = 1e-6;
 
 /// Tikhonov term, relative to each row's own Σc²/m: rows that are nearly the same constraint
@@ -65,9 +64,9 @@ struct Row {
     kept: bool,
 }
 
-/// The rows of a pass and the scratch of their solve.
+/// The rows of a pass and the buffers of their solve.
 #[derive(Clone, Debug, Default)]
-pub struct Rows {
+pub(crate) struct Rows {
     rows: Vec<Row>,
     /// (entries) particle and its block j of the row (c·n for a pair row, c = α or −β;
     /// dimensionless).
@@ -85,7 +84,7 @@ pub struct Rows {
     /// (rows) whether a row is in the active set.
     active: Vec<bool>,
     r: Vec<f64>,
-    /// (rows) the preconditioned residual D⁻¹·r (also the scratch of `activate_broken`), and
+    /// (rows) the preconditioned residual D⁻¹·r (also the buffer of `activate_broken`), and
     /// D⁻¹ (empty without a preconditioner).
     z: Vec<f64>,
     inv_diag: Vec<f64>,
@@ -95,7 +94,7 @@ pub struct Rows {
 
 impl Rows {
     /// Adds the row "move A − B by −gap", gap = n·δ, for A and B given as (particle, weight).
-    pub fn add(&mut self, a: &[(u32, f64)], b: &[(u32, f64)], gap: Vector3<f64>) {
+    pub(crate) fn add(&mut self, a: &[(u32, f64)], b: &[(u32, f64)], gap: Vector3<f64>) {
         let delta = gap.norm();
         if !(delta > 0.0 && delta.is_finite()) {
             return;
@@ -108,7 +107,7 @@ impl Rows {
     /// close by up to −δ), and then it stays out of the solve unless the other rows'
     /// correction would break it ([`Rows::solve`]); δ > 0 where it is broken again, and then
     /// it starts in the active set.
-    pub fn add_kept(&mut self, a: &[(u32, f64)], b: &[(u32, f64)], direction: Vector3<f64>, delta: f64) {
+    pub(crate) fn add_kept(&mut self, a: &[(u32, f64)], b: &[(u32, f64)], direction: Vector3<f64>, delta: f64) {
         if delta.is_finite() && direction.iter().all(|c| c.is_finite()) {
             self.add_pair(a, b, direction, delta, true);
         }
@@ -131,7 +130,7 @@ impl Rows {
     /// ∂g/∂x (dimensionless) is given per particle: one row for a constraint that moves every
     /// particle in its own direction (a closing hinge's dihedral, scaled to a length).
     /// With `kept`, an inequality of an earlier pass, as in [`Rows::add_kept`] (any δ).
-    pub fn add_gradient(&mut self, gradient: &[(u32, Vector3<f64>)], delta: f64, kept: bool) {
+    pub(crate) fn add_gradient(&mut self, gradient: &[(u32, Vector3<f64>)], delta: f64, kept: bool) {
         let ok = if kept {
             delta.is_finite()
         } else {
@@ -156,7 +155,7 @@ impl Rows {
     /// `mobility` if given, and calls `apply(particle, Δx, Jᵀ·μ)` once per moved particle, in
     /// a fixed order (rows' particles first, then, with a mobility, the others by id); Jᵀ·μ
     /// (kg·m) is the row forces' share of the particle, c1·f_con. Clears the rows.
-    pub fn solve(
+    pub(crate) fn solve(
         &mut self,
         inv_mass: &[f64],
         mut mobility: Option<&mut dyn Mobility>,
@@ -190,11 +189,10 @@ impl Rows {
         // Active set: solve the active rows, drop those that come out pulling, add the kept
         // inequalities the solution breaks, solve again. The test for broken rows uses the
         // multipliers of the solve the dropped rows were still in, so a dropped kept row can
-        // come straight back: two-round cycles until the rounds run out, in 15 of 91 such
-        // solves of the 8-loop test (review, stop 21). Testing only in rounds that dropped
-        // nothing ends them (1.5× faster over the first 100 steps at 20 ms, 4% over 160 s) but
-        // let 3 steps run out of passes into the impact zones, against none, and raised the
-        // balance error from 2.7e-5 to 5.8e-4 over 160 s; it was not kept.
+        // come straight back, and such a solve cycles between two sets until MAX_ROUNDS ends
+        // it. Testing for broken rows only in rounds that dropped nothing would end the cycles
+        // sooner, but leaves more steps to the impact zones and a larger energy-balance error
+        // (docs/contact.md, "Design decisions").
         for _ in 0..MAX_ROUNDS {
             self.conjugate_gradients(inv_mass, &mut mobility);
             let mut changed = false;

@@ -2,7 +2,7 @@
 //! M = k·ℓ·(θ − θN), particle forces f = −M·∂θ/∂x. (App. C drops the ½ of U; we keep it so that
 //! M = ∂U/∂θ holds, and use the same U in the energy bookkeeping.)
 
-use super::dihedral::tracked_dihedral_and_gradient;
+use crate::geometry::tracked_dihedral_and_gradient;
 use crate::model::Model;
 use nalgebra::Vector3;
 
@@ -21,7 +21,7 @@ pub struct Tracked<'a> {
 /// Temporary guard until panel contact exists: θ is tracked continuously (previous θ plus its
 /// change over the step), so a crease closing through 0 reads negative and its spring pushes
 /// it back open instead of wrapping to 2π and driving the panels through each other.
-pub fn forces(
+pub(crate) fn forces(
     model: &Model,
     x: &[Vector3<f64>],
     neutral: &[f64],

@@ -9,9 +9,11 @@
 //! same formula (the contact solve reports c1·f_con per particle, `ContactWorkspace::impulse`).
 
 use super::rigid_bars::{BarMobility, Projection, RigidBars};
+use super::Workspace;
 use crate::contact;
-use crate::forces::{self, Workspace, CHUNK};
-use crate::model::Model;
+use crate::forces::{self, crease::Tracked};
+use crate::model::{ContactModel, Model};
+use crate::parallel::CHUNK;
 use crate::state::State;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -53,8 +55,8 @@ pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
         ws.projection = worst;
         state.bar_lambda.iter_mut().for_each(|l| *l *= kf * kf);
         if let Some(r) = ws.rigid.as_mut() {
-            r.split_steps += 1;
-            r.substeps += k as u64;
+            r.stats.split_steps += 1;
+            r.stats.substeps += k as u64;
         }
     }
     state.step += 1;
@@ -91,7 +93,54 @@ fn substeps(model: &Model, state: &State) -> u32 {
 /// v_{n−½} = (x_n − x_{n−1})/h₋; for h₋ = h this is eq. 2.
 fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64) {
     let first = state.step == 0 && t == 0.0;
-    // 1. Element forces at x_n into their slots (neutral angles at t_n).
+    let k = Coefficients::new(state.prev_dt, dt, model.opt.damping);
+    // With elastic bars and no locks or supports nothing moves the prediction but contact.
+    let final_prediction = model.elastic_bars() && model.constraints.is_none();
+    element_forces(model, state, ws, t);
+    predict(model, state, ws, k, final_prediction);
+    hold_constraints(model, state, ws, t + dt);
+    if !model.elastic_bars() {
+        project_rigid_bars(model, state, ws);
+    }
+    let contacted = resolve_contact(model, state, ws, t, dt);
+    let contact_power = velocities(model, state, ws, k, final_prediction, contacted);
+    rotate_buffers(state, ws);
+    book_work(state, ws, first, contact_power, dt);
+}
+
+/// The coefficients of a step of h after one of h₋ (damping μ): the prediction
+/// x_{n+1} = c1·f/m + c2·x_n − c3·x_{n−1} (eq. 2) and the velocity
+/// v_n = (x_{n+1} − x_{n−1})·inv_2dt.
+#[derive(Clone, Copy)]
+struct Coefficients {
+    c1: f64,
+    c2: f64,
+    c3: f64,
+    inv_2dt: f64,
+}
+
+impl Coefficients {
+    /// Eq. 2 for equal steps; the variable-step leapfrog (kick over τ = (h₋ + h)/2) otherwise.
+    fn new(h_prev: f64, dt: f64, mu: f64) -> Coefficients {
+        let (c1, c2, c3, inv_2dt) = if h_prev == dt {
+            (
+                2.0 * dt * dt / (2.0 + mu * dt),
+                4.0 / (2.0 + mu * dt),
+                (2.0 - mu * dt) / (2.0 + mu * dt),
+                0.5 / dt,
+            )
+        } else {
+            let tau = 0.5 * (h_prev + dt);
+            let c3 = dt / h_prev * (2.0 - mu * tau) / (2.0 + mu * tau);
+            (2.0 * dt * tau / (2.0 + mu * tau), 1.0 + c3, c3, 1.0 / (h_prev + dt))
+        };
+        Coefficients { c1, c2, c3, inv_2dt }
+    }
+}
+
+/// 1. Element forces at x_n into their slots, with the neutral angles at t_n (a ramp's move
+///    to t_n books its work).
+fn element_forces(model: &Model, state: &mut State, ws: &mut Workspace, t: f64) {
     let ramps = !model.crease_ramps.is_empty();
     if ramps {
         state.ramp_neutral(model, t, &mut ws.ramp_old);
@@ -101,38 +150,26 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     } else {
         &state.crease_neutral
     };
-    forces::evaluate(
-        model,
-        &state.position,
-        neutral,
-        &mut state.crease_theta,
-        &mut state.crease_dir,
-        ws,
-    );
+    let tracked = Tracked {
+        theta: &mut state.crease_theta,
+        dir: &mut state.crease_dir,
+    };
+    forces::evaluate(model, (&state.position, neutral), tracked, &mut ws.forces, ws.parallel);
     if ramps {
         state.book_ramp_work(model, &ws.ramp_old);
     }
+}
 
-    // 2. Gather each particle's slots and predict x_{n+1}; with elastic bars and no locks or
-    //    supports, the velocity v_n = (x_{n+1} − x_{n−1})/(2Δt) is taken in the same pass
-    //    (contact takes it again in the chunks whose particles it moved).
-    let h_prev = state.prev_dt;
+/// 2. Gathers each particle's slots and predicts x_{n+1} into `ws.next_position`, chunk by
+///    chunk. On a `final_prediction` the velocity v_n = (x_{n+1} − x_{n−1})/(2Δt) and the
+///    chunk's damping power Σ μ·m·v² are taken in the same pass (contact takes them again in
+///    the chunks whose particles it moved). With contact, each chunk records whether its
+///    prediction is finite.
+fn predict(model: &Model, state: &mut State, ws: &mut Workspace, k: Coefficients, final_prediction: bool) {
+    let Coefficients { c1, c2, c3, inv_2dt } = k;
     let mu = model.opt.damping;
-    let (c1, c2, c3, inv_2dt) = if h_prev == dt {
-        (
-            2.0 * dt * dt / (2.0 + mu * dt),
-            4.0 / (2.0 + mu * dt),
-            (2.0 - mu * dt) / (2.0 + mu * dt),
-            0.5 / dt,
-        )
-    } else {
-        let tau = 0.5 * (h_prev + dt);
-        let c3 = dt / h_prev * (2.0 - mu * tau) / (2.0 + mu * tau);
-        (2.0 * dt * tau / (2.0 + mu * tau), 1.0 + c3, c3, 1.0 / (h_prev + dt))
-    };
-    let final_prediction = model.elastic_bars() && model.constraints.is_none();
     let check_finite = model.contact.is_some();
-    let slot_force = &ws.slot_force;
+    let slot_force = &ws.forces.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
     let predict = |(chunk, ((next, vel), (power, finite))): (usize, ParticleChunk)| {
@@ -170,11 +207,13 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
         let sums = ws.chunk_power.iter_mut().zip(ws.chunk_finite.iter_mut());
         chunks.zip(sums).enumerate().for_each(predict);
     }
+}
 
-    // 3. Locks and supports (before rigid bars, which keep tied particles together), as they
-    //    hold at t_{n+1}.
+/// 3. Locks and supports as they hold at `t1` = t_{n+1}, before the rigid bars, which keep
+///    tied particles together. A release changes the rigid bars' particles: their
+///    factorisation is rebuilt and the multipliers' warm start dropped.
+fn hold_constraints(model: &Model, state: &mut State, ws: &mut Workspace, t1: f64) {
     if let Some(c) = &model.constraints {
-        let t1 = t + dt;
         super::constraints::apply(model, c, &mut ws.next_position, t1);
         let released = c.released_by(t1);
         if let Some(rigid) = ws.rigid.as_mut() {
@@ -185,72 +224,88 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
             }
         }
     }
+}
 
-    // 3b. Rigid bars: back onto their lengths.
-    if !model.elastic_bars() {
-        if let Some(rigid) = ws.rigid.as_mut() {
-            ws.projection = Some(rigid.project(model, &state.position, &mut ws.next_position, &mut state.bar_lambda));
-        }
+/// 3b. Rigid bars: the prediction back onto the bar lengths.
+fn project_rigid_bars(model: &Model, state: &mut State, ws: &mut Workspace) {
+    if let Some(rigid) = ws.rigid.as_mut() {
+        ws.projection = Some(rigid.project(model, &state.position, &mut ws.next_position, &mut state.bar_lambda));
     }
+}
 
-    // 4. Contact: remove penetrations from the prediction (skipped for a non-finite one,
-    //    which the run loop reports as an instability).
-    //    A prediction that passed its own test stays finite unless the rigid-bar projection
-    //    moved it since (locks and supports put particles at finite positions).
-    let parallel = ws.parallel;
-    let finite = || {
-        let ok = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
-        if model.elastic_bars() && ws.chunk_finite.iter().all(|&f| f) {
-            true
-        } else if parallel {
-            ws.next_position.par_iter().with_min_len(CHUNK).all(ok)
-        } else {
-            ws.next_position.iter().all(ok)
+/// Whether the prediction is finite. One that passed its own test in [`predict`] stays finite
+/// unless the rigid-bar projection moved it since (locks and supports put particles at
+/// finite positions).
+fn prediction_finite(model: &Model, ws: &Workspace) -> bool {
+    let ok = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
+    if model.elastic_bars() && ws.chunk_finite.iter().all(|&f| f) {
+        true
+    } else if ws.parallel {
+        ws.next_position.par_iter().with_min_len(CHUNK).all(ok)
+    } else {
+        ws.next_position.iter().all(ok)
+    }
+}
+
+/// 4. Contact (§3.3): removes penetrations from the prediction, and books the step's contact
+///    statistics. Skipped for a non-finite prediction, which the run loop reports as an
+///    instability. Returns whether contact ran (then `ws.contact` holds its corrections).
+fn resolve_contact(model: &Model, state: &mut State, ws: &mut Workspace, t: f64, dt: f64) -> bool {
+    let Some(cm) = &model.contact else { return false };
+    if ws.contact.is_none() || !prediction_finite(model, ws) {
+        return false;
+    }
+    let Some(cw) = ws.contact.as_mut() else { return false };
+    let (x0, x1) = (&state.position, &mut ws.next_position);
+    cw.begin(model, cm, x0, t);
+    let rigid = ws.rigid.as_mut().filter(|_| !model.elastic_bars());
+    let sc = match rigid {
+        None => contact::resolve_round(model, cm, x0, x1, &state.crease_theta, cw, None),
+        Some(rigid) => {
+            let theta0 = &state.crease_theta;
+            let lambda = &mut state.bar_lambda;
+            contact_with_rigid_bars(
+                model,
+                cm,
+                (x0, t + dt),
+                x1,
+                theta0,
+                cw,
+                rigid,
+                lambda,
+                &mut ws.projection,
+            )
         }
     };
-    let contact = match (&model.contact, ws.contact.as_mut()) {
-        (Some(cm), Some(cw)) if finite() => {
-            let (x0, x1) = (&state.position, &mut ws.next_position);
-            cw.begin(model, cm, x0, t);
-            let rigid = ws.rigid.as_mut().filter(|_| !model.elastic_bars());
-            let sc = match rigid {
-                None => contact::resolve_round(model, cm, x0, x1, &state.crease_theta, cw, None),
-                Some(rigid) => {
-                    let theta0 = &state.crease_theta;
-                    let lambda = &mut state.bar_lambda;
-                    contact_with_rigid_bars(
-                        model,
-                        cm,
-                        (x0, t + dt),
-                        x1,
-                        theta0,
-                        cw,
-                        rigid,
-                        lambda,
-                        &mut ws.projection,
-                    )
-                }
-            };
-            cw.finish(cm, x0, x1);
-            state.contact_events += sc.events as u64;
-            state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
-            state.contact_passes += sc.passes as u64;
-            state.contact_zone_steps += (sc.zone_rounds > 0) as u64;
-            state.contact_unresolved_steps += (sc.residual > 0.0) as u64;
-            Some(&*cw)
-        }
-        _ => None,
-    };
+    cw.finish(cm, x0, x1);
+    state.contact_events += sc.events as u64;
+    state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
+    state.contact_passes += sc.passes as u64;
+    state.contact_zone_steps += (sc.zone_rounds > 0) as u64;
+    state.contact_unresolved_steps += (sc.residual > 0.0) as u64;
     // Impact zones move particles with their own masses: hold the supports and ties again.
-    if let (Some(c), Some(_)) = (&model.constraints, contact) {
+    if let Some(c) = &model.constraints {
         super::constraints::apply(model, c, &mut ws.next_position, t + dt);
     }
+    true
+}
 
-    // 5. Velocities of the corrected prediction, and the power of the contact forces
-    //    f_con = impulse/c1.
+/// 5. Velocities v_n of the corrected prediction with each chunk's damping power, and the
+///    power −Σ f_con·v of the contact forces f_con = impulse/c1. Returns the contact power.
+///
+/// After a final prediction only the chunks contact touched are taken again: a chunk's sum is
+/// taken in the same order either way, so the result is bitwise the same as taking all again.
+fn velocities(
+    model: &Model,
+    state: &mut State,
+    ws: &mut Workspace,
+    k: Coefficients,
+    final_prediction: bool,
+    contacted: bool,
+) -> f64 {
+    let contact = ws.contact.as_ref().filter(|_| contacted);
+    let mu = model.opt.damping;
     let mut contact_power = 0.0;
-    // (Only the chunks contact touched, after a final prediction: a chunk's sum is taken in
-    // the same order either way, so the result is bitwise the same as taking all again.)
     let only_touched = final_prediction && contact.is_some();
     if only_touched {
         ws.chunk_touched.fill(false);
@@ -261,7 +316,9 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     let touched_chunks = ws.chunk_touched.iter().filter(|&&t| t).count();
     if !final_prediction || (only_touched && touched_chunks > 0) {
         let next = &ws.next_position;
+        let x_prev = &state.prev_position;
         let touched = &ws.chunk_touched;
+        let inv_2dt = k.inv_2dt;
         let velocities = |(c, (vel, power)): (usize, (&mut [Vector3<f64>], &mut f64))| {
             if only_touched && !touched[c] {
                 return;
@@ -275,7 +332,7 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
             *power = p_sum;
         };
         // (A few chunks are cheaper in a plain loop than a parallel loop's start.)
-        if parallel && (!only_touched || 2 * touched_chunks > ws.chunk_touched.len()) {
+        if ws.parallel && (!only_touched || 2 * touched_chunks > ws.chunk_touched.len()) {
             let chunks = state.velocity.par_chunks_mut(CHUNK);
             chunks
                 .zip(ws.chunk_power.par_iter_mut())
@@ -289,21 +346,27 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
     if let Some(cw) = contact {
         for &p in &cw.touched {
             let p = p as usize;
-            let force = cw.impulse[p] / c1;
+            let force = cw.impulse[p] / k.c1;
             contact_power -= force.dot(&state.velocity[p]);
         }
     }
+    contact_power
+}
 
-    // 6. Rotate the position buffers: x_{n−1} ← x_n, x_n ← x_{n+1}.
+/// 6. Rotates the position buffers: x_{n−1} ← x_n, x_n ← x_{n+1}.
+fn rotate_buffers(state: &mut State, ws: &mut Workspace) {
     std::mem::swap(&mut state.prev_position, &mut state.position);
     std::mem::swap(&mut state.position, &mut ws.next_position);
+}
 
-    // 7. Damping and contact work by the trapezoidal rule (sums in a fixed order).
+/// 7. Damping and contact work by the trapezoidal rule over the previous step (the powers are
+///    at t_{n−1} and t_n, `state.prev_dt` apart; none before the first step), with the chunks'
+///    damping powers summed in a fixed order.
+fn book_work(state: &mut State, ws: &Workspace, first: bool, contact_power: f64, dt: f64) {
     let power: f64 = ws.chunk_power.iter().sum();
-    // The powers are at t_{n−1} and t_n, one previous step apart.
     if !first {
-        state.damping_work += 0.5 * (state.damping_power + power) * h_prev;
-        state.contact_work += 0.5 * (state.contact_power + contact_power) * h_prev;
+        state.damping_work += 0.5 * (state.damping_power + power) * state.prev_dt;
+        state.contact_work += 0.5 * (state.contact_power + contact_power) * state.prev_dt;
     }
     state.damping_power = power;
     state.contact_power = contact_power;
@@ -315,13 +378,13 @@ fn advance(model: &Model, state: &mut State, ws: &mut Workspace, dt: f64, t: f64
 /// bar lengths, until a round finds no event or leaves the bars within `opt.rigid_tolerance`.
 /// Near a flat-folded stack the bars can hardly make room for a contact; if the rounds run out
 /// ([`CONTACT_ROUNDS`]), the step ends on contact (no penetration) with the bars strained,
-/// which `RigidBars::contact_strained_steps` and `contact_strain` report and the next step's
+/// which `RigidStats::contact_strained_steps` and `contact_strain` report and the next step's
 /// projection removes; the run stops when that happens in many steps in a row
 /// (`crate::run`). `x0` is the start of the step and `t1` its end (s).
 #[allow(clippy::too_many_arguments)]
 fn contact_with_rigid_bars(
     model: &Model,
-    cm: &contact::ContactModel,
+    cm: &ContactModel,
     (x0, t1): (&[Vector3<f64>], f64),
     x1: &mut [Vector3<f64>],
     theta0: &[f64],
@@ -338,7 +401,7 @@ fn contact_with_rigid_bars(
     // A round that found events moved particles (it needed 2 passes or more).
     let mut moved = sc.passes > 1;
     let mut rounds = 0;
-    let strained_before = rigid.contact_strained_steps;
+    let strained_before = rigid.stats.contact_strained_steps;
     while moved {
         // Impact zones move particles with their own masses: hold the supports and ties
         // again, then the bar lengths.
@@ -367,14 +430,14 @@ fn contact_with_rigid_bars(
                 break;
             }
             if rounds == CONTACT_ROUNDS {
-                rigid.contact_strained_steps += 1;
-                rigid.contact_strain = rigid.contact_strain.max(strain);
+                rigid.stats.contact_strained_steps += 1;
+                rigid.stats.contact_strain = rigid.stats.contact_strain.max(strain);
                 rigid.contact_strained_run = (rigid.contact_strained_run.0 + 1, strain, bar);
                 break;
             }
         }
     }
-    if rigid.contact_strained_steps == strained_before {
+    if rigid.stats.contact_strained_steps == strained_before {
         rigid.contact_strained_run = (0, 0.0, 0);
     }
     sc

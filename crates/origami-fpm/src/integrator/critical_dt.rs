@@ -1,6 +1,6 @@
 //! Estimate of the critical time step of the central difference, ω_max·Δt ≤ 2.
 
-use crate::forces::dihedral::dihedral_and_gradient;
+use crate::geometry::dihedral_and_gradient;
 use crate::model::Model;
 
 /// Stability bounds of one model, s.

@@ -9,11 +9,11 @@
 /// The ordering and envelope of one symmetric sparsity pattern; factor values are refilled in
 /// place.
 #[derive(Clone, Debug, Default)]
-pub struct Envelope {
+pub(crate) struct Envelope {
     /// (n) original index of the row at each position.
-    pub order: Vec<u32>,
+    pub(crate) order: Vec<u32>,
     /// (n) position of each original index.
-    pub rank: Vec<u32>,
+    pub(crate) rank: Vec<u32>,
     /// (n) first column (position) of each row's envelope.
     first: Vec<u32>,
     /// (n + 1) offsets of each row's strictly lower envelope in `lower`.
@@ -29,7 +29,7 @@ pub struct Envelope {
 impl Envelope {
     /// Orders the graph `adjacency` (CSR: `adj_start`, `adj`) by reverse Cuthill–McKee and
     /// sizes the envelope of its lower triangle.
-    pub fn new(adj_start: &[u32], adj: &[u32]) -> Envelope {
+    pub(crate) fn new(adj_start: &[u32], adj: &[u32]) -> Envelope {
         let n = adj_start.len() - 1;
         let neighbours = |i: usize| &adj[adj_start[i] as usize..adj_start[i + 1] as usize];
         let degree = |i: usize| neighbours(i).len();
@@ -91,22 +91,17 @@ impl Envelope {
     }
 
     /// Rows.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.diag.len()
     }
 
-    /// Whether there are no rows.
-    pub fn is_empty(&self) -> bool {
-        self.diag.is_empty()
-    }
-
     /// Stored entries of the strictly lower envelope (the upper one has as many).
-    pub fn envelope_size(&self) -> usize {
+    pub(crate) fn envelope_size(&self) -> usize {
         self.lower.len()
     }
 
     /// Zeroes the matrix before [`Envelope::add`] calls.
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.lower.fill(0.0);
         self.upper.fill(0.0);
         self.diag.fill(0.0);
@@ -114,7 +109,7 @@ impl Envelope {
 
     /// Adds `v` to entry (i, j) of A (original indices). The entry must lie in the pattern
     /// given to [`Envelope::new`].
-    pub fn add(&mut self, i: u32, j: u32, v: f64) {
+    pub(crate) fn add(&mut self, i: u32, j: u32, v: f64) {
         let (row, col) = (self.rank[i as usize] as usize, self.rank[j as usize] as usize);
         if row == col {
             self.diag[row] += v;
@@ -128,7 +123,7 @@ impl Envelope {
     /// Factorises A = L·U in place (Doolittle, row i of L and column i of U together). A
     /// pivot smaller than `floor` × its diagonal entry (a nearly dependent row) is raised to
     /// it, so the factor stays usable as an approximate inverse; an all-zero row gets pivot 1.
-    pub fn factor(&mut self, floor: f64) {
+    pub(crate) fn factor(&mut self, floor: f64) {
         let n = self.len();
         for i in 0..n {
             let fi = self.first[i] as usize;
@@ -163,7 +158,7 @@ impl Envelope {
 
     /// Solves A·x = b with the factor, in place; `b` and the result in original indices,
     /// `work` is scratch.
-    pub fn solve(&self, b: &mut [f64], work: &mut Vec<f64>) {
+    pub(crate) fn solve(&self, b: &mut [f64], work: &mut Vec<f64>) {
         let n = self.len();
         work.clear();
         work.extend(self.order.iter().map(|&i| b[i as usize]));

@@ -7,7 +7,7 @@
 //! (momentum is kept; directions from x⁰ make the scheme symplectic, so energy does not
 //! drift), with λ (bars) solving C(x) = 0. The multipliers are found by Newton iterations
 //! λ ← λ − B⁻¹·C(x) with the bar–bar coupling matrix B = ∇C(x)·M⁻¹·Gᵀ, factorised
-//! ([`super::envelope`]) and kept over iterations and steps as long as it still contracts the
+//! (`envelope.rs`: RCM ordering and skyline LU) and kept over iterations and steps as long as it still contracts the
 //! error fast (quasi-Newton), refreshed when it does not. Gauss–Seidel sweeps, the usual alternative,
 //! need hundreds of sweeps per step here: the folded Resch state has coincident vertices
 //! (nearly dependent bars) and the sheet's long-wavelength errors decay slowly.
@@ -16,7 +16,7 @@
 //! regime the constraint forces change little per step and one or two solves suffice.
 
 use super::envelope::Envelope;
-use crate::model::Model;
+use crate::model::{Groups, Model};
 use nalgebra::Vector3;
 
 /// Iterations with one factorisation before it is refreshed at the current configuration
@@ -26,24 +26,49 @@ const REFRESH_AFTER: u32 = 20;
 /// Most halvings of a Newton step that does not reduce the error.
 const MAX_HALVINGS: u32 = 8;
 
+/// The cost of the rigid-bar projection over a run (fields in alphabetical order: the
+/// summary's JSON keys come out sorted).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct RigidStats {
+    /// Projections after contact corrections (contact with rigid bars).
+    pub contact_projections: u64,
+    /// Largest relative bar length error the contact-strained steps left.
+    pub contact_strain: f64,
+    /// Steps that ended on contact with bars strained (rigid bars and contact could not both
+    /// hold within the rounds of a step).
+    pub contact_strained_steps: u64,
+    /// Stored entries of the factor.
+    pub factor_size: usize,
+    /// Factorisations of the bar coupling matrix.
+    pub factorisations: u64,
+    /// Projections SHAKE could not solve, done by the nearest-point fallback.
+    pub fallbacks: u64,
+    /// Linear solves (Newton iterations).
+    pub solves: u64,
+    /// Steps split into sub-steps (`solver.max_step_rotation_deg`).
+    pub split_steps: u64,
+    /// Sub-steps of those steps.
+    pub substeps: u64,
+}
+
 /// How the projection of one step ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Projection {
+pub(crate) struct Projection {
     /// Quasi-Newton iterations (linear solves) this step.
-    pub iterations: u32,
+    pub(crate) iterations: u32,
     /// Whether every bar ended within `opt.rigid_tolerance`.
-    pub converged: bool,
+    pub(crate) converged: bool,
     /// The bar with the largest relative length error at the last check.
-    pub worst_bar: u32,
+    pub(crate) worst_bar: u32,
     /// Its relative length error |C_b|/ℓ0.
-    pub worst_strain: f64,
+    pub(crate) worst_strain: f64,
     /// Whether SHAKE failed and the nearest-point projection took over.
-    pub fallback: bool,
+    pub(crate) fallback: bool,
 }
 
 /// Scratch and the factorisation of the rigid-bar projection, owned by the stepper.
 #[derive(Clone, Debug)]
-pub struct RigidBars {
+pub(crate) struct RigidBars {
     /// (particles + 1) CSR offsets into `particle_bars`.
     particle_start: Vec<u32>,
     /// Bars at each particle with the sign of ∂C_b/∂x_p (+1 for node 0, −1 for node 1).
@@ -80,40 +105,25 @@ pub struct RigidBars {
     followers: Vec<(u32, u32)>,
     /// Tie groups already released when this solver was built.
     released: usize,
-    /// Factorisations so far (all steps).
-    pub factorisations: u64,
-    /// Linear solves so far (all steps).
-    pub solves: u64,
-    /// Steps that needed the nearest-point fallback (all steps).
-    pub fallbacks: u64,
-    /// Steps split into sub-steps ([`super::central_difference::step`]).
-    pub split_steps: u64,
-    /// Sub-steps of the split steps.
-    pub substeps: u64,
-    /// Projections after a contact correction ([`Self::project_again`]).
-    pub contact_projections: u64,
-    /// Steps whose rounds of contact and projection ran out, ending on contact with bars
-    /// strained (`super::central_difference`).
-    pub contact_strained_steps: u64,
-    /// Largest relative bar length error such a step left, removed by the next projection.
-    pub contact_strain: f64,
+    /// What the projection cost so far (all steps since this solver was built).
+    pub(crate) stats: RigidStats,
     /// Such steps in a row up to the last one (0 if it ended with the bars within tolerance),
     /// and the relative length error and bar of the last: the run stops once they persist
     /// (`crate::run`, `CONTACT_STRAINED_STEPS`).
-    pub contact_strained_run: (u32, f64, u32),
+    pub(crate) contact_strained_run: (u32, f64, u32),
 }
 
 impl RigidBars {
     /// The coupling pattern of `model`'s bars (bars sharing a particle) and its ordering.
     /// Tied particles (locks not yet released at time `t`) act as one particle of their
     /// summed mass, fixed ones as infinitely heavy.
-    pub fn new(model: &Model, t: f64) -> RigidBars {
+    pub(crate) fn new(model: &Model, t: f64) -> RigidBars {
         let np = model.particles();
-        let super::constraints::Groups {
+        let Groups {
             first,
             inv_mass,
             followers,
-        } = super::constraints::groups(model, t);
+        } = Groups::of(model, t);
         let released = model.constraints.as_ref().map_or(0, |c| c.released_by(t));
         let node: Vec<[u32; 2]> = model.bar_nodes.iter().map(|n| n.map(|p| first[p as usize])).collect();
         let mut per: Vec<Vec<(u32, f64)>> = vec![Vec::new(); np];
@@ -141,7 +151,7 @@ impl RigidBars {
             flat.extend_from_slice(&list);
             adj_start.push(flat.len() as u32);
         }
-        RigidBars {
+        let mut rigid = RigidBars {
             particle_start,
             particle_bars,
             envelope: Envelope::new(&adj_start, &flat),
@@ -159,26 +169,16 @@ impl RigidBars {
             inv_mass,
             followers,
             released,
-            factorisations: 0,
-            solves: 0,
-            fallbacks: 0,
-            split_steps: 0,
-            substeps: 0,
-            contact_projections: 0,
-            contact_strained_steps: 0,
-            contact_strain: 0.0,
+            stats: RigidStats::default(),
             contact_strained_run: (0, 0.0, 0),
-        }
+        };
+        rigid.stats.factor_size = rigid.envelope.envelope_size() + rigid.envelope.len();
+        rigid
     }
 
     /// Tie groups already released when this solver was built (a release rebuilds it).
-    pub fn released(&self) -> usize {
+    pub(crate) fn released(&self) -> usize {
         self.released
-    }
-
-    /// Stored entries of the factor (its cost), for reports.
-    pub fn factor_size(&self) -> usize {
-        self.envelope.envelope_size() + self.envelope.len()
     }
 
     /// Assembles B = ∇C(x)·M⁻¹·Gᵀ from `grad` and `grad0` and factorises it.
@@ -193,7 +193,7 @@ impl RigidBars {
         );
         env.factor(1e-12);
         self.factored = true;
-        self.factorisations += 1;
+        self.stats.factorisations += 1;
     }
 
     /// Projects `x1` (the prediction at step n+1) onto the bar lengths: SHAKE, and where SHAKE
@@ -208,7 +208,7 @@ impl RigidBars {
     /// and can only take energy out (the removed velocity component is booked by the energy
     /// ledger as part of the balance); its multipliers are not forces, so the next step starts
     /// from λ = 0.
-    pub fn project(
+    pub(crate) fn project(
         &mut self,
         model: &Model,
         x0: &[Vector3<f64>],
@@ -222,19 +222,19 @@ impl RigidBars {
     /// (contact): SHAKE from a zero increment of the multipliers `lambda`, which already hold
     /// this step's constraint forces (applying them again would move the particles twice), and
     /// which it updates. Counted in `contact_projections`.
-    pub fn project_again(
+    pub(crate) fn project_again(
         &mut self,
         model: &Model,
         x0: &[Vector3<f64>],
         x1: &mut [Vector3<f64>],
         lambda: &mut [f64],
     ) -> Projection {
-        self.contact_projections += 1;
+        self.stats.contact_projections += 1;
         self.project_from(model, x0, x1, lambda, false)
     }
 
     /// The relative length error of the worst bar at `x1` and the bar.
-    pub fn worst_strain(&mut self, model: &Model, x1: &[Vector3<f64>]) -> (f64, u32) {
+    pub(crate) fn worst_strain(&mut self, model: &Model, x1: &[Vector3<f64>]) -> (f64, u32) {
         self.residual(model, x1)
     }
 
@@ -256,7 +256,7 @@ impl RigidBars {
         }
         x1.copy_from_slice(&self.predicted);
         lambda.fill(0.0);
-        self.fallbacks += 1;
+        self.stats.fallbacks += 1;
         let mut near = self.nearest(model, x1);
         near.iterations += out.iterations;
         near
@@ -286,7 +286,7 @@ impl RigidBars {
             self.refactor();
             self.newton_step(model, x1, &mut out);
             out.iterations += 1;
-            self.solves += 1;
+            self.stats.solves += 1;
         }
     }
 
@@ -348,7 +348,7 @@ impl RigidBars {
             }
             out.iterations += 1;
             since_refresh += 1;
-            self.solves += 1;
+            self.stats.solves += 1;
         }
     }
 
@@ -441,11 +441,11 @@ fn assemble(
 /// B = ∇C·M⁻¹·∇Cᵀ at the last projection's result), so contact and bar lengths are corrected
 /// together. The
 /// projection after contact ([`RigidBars::project_again`]) then removes the second-order rest.
-pub struct BarMobility<'a> {
+pub(crate) struct BarMobility<'a> {
     /// The solver whose factor and bar directions are used.
-    pub rigid: &'a mut RigidBars,
+    pub(crate) rigid: &'a mut RigidBars,
     /// The model the solver was built for.
-    pub model: &'a Model,
+    pub(crate) model: &'a Model,
 }
 
 /// Ridge added to the mobility's B, relative to its largest diagonal entry: coincident
@@ -465,7 +465,7 @@ impl RigidBars {
         }
         env.factor(1e-12);
         self.mobility_fresh = true;
-        self.factorisations += 1;
+        self.stats.factorisations += 1;
     }
 }
 

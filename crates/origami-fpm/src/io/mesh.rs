@@ -36,7 +36,7 @@ pub fn panel_tucks(model: &Model) -> Vec<Option<u32>> {
 }
 
 /// Per panel: 1 if it borders a Y crease (a tuck panel of a Resch pattern), else 0.
-pub fn panel_in_tuck(model: &Model) -> Vec<u8> {
+pub(crate) fn panel_in_tuck(model: &Model) -> Vec<u8> {
     panel_tucks(model).iter().map(|t| t.is_some() as u8).collect()
 }
 

@@ -1,9 +1,9 @@
-//! Files in and out: scene files, run summaries, crease-pattern pictures.
+//! What a run writes: summaries, FOLD files, meshes, MCAP logs and crease-pattern pictures,
+//! each through a temporary file and a rename.
 
 pub mod fold;
 pub mod mcap_log;
 pub mod mesh;
-pub mod scene;
 pub mod summary;
 pub mod svg;
 

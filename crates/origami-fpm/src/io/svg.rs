@@ -1,6 +1,6 @@
 //! The flat crease pattern as an SVG picture: mountain creases red, valley creases blue, free
 //! edges black, tuck panels shaded by ring, tuck ids at their centres, and the six symmetry
-//! half-axes OA … OF that crease-group selections name ([`crate::model::selection`]).
+//! half-axes OA … OF that crease-group selections name ([`crate::pattern::selection`]).
 
 use crate::model::Model;
 use crate::pattern::Assignment;

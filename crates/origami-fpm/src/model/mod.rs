@@ -1,75 +1,19 @@
 //! The immutable model: particles, bars, rotational springs and panels as flat arrays, plus the
-//! solver options and the particle → force-slot index. Built once from a scene; never changed
-//! by a run (the changing part is [`crate::state::State`]).
+//! solver options, the constraints, the contact topology and the particle → force-slot index.
+//! Compiled once from a scene ([`crate::compile()`]); never changed by a run (the changing part
+//! is [`crate::state::State`]).
 
-mod build;
-pub mod selection;
+mod constraints;
+mod contact;
+mod options;
 
-use crate::contact::{ContactMode, ContactModel};
-use crate::io::scene::BarMode;
+pub use constraints::Constraints;
+pub(crate) use constraints::Groups;
+pub use contact::ContactModel;
+pub use options::{BarMode, ContactMode, Options};
+
 use crate::pattern::{Assignment, CreaseKind};
 use nalgebra::Vector3;
-
-/// Solver options from the scene's `[solver]` table with every `"auto"` resolved (SI units).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Options {
-    /// Time step Δt, s.
-    pub dt: f64,
-    /// Damping factor μ, 1/s.
-    pub damping: f64,
-    /// Factor applied to every particle mass (already included in `particle_mass`).
-    pub mass_scaling: f64,
-    /// Factor applied to every bar's E·A (already included in `bar_ea`).
-    pub bar_stiffness_scale: f64,
-    /// Elastic bars, or rigid bars enforced by projection.
-    pub bars: BarMode,
-    /// Rigid bars: relative length tolerance of the projection.
-    pub rigid_tolerance: f64,
-    /// Rigid bars: most projection sweeps per step.
-    pub rigid_max_iterations: u32,
-    /// Rigid bars: largest bar turn per (sub-)step before a step is split, rad (0: never).
-    pub max_step_rotation: f64,
-    /// Rigid bars: most sub-steps a step is split into.
-    pub max_substeps: u32,
-    /// Fraction of the critical step used by `"auto"` choices and suggested after a failure.
-    pub dt_safety: f64,
-    /// Stop time, s.
-    pub t_end: f64,
-    /// Rest when kinetic energy ≤ `rest_tolerance` × peak ...
-    pub rest_tolerance: f64,
-    /// ... for this long, s.
-    pub rest_window: f64,
-    /// Steps between energy samples, stability checks, rest checks and observer calls.
-    pub sample_steps: u64,
-    /// Worker threads (0 = all cores).
-    pub threads: usize,
-    /// Instability bound on any bar's strain |ℓ − ℓ0|/ℓ0.
-    pub max_bar_strain: f64,
-    /// Instability bound on the energy accounted for beyond the energy put in, as a fraction.
-    pub max_energy_growth: f64,
-}
-
-/// Kinematic constraints applied to every step's prediction.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Constraints {
-    /// (groups + 1) CSR offsets into `tied`.
-    pub tie_start: Vec<u32>,
-    /// Particles that move as one (the wing tips of locked creases), group by group.
-    pub tied: Vec<u32>,
-    /// (creases) whether each crease is locked.
-    pub locked_crease: Vec<bool>,
-    /// Particles held at their start position.
-    pub fixed: Vec<u32>,
-    /// (tie groups) simulated time at which each group's lock is released, s (∞ = never).
-    pub tie_release: Vec<f64>,
-}
-
-impl Constraints {
-    /// Tie groups released by time `t`.
-    pub fn released_by(&self, t: f64) -> usize {
-        self.tie_release.iter().filter(|&&r| r <= t).count()
-    }
-}
 
 /// A crease whose neutral angle ramps linearly from `from` to `to` (rad) over [t0, t1] (s).
 #[derive(Clone, Copy, Debug, PartialEq)]

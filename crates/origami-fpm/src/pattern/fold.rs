@@ -111,6 +111,9 @@ fn triangulate(x: &[Vector3<f64>], poly: &[u32]) -> Option<Vec<[u32; 3]>> {
     Some(out)
 }
 
+/// An edge letter, fold angle (degrees) and index in `edges_vertices`, as the file declares it.
+type Declared = BTreeMap<(u32, u32), (char, Option<f64>, usize)>;
+
 /// The pattern of a FOLD document; `source` labels errors, `scale` is m per FOLD unit;
 /// `from_frame` starts from the first 3D folded frame (if any), else from the flat sheet.
 pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<Pattern> {
@@ -120,6 +123,25 @@ pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<
         .ok_or_else(|| bad(source, "a FOLD file is a JSON object"))?;
     let all = frames(root);
     let key = &all[0];
+    let flat = crease_pattern(key, scale, source)?;
+    let Faces { panels, facets } = faces(key, &flat, source)?;
+    let declared = declared_edges(key, flat.len(), source)?;
+    let creases = creases(&panels, &facets, &declared, source)?;
+    let initial = start_state(&all, from_frame, &flat, scale, source)?;
+    Ok(Pattern {
+        folded: initial.clone(),
+        initial,
+        flat,
+        panels,
+        creases,
+        tucks: Vec::new(),
+        symmetries: Vec::new(),
+    })
+}
+
+/// The flat crease pattern of the key frame: its `vertices_coords`, or the
+/// `vertices_flatUnfoldCoords` of a folded form; every z must be 0.
+fn crease_pattern(key: &Map<String, Value>, scale: f64, source: &str) -> Result<Vec<Vector3<f64>>> {
     let flat = if has_class(key, "foldedForm") {
         points(key, "vertices_flatUnfoldCoords", scale, source)?.ok_or_else(|| {
             bad(
@@ -131,7 +153,6 @@ pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<
     } else {
         points(key, "vertices_coords", scale, source)?.ok_or_else(|| bad(source, "missing field `vertices_coords`"))?
     };
-    let nv = flat.len();
     if let Some(i) = flat.iter().position(|p| p.z.abs() > 1e-9 * scale) {
         return Err(bad(
             source,
@@ -141,6 +162,19 @@ pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<
             ),
         ));
     }
+    Ok(flat)
+}
+
+/// The triangles of the faces, and the edges the triangulation added inside faces.
+struct Faces {
+    /// Every face's triangles, counter-clockwise.
+    panels: Vec<[u32; 3]>,
+    /// The edges inside faces (facet creases unless the file declares them).
+    facets: Vec<(u32, u32)>,
+}
+
+/// The panels of the key frame's `faces_vertices`, each face triangulated counter-clockwise.
+fn faces(key: &Map<String, Value>, flat: &[Vector3<f64>], source: &str) -> Result<Faces> {
     let faces = key
         .get("faces_vertices")
         .and_then(Value::as_array)
@@ -148,28 +182,8 @@ pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<
     let mut panels = Vec::new();
     let mut facets = Vec::new();
     for (f, face) in faces.iter().enumerate() {
-        let list = face
-            .as_array()
-            .ok_or_else(|| bad(source, format!("`faces_vertices[{f}]` is not a list")))?;
-        let mut poly = Vec::with_capacity(list.len());
-        for (k, v) in list.iter().enumerate() {
-            match v.as_u64() {
-                Some(i) if (i as usize) < nv => poly.push(i as u32),
-                _ => {
-                    return Err(bad(
-                        source,
-                        format!("`faces_vertices[{f}][{k}]` = {v} is not a vertex index below {nv}"),
-                    ))
-                }
-            }
-        }
-        if poly.len() < 3 {
-            return Err(bad(
-                source,
-                format!("`faces_vertices[{f}]` has {} vertices (at least 3)", poly.len()),
-            ));
-        }
-        let a2 = area2(&flat, &poly);
+        let mut poly = face_polygon(f, face, flat.len(), source)?;
+        let a2 = area2(flat, &poly);
         let size = poly
             .iter()
             .map(|&i| flat[i as usize].norm_squared())
@@ -181,74 +195,130 @@ pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<
         if a2 < 0.0 {
             poly.reverse();
         }
-        let tris = triangulate(&flat, &poly)
+        let tris = triangulate(flat, &poly)
             .ok_or_else(|| bad(source, format!("`faces_vertices[{f}]` is not a simple polygon")))?;
         if tris.len() > 1 {
-            let boundary: Vec<(u32, u32)> = (0..poly.len())
-                .map(|k| edge_key(poly[k], poly[(k + 1) % poly.len()]))
-                .collect();
-            for t in &tris {
-                for k in 0..3 {
-                    let e = edge_key(t[k], t[(k + 1) % 3]);
-                    if !boundary.contains(&e) {
-                        facets.push(e);
-                    }
-                }
-            }
+            inner_edges(&poly, &tris, &mut facets);
         }
         panels.extend(tris);
     }
-    // Edge letters and fold angles from the file.
-    let mut declared: BTreeMap<(u32, u32), (char, Option<f64>, usize)> = BTreeMap::new();
-    if let Some(edges) = key.get("edges_vertices") {
-        let edges = edges
-            .as_array()
-            .ok_or_else(|| bad(source, "`edges_vertices` must be a list"))?;
-        let letters = key.get("edges_assignment").and_then(Value::as_array);
-        let angles = key.get("edges_foldAngle").and_then(Value::as_array);
-        for (e, ev) in edges.iter().enumerate() {
-            let pair: Option<Vec<u64>> = ev
-                .as_array()
-                .and_then(|a| a.iter().map(Value::as_u64).collect::<Option<Vec<u64>>>());
-            let (a, b) = match pair.as_deref() {
-                Some([a, b]) if (*a as usize) < nv && (*b as usize) < nv && a != b => (*a as u32, *b as u32),
-                _ => {
-                    return Err(bad(
-                        source,
-                        format!("`edges_vertices[{e}]` = {ev} is not two different vertex indices below {nv}"),
-                    ))
-                }
-            };
-            let letter = match letters.and_then(|l| l.get(e)) {
-                None => 'U',
-                Some(Value::String(s)) if s.len() == 1 && "MVFBUCJ".contains(s.as_str()) => {
-                    s.chars().next().unwrap_or('U')
-                }
-                Some(other) => {
-                    return Err(bad(
-                        source,
-                        format!("`edges_assignment[{e}]` = {other} is not one of M, V, F, B, U, C, J"),
-                    ))
-                }
-            };
-            let angle = match angles.and_then(|l| l.get(e)) {
-                None | Some(Value::Null) => None,
-                Some(v) => match v.as_f64() {
-                    Some(x) if x.is_finite() && x.abs() <= 180.0 => Some(x),
-                    _ => {
-                        return Err(bad(
-                            source,
-                            format!("`edges_foldAngle[{e}]` = {v} is not in [-180, 180] degrees"),
-                        ))
-                    }
-                },
-            };
-            declared.insert(edge_key(a, b), (letter, angle, e));
+    Ok(Faces { panels, facets })
+}
+
+/// Face `f` as its list of vertex indices (below `nv`, at least 3).
+fn face_polygon(f: usize, face: &Value, nv: usize, source: &str) -> Result<Vec<u32>> {
+    let list = face
+        .as_array()
+        .ok_or_else(|| bad(source, format!("`faces_vertices[{f}]` is not a list")))?;
+    let mut poly = Vec::with_capacity(list.len());
+    for (k, v) in list.iter().enumerate() {
+        match v.as_u64() {
+            Some(i) if (i as usize) < nv => poly.push(i as u32),
+            _ => {
+                return Err(bad(
+                    source,
+                    format!("`faces_vertices[{f}][{k}]` = {v} is not a vertex index below {nv}"),
+                ))
+            }
         }
     }
-    // Every edge with its faces.
+    if poly.len() < 3 {
+        return Err(bad(
+            source,
+            format!("`faces_vertices[{f}]` has {} vertices (at least 3)", poly.len()),
+        ));
+    }
+    Ok(poly)
+}
+
+/// Pushes to `facets` the edges of triangles `tris` that are not on the boundary of `poly`.
+fn inner_edges(poly: &[u32], tris: &[[u32; 3]], facets: &mut Vec<(u32, u32)>) {
+    let boundary: Vec<(u32, u32)> = (0..poly.len())
+        .map(|k| edge_key(poly[k], poly[(k + 1) % poly.len()]))
+        .collect();
+    for t in tris {
+        for k in 0..3 {
+            let e = edge_key(t[k], t[(k + 1) % 3]);
+            if !boundary.contains(&e) {
+                facets.push(e);
+            }
+        }
+    }
+}
+
+/// Edge letters and fold angles from the key frame's `edges_vertices`, `edges_assignment` and
+/// `edges_foldAngle`.
+fn declared_edges(key: &Map<String, Value>, nv: usize, source: &str) -> Result<Declared> {
+    let mut declared = Declared::new();
+    let Some(edges) = key.get("edges_vertices") else {
+        return Ok(declared);
+    };
+    let edges = edges
+        .as_array()
+        .ok_or_else(|| bad(source, "`edges_vertices` must be a list"))?;
+    let letters = key.get("edges_assignment").and_then(Value::as_array);
+    let angles = key.get("edges_foldAngle").and_then(Value::as_array);
+    for (e, ev) in edges.iter().enumerate() {
+        let (a, b) = edge_vertices(e, ev, nv, source)?;
+        let letter = edge_letter(e, letters.and_then(|l| l.get(e)), source)?;
+        let angle = edge_angle(e, angles.and_then(|l| l.get(e)), source)?;
+        declared.insert(edge_key(a, b), (letter, angle, e));
+    }
+    Ok(declared)
+}
+
+/// `edges_vertices[e]`: two different vertex indices below `nv`.
+fn edge_vertices(e: usize, ev: &Value, nv: usize, source: &str) -> Result<(u32, u32)> {
+    let pair: Option<Vec<u64>> = ev
+        .as_array()
+        .and_then(|a| a.iter().map(Value::as_u64).collect::<Option<Vec<u64>>>());
+    match pair.as_deref() {
+        Some([a, b]) if (*a as usize) < nv && (*b as usize) < nv && a != b => Ok((*a as u32, *b as u32)),
+        _ => Err(bad(
+            source,
+            format!("`edges_vertices[{e}]` = {ev} is not two different vertex indices below {nv}"),
+        )),
+    }
+}
+
+/// `edges_assignment[e]`: one of the letters M, V, F, B, U, C, J (`U` if absent).
+fn edge_letter(e: usize, letter: Option<&Value>, source: &str) -> Result<char> {
+    match letter {
+        None => Ok('U'),
+        Some(Value::String(s)) if s.len() == 1 && "MVFBUCJ".contains(s.as_str()) => Ok(s.chars().next().unwrap_or('U')),
+        Some(other) => Err(bad(
+            source,
+            format!("`edges_assignment[{e}]` = {other} is not one of M, V, F, B, U, C, J"),
+        )),
+    }
+}
+
+/// `edges_foldAngle[e]`: degrees in [-180, 180], or `None` if absent or null.
+fn edge_angle(e: usize, angle: Option<&Value>, source: &str) -> Result<Option<f64>> {
+    match angle {
+        None | Some(Value::Null) => Ok(None),
+        Some(v) => match v.as_f64() {
+            Some(x) if x.is_finite() && x.abs() <= 180.0 => Ok(Some(x)),
+            _ => Err(bad(
+                source,
+                format!("`edges_foldAngle[{e}]` = {v} is not in [-180, 180] degrees"),
+            )),
+        },
+    }
+}
+
+/// The creases: every edge two panels share, as a fold or a facet by its letter and angle.
+/// Boundary edges (one panel) are bars with no spring; an edge of three panels or more, or a
+/// cut, is refused.
+fn creases(
+    panels: &[[u32; 3]],
+    facets: &[(u32, u32)],
+    declared: &Declared,
+    source: &str,
+) -> Result<BTreeMap<(u32, u32), CreaseInfo>> {
+    // Every edge with its number of faces.
     let mut sides: BTreeMap<(u32, u32), u32> = BTreeMap::new();
-    for t in &panels {
+    for t in panels {
         for k in 0..3 {
             *sides.entry(edge_key(t[k], t[(k + 1) % 3])).or_default() += 1;
         }
@@ -261,72 +331,95 @@ pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<
                 format!("edge {}-{} is shared by {n} faces (non-manifold)", e.0, e.1),
             ));
         }
-        let (letter, angle, index) = declared.get(&e).copied().unwrap_or(('U', None, usize::MAX));
-        let name = || {
-            if index == usize::MAX {
-                format!("edge {}-{}", e.0, e.1)
-            } else {
-                format!("`edges_assignment[{index}]`")
-            }
-        };
-        if letter == 'C' {
+        if let Some(info) = crease(e, n, facets, declared, source)? {
+            creases.insert(e, info);
+        }
+    }
+    Ok(creases)
+}
+
+/// The crease of edge `e` shared by `n` (1 or 2) faces; `None` for a boundary edge.
+fn crease(
+    e: (u32, u32),
+    n: u32,
+    facets: &[(u32, u32)],
+    declared: &Declared,
+    source: &str,
+) -> Result<Option<CreaseInfo>> {
+    let (letter, angle, index) = declared.get(&e).copied().unwrap_or(('U', None, usize::MAX));
+    let name = || {
+        if index == usize::MAX {
+            format!("edge {}-{}", e.0, e.1)
+        } else {
+            format!("`edges_assignment[{index}]`")
+        }
+    };
+    if letter == 'C' {
+        return Err(bad(
+            source,
+            format!(
+                "{} is C (cut): cut edges are not supported; split the vertices instead",
+                name()
+            ),
+        ));
+    }
+    if n == 1 {
+        return Ok(None); // a boundary edge: a bar, no spring
+    }
+    if letter == 'B' {
+        return Err(bad(
+            source,
+            format!("{} is B (boundary) but two faces share it", name()),
+        ));
+    }
+    let fold = |assignment: Assignment, angle: Option<f64>| CreaseInfo {
+        kind: CreaseKind::Fold,
+        assignment,
+        tuck: None,
+        neutral: angle.map(|a| PI - a.abs().to_radians()),
+    };
+    let facet = CreaseInfo {
+        kind: CreaseKind::Facet,
+        assignment: Assignment::Valley,
+        tuck: None,
+        neutral: None,
+    };
+    let info = match (letter, angle) {
+        (_, _) if facets.contains(&e) && !declared.contains_key(&e) => facet,
+        ('F' | 'J', _) => facet,
+        ('M', Some(a)) | ('V', Some(a)) if a != 0.0 && (a > 0.0) != (letter == 'V') => {
             return Err(bad(
                 source,
                 format!(
-                    "{} is C (cut): cut edges are not supported; split the vertices instead",
+                    "{} is {letter} but its edges_foldAngle {a} has the other sign (+ valley, - mountain)",
                     name()
                 ),
-            ));
+            ))
         }
-        if n == 1 {
-            continue; // a boundary edge: a bar, no spring
-        }
-        if letter == 'B' {
-            return Err(bad(
-                source,
-                format!("{} is B (boundary) but two faces share it", name()),
-            ));
-        }
-        let fold = |assignment: Assignment, angle: Option<f64>| CreaseInfo {
-            kind: CreaseKind::Fold,
-            assignment,
-            tuck: None,
-            neutral: angle.map(|a| PI - a.abs().to_radians()),
-        };
-        let facet = CreaseInfo {
-            kind: CreaseKind::Facet,
-            assignment: Assignment::Valley,
-            tuck: None,
-            neutral: None,
-        };
-        let info = match (letter, angle) {
-            (_, _) if facets.contains(&e) && !declared.contains_key(&e) => facet,
-            ('F' | 'J', _) => facet,
-            ('M', Some(a)) | ('V', Some(a)) if a != 0.0 && (a > 0.0) != (letter == 'V') => {
-                return Err(bad(
-                    source,
-                    format!(
-                        "{} is {letter} but its edges_foldAngle {a} has the other sign (+ valley, - mountain)",
-                        name()
-                    ),
-                ))
-            }
-            ('M', a) => fold(Assignment::Mountain, a),
-            ('V', a) => fold(Assignment::Valley, a),
-            ('U', Some(a)) if a != 0.0 => fold(
-                if a > 0.0 {
-                    Assignment::Valley
-                } else {
-                    Assignment::Mountain
-                },
-                Some(a),
-            ),
-            _ => facet,
-        };
-        creases.insert(e, info);
-    }
-    // The start state: the first folded frame with 3D coordinates of every vertex.
-    let mut initial = flat.clone();
+        ('M', a) => fold(Assignment::Mountain, a),
+        ('V', a) => fold(Assignment::Valley, a),
+        ('U', Some(a)) if a != 0.0 => fold(
+            if a > 0.0 {
+                Assignment::Valley
+            } else {
+                Assignment::Mountain
+            },
+            Some(a),
+        ),
+        _ => facet,
+    };
+    Ok(Some(info))
+}
+
+/// The start state: with `from_frame`, the first folded frame with 3D coordinates of every
+/// vertex; else (or if there is none) the flat pattern.
+fn start_state(
+    all: &[Map<String, Value>],
+    from_frame: bool,
+    flat: &[Vector3<f64>],
+    scale: f64,
+    source: &str,
+) -> Result<Vec<Vector3<f64>>> {
     for frame in all.iter().filter(|_| from_frame) {
         if !has_class(frame, "foldedForm") {
             continue;
@@ -338,19 +431,10 @@ pub fn import(text: &str, source: &str, scale: f64, from_frame: bool) -> Result<
             .and_then(Value::as_array)
             .is_some_and(|c| c.len() == 3);
         if let (true, Some(x)) = (is_3d, points(frame, "vertices_coords", scale, source)?) {
-            if x.len() == nv {
-                initial = x;
-                break;
+            if x.len() == flat.len() {
+                return Ok(x);
             }
         }
     }
-    Ok(Pattern {
-        folded: initial.clone(),
-        initial,
-        flat,
-        panels,
-        creases,
-        tucks: Vec::new(),
-        symmetries: Vec::new(),
-    })
+    Ok(flat.to_vec())
 }

@@ -1,10 +1,11 @@
 //! Crease patterns: flat geometry, panels, crease metadata and the start configuration.
 //!
-//! A [`Pattern`] is pure geometry and topology; [`crate::model::Model::build`] turns it and a
-//! scene's material into bars, springs and masses.
+//! A [`Pattern`] is pure geometry and topology; [`crate::compile()`] turns it and a scene's
+//! material into bars, springs and masses.
 
 pub mod fold;
 pub mod resch;
+pub mod selection;
 pub mod simple_fold;
 
 use nalgebra::Vector3;

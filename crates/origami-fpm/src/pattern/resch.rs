@@ -109,7 +109,7 @@ fn mirror((x, y): Lat) -> Lat {
 /// again: the fully folded state is a singular point of the mechanism.)
 pub fn build(loops: u32, side: f64, opening: f64, closed: &[(i32, i32)]) -> Result<Pattern> {
     if loops == 0 {
-        return Err(Error::field("pattern.loops", loops, "needs at least 1 loop"));
+        return Err(Error::invalid("pattern.loops", loops, "needs at least 1 loop"));
     }
     let a = side;
     let n = loops as i64 - 1;

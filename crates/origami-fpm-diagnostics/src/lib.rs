@@ -1,0 +1,34 @@
+//! Shared pieces of the diagnostic programs in `src/bin/` (run with
+//! `cargo run --release -p origami-fpm-diagnostics --bin NAME -- ARGS`): a bit-pattern hash
+//! (`state-hash`), the physics tests' scene builders and independent penetration check
+//! (`contact-matrix`).
+
+pub mod penetration;
+pub mod scenes;
+
+/// FNV-1a, 64 bits: a hash of exact bit patterns, for "bitwise the same" checks.
+#[derive(Clone, Copy, Debug)]
+pub struct Fnv(pub u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv {
+    /// Hashes the 8 bytes of `bits`.
+    pub fn add(&mut self, bits: u64) {
+        for b in bits.to_le_bytes() {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    /// Hashes the bit patterns of `values`.
+    pub fn floats<'a>(&mut self, values: impl IntoIterator<Item = &'a f64>) {
+        for v in values {
+            self.add(v.to_bits());
+        }
+    }
+}

@@ -1,0 +1,56 @@
+//! The one mapping of core errors to the exceptions of `origami_fpm.errors` (and `OSError`).
+
+use origami_fpm::{Error, Instability};
+use pyo3::exceptions::PyOSError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+pyo3::import_exception!(origami_fpm.errors, OrigamiError);
+pyo3::import_exception!(origami_fpm.errors, SceneError);
+pyo3::import_exception!(origami_fpm.errors, UnstableError);
+
+/// The Python exception of a core error:
+/// - a scene or pattern error is a `SceneError` whose `field` is [`Error::field`];
+/// - an instability is an `UnstableError` (see [`unstable`]);
+/// - a file error is an `OSError` (its errno subclass, e.g. `FileNotFoundError`, with the path);
+/// - anything else is an `OrigamiError`.
+pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
+    match &e {
+        Error::InvalidField { .. } | Error::SceneSyntax { .. } | Error::InvalidPattern(_) => {
+            scene_error(py, e.to_string(), e.field())
+        }
+        Error::Unstable(i) => unstable(py, i).map_or_else(|err| err, PyErr::from_value),
+        Error::Io { path, source } => match source.raw_os_error() {
+            Some(errno) => {
+                let message = source.to_string();
+                let strerror = message.trim_end_matches(&format!(" (os error {errno})")).to_string();
+                PyOSError::new_err((errno, strerror, path.to_string_lossy().into_owned()))
+            }
+            None => PyOSError::new_err(e.to_string()),
+        },
+        Error::ThreadPool(_) => OrigamiError::new_err(e.to_string()),
+    }
+}
+
+/// A `SceneError` with its message and the dotted field it names.
+pub fn scene_error(py: Python<'_>, message: String, field: Option<&str>) -> PyErr {
+    let make = || -> PyResult<PyErr> {
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("field", field)?;
+        let err = py.get_type::<SceneError>().call((message.clone(),), Some(&kwargs))?;
+        Ok(PyErr::from_value(err))
+    };
+    make().unwrap_or_else(|e| e)
+}
+
+/// The `UnstableError` of an instability: its message is the core's ([`Error::Unstable`]'s
+/// display, with the remedy), `step`, `time`, `element` and `suggested_dt` its data.
+pub fn unstable<'py>(py: Python<'py>, i: &Instability) -> PyResult<Bound<'py, PyAny>> {
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("step", i.step)?;
+    kwargs.set_item("time", i.time)?;
+    kwargs.set_item("element", &i.element)?;
+    kwargs.set_item("suggested_dt", i.suggested_dt)?;
+    let message = Error::Unstable(i.clone()).to_string();
+    py.get_type::<UnstableError>().call((message,), Some(&kwargs))
+}

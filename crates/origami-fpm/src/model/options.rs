@@ -1,0 +1,80 @@
+//! The solver options a model is compiled with, and the modes a scene chooses between.
+
+use serde::{Deserialize, Serialize};
+
+/// Solver options from the scene's `[solver]` table with every `"auto"` resolved (SI units).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Time step Δt, s.
+    pub dt: f64,
+    /// Damping factor μ, 1/s.
+    pub damping: f64,
+    /// Factor applied to every particle mass (already included in `particle_mass`).
+    pub mass_scaling: f64,
+    /// Factor applied to every bar's E·A (already included in `bar_ea`).
+    pub bar_stiffness_scale: f64,
+    /// Elastic bars, or rigid bars enforced by projection.
+    pub bars: BarMode,
+    /// Rigid bars: relative length tolerance of the projection.
+    pub rigid_tolerance: f64,
+    /// Rigid bars: most projection sweeps per step.
+    pub rigid_max_iterations: u32,
+    /// Rigid bars: largest bar turn per (sub-)step before a step is split, rad (0: never).
+    pub max_step_rotation: f64,
+    /// Rigid bars: most sub-steps a step is split into.
+    pub max_substeps: u32,
+    /// Fraction of the critical step used by `"auto"` choices and suggested after a failure.
+    pub dt_safety: f64,
+    /// Stop time, s.
+    pub t_end: f64,
+    /// Rest when kinetic energy ≤ `rest_tolerance` × peak ...
+    pub rest_tolerance: f64,
+    /// ... for this long, s.
+    pub rest_window: f64,
+    /// Steps between energy samples, stability checks, rest checks and observer calls.
+    pub sample_steps: u64,
+    /// Worker threads (0 = all cores).
+    pub threads: usize,
+    /// Instability bound on any bar's strain |ℓ − ℓ0|/ℓ0.
+    pub max_bar_strain: f64,
+    /// Instability bound on the energy accounted for beyond the energy put in, as a fraction.
+    pub max_energy_growth: f64,
+}
+
+/// How bars resist stretching.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BarMode {
+    /// Linear elastic bars (app. A): exact for the model, but their axial stiffness sets the
+    /// critical time step (~1e-5 s with physical masses).
+    #[default]
+    Elastic,
+    /// Inextensible bars: lengths enforced after every step by iterated projection (SHAKE), so
+    /// only the creases and the damping limit Δt. Drops the in-plane strain of the sheet.
+    Rigid,
+}
+
+impl BarMode {
+    /// Name used in summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            BarMode::Elastic => "elastic",
+            BarMode::Rigid => "rigid",
+        }
+    }
+}
+
+/// What the scene asked for. The default, `Auto`, keeps panels from passing through each
+/// other wherever the scene can make them; `Off` trades that for speed (contact costs several
+/// times the step on large folded patterns while they open: docs/contact-cost.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactMode {
+    /// Run each layer only when the scene can need it (rules in `compile/contact.rs`).
+    #[default]
+    Auto,
+    /// Run both layers (unless a per-layer switch turns one off).
+    On,
+    /// No contact: panels may pass through each other.
+    Off,
+}

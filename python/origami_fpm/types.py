@@ -1,0 +1,375 @@
+"""The typed dicts that cross the boundary with the Rust core (``origami_fpm._core``).
+
+- the summary of a run (:class:`Summary`, mirroring ``crates/origami-fpm/src/io/summary.rs``,
+  the same record the CLI's ``--summary`` JSON holds) and :class:`Check`;
+- the scene's tables as the core normalises them (:class:`SceneDict`);
+- the raw output of ``_core.run`` (:class:`RunOutput`), of ``_core.sweep`` (:data:`SweepRow`)
+  and of ``_core.mesh_curvature`` (:data:`MeshCurvature`).
+
+Keys a record leaves out when they do not apply (``solver.instability``, ``solver.rigid``,
+``contact.margin``) are in ``total=False`` classes; ``Optional`` keys are always there, ``None``
+when they do not apply.
+"""
+
+from __future__ import annotations
+
+from typing import List, Literal, Optional, Tuple, TypedDict, Union, final
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import UnstableError
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
+
+BarMode = Literal["elastic", "rigid"]
+ContactMode = Literal["auto", "on", "off"]
+StopReason = Literal["rest", "t_end", "interrupted", "unstable"]
+CreaseKind = Literal["y", "axis", "tuck_edge", "fold", "facet"]
+CurvatureClass = Literal["dome", "saddle", "cylinder", "flat"]
+
+# -- the summary ------------------------------------------------------------------------------
+
+
+class ModelSizes(TypedDict):
+    """``model``: element counts."""
+
+    bars: int
+    creases: int
+    panels: int
+    particles: int
+    tucks: int
+
+
+class Instability(TypedDict):
+    """``solver.instability``: what made the solver stop a run, where, and a time step (s)
+    that should work."""
+
+    step: int
+    time: float
+    element: str
+    what: str
+    suggested_dt: float
+
+
+class RigidStats(TypedDict):
+    """``solver.rigid``: what the rigid-bar projection cost over the run."""
+
+    factorisations: int
+    solves: int
+    factor_size: int
+    fallbacks: int
+    split_steps: int
+    substeps: int
+    contact_projections: int
+    contact_strained_steps: int
+    contact_strain: float
+
+
+class _SolverSummary(TypedDict):
+    bar_stiffness_scale: float
+    bars: BarMode
+    damping: float
+    dt: float
+    dt_critical: float
+    mass_scaling: float
+    peak_bar_strain: float
+    sim_time: float
+    steps: int
+    stop_reason: StopReason
+    threads: int
+    wall_time_s: float
+
+
+class SolverSummary(_SolverSummary, total=False):
+    """``solver``: the time step, the run's length and cost, and why it ended; ``instability``
+    only for a run stopped as unstable, ``rigid`` only with rigid bars."""
+
+    instability: Instability
+    rigid: RigidStats
+
+
+class EnergySummary(TypedDict):
+    """``energy``: the terms of the last sample (J) and the balance error."""
+
+    actuation: float
+    balance_error: float
+    contact: float
+    damping: float
+    kinetic: float
+    released: float
+    remaining: float
+    stored: float
+    strain: float
+
+
+class _ContactSummary(TypedDict):
+    events: int
+    layers: List[Literal["hinge", "vertex_panel"]]
+    max_penetration: float
+    mode: ContactMode
+    passes: int
+    unresolved_steps: int
+    zone_steps: int
+
+
+class ContactSummary(_ContactSummary, total=False):
+    """``contact``: the layers that ran and what they did; ``margin`` (m) when contact runs."""
+
+    margin: float
+
+
+class CreaseSummary(TypedDict):
+    """One crease at the end of the run (``dihedral_deg``: the paper's convention)."""
+
+    dihedral_deg: float
+    id: int
+    kind: CreaseKind
+    ring: Optional[int]
+    tuck: Optional[int]
+
+
+CurvatureSummary = TypedDict(
+    "CurvatureSummary",
+    {
+        "class": CurvatureClass,
+        "gaussian_mean": Optional[float],
+        "k1": Optional[float],
+        "k2": Optional[float],
+        "mean_mean": Optional[float],
+        "radius": float,
+    },
+)
+"""``curvature``: the top surface's curvature (1/m², 1/m, m); non-finite figures are None."""
+
+
+class SymmetrySummary(TypedDict):
+    """``symmetry``: largest deviation of the final crease angles from the Resch pattern's
+    mirror and 120° rotation, rad."""
+
+    mirror_rad: float
+    rotation_rad: float
+
+
+@final
+class Summary(TypedDict):
+    """The summary of a finished run (for an unstable run: of its last good sample)."""
+
+    contact: ContactSummary
+    creases: List[CreaseSummary]
+    curvature: Optional[CurvatureSummary]
+    energy: EnergySummary
+    model: ModelSizes
+    solver: SolverSummary
+    symmetry: Optional[SymmetrySummary]
+    warnings: List[str]
+
+
+class Check(TypedDict):
+    """What ``Scene.check()`` (``origami-fpm check --json``) gives: time steps in s, the
+    stored spring energy in J."""
+
+    bars: BarMode
+    dt: float
+    dt_critical: float
+    dt_critical_bars: float
+    dt_critical_creases: float
+    dt_critical_damping: float
+    mass_scaling: float
+    model: ModelSizes
+    stored_energy: float
+
+
+# -- the scene --------------------------------------------------------------------------------
+
+OrAuto = Union[float, Literal["auto"]]
+
+
+class PatternTable(TypedDict):
+    """``[pattern]``."""
+
+    kind: Literal["resch", "simple_fold", "fold"]
+    loops: Optional[int]
+    side: float
+    initial_dihedral_deg: Optional[float]
+    opening_deg: Optional[float]
+    path: Optional[str]
+    start: Optional[str]
+
+
+class MaterialTable(TypedDict):
+    """``[material]`` (SI)."""
+
+    youngs_modulus: float
+    thickness: float
+    areal_density: float
+    crease_stiffness: float
+
+
+class CreasesTable(TypedDict):
+    """``[creases]``: neutral angles (degrees) and stiffness overrides (N·m/m/rad)."""
+
+    neutral_angle_deg: float
+    axis_neutral_angle_deg: Optional[float]
+    tuck_edge_neutral_angle_deg: Optional[float]
+    axis_stiffness: Optional[float]
+    tuck_edge_stiffness: Optional[float]
+
+
+class SolverTable(TypedDict):
+    """``[solver]``."""
+
+    dt: OrAuto
+    dt_safety: float
+    allow_unstable_dt: bool
+    damping: float
+    mass_scaling: OrAuto
+    bars: BarMode
+    bar_stiffness_scale: float
+    rigid_tolerance: float
+    rigid_max_iterations: int
+    max_step_rotation_deg: float
+    max_substeps: int
+    t_end: float
+    threads: int
+    rest_tolerance: float
+    rest_window: float
+    sample_interval: float
+    max_bar_strain: float
+    max_energy_growth: float
+
+
+class ContactTable(TypedDict):
+    """``[contact]``."""
+
+    mode: ContactMode
+    hinge: Optional[bool]
+    vertex_panel: Optional[bool]
+    margin: Optional[float]
+    max_passes: Optional[int]
+    thickness: Optional[float]
+
+
+class TuckSelection(TypedDict):
+    """The ``select`` of a crease group: every criterion given must hold."""
+
+    all: bool
+    tucks: Optional[List[int]]
+    ring: Union[None, int, List[int]]
+    half_axis: Union[None, str, List[str]]
+    axis: Union[None, str, List[str]]
+
+
+class CreaseGroupTable(TypedDict):
+    """One ``[[crease_group]]``."""
+
+    select: TuckSelection
+    neutral_angle_deg: Optional[float]
+    stiffness: Optional[float]
+    lock: bool
+    release_at: Optional[float]
+    ramp_from_deg: Optional[float]
+    ramp: Optional[Tuple[float, float]]
+
+
+class SupportTable(TypedDict):
+    """One ``[[support]]``: particles held at their start positions."""
+
+    particles: List[int]
+
+
+class OutputTable(TypedDict):
+    """``[output]``: the MCAP log."""
+
+    mcap: Optional[str]
+    frame_interval: float
+    color_by: Literal["kind", "tuck"]
+
+
+class SceneDict(TypedDict):
+    """A scene as the core normalises it: every table, every key."""
+
+    pattern: PatternTable
+    material: MaterialTable
+    creases: CreasesTable
+    solver: SolverTable
+    contact: ContactTable
+    crease_group: List[CreaseGroupTable]
+    support: List[SupportTable]
+    output: OutputTable
+
+
+# -- raw outputs of the extension -------------------------------------------------------------
+
+
+class EnergyHistory(TypedDict):
+    """Named (samples,) arrays: ``time`` (s) and the energy terms (J)."""
+
+    time: FloatArray
+    stored: FloatArray
+    released: FloatArray
+    remaining: FloatArray
+    strain: FloatArray
+    kinetic: FloatArray
+    damping: FloatArray
+    contact: FloatArray
+    actuation: FloatArray
+
+
+class RunOutput(TypedDict):
+    """What ``_core.run`` returns (documented on :class:`origami_fpm.Result`); ``unstable`` is
+    the error of a run stopped as unstable (not raised: the arrays are of its last good
+    sample), else None."""
+
+    time: FloatArray
+    positions: FloatArray
+    dihedral_deg: FloatArray
+    energy: EnergyHistory
+    crease_kind: List[CreaseKind]
+    crease_tuck: IntArray
+    crease_group: IntArray
+    crease_ring: IntArray
+    crease_locked: BoolArray
+    crease_nodes: IntArray
+    panel_tuck: IntArray
+    panels: IntArray
+    flat_positions: FloatArray
+    top_vertex_particles: IntArray
+    top_faces: IntArray
+    summary: Summary
+    unstable: Optional[UnstableError]
+
+
+@final
+class CaseError(TypedDict):
+    """The row of a sweep case that could not run: the message and the dotted field."""
+
+    error: str
+    field: Optional[str]
+
+
+SweepRow = Union[Summary, CaseError]
+"""One case of ``_core.sweep``: its summary, or why it has none."""
+
+MeshCurvature = TypedDict(
+    "MeshCurvature",
+    {
+        "gaussian": FloatArray,
+        "mean": FloatArray,
+        "k1": float,
+        "k2": float,
+        "radius": float,
+        "class": CurvatureClass,
+    },
+)
+"""``_core.mesh_curvature``: per-vertex Gaussian (1/m²) and mean (1/m) curvature (NaN on the
+boundary), the quadric fit's k1, k2 (1/m), the radius (m) and the class."""
+
+
+class SurfaceCurvature(MeshCurvature):
+    """:meth:`origami_fpm.Result.curvature`: :data:`MeshCurvature` of the top surface, and its
+    ``vertices`` ((vertices, 3), m)."""
+
+    vertices: FloatArray
