@@ -34,31 +34,50 @@ fn layers(lib: &str) -> (Vec<String>, BTreeMap<String, String>) {
 }
 
 /// The top-level modules named by `crate::` paths in `code` (comments removed), with their
-/// line numbers: `crate::a::b`, `crate::{a, b::c}`, `crate::Item` (a re-export).
+/// line numbers: `crate::a::b`, `crate::{a, b::{c, d}}` (over several lines too), `crate::Item`
+/// (a re-export); a glob `crate::*` is reported as the module `*`.
 fn imports(code: &str, exports: &BTreeMap<String, String>) -> Vec<(usize, String)> {
+    let text: String = code
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let ident = |s: &str| {
+        let s = s.trim_start();
+        let end = s
+            .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == '*'))
+            .unwrap_or(s.len());
+        s[..end].to_string()
+    };
     let mut out = Vec::new();
-    for (no, line) in code.lines().enumerate() {
-        let line = line.split("//").next().unwrap_or("");
-        let mut rest = line;
-        while let Some(at) = rest.find("crate::") {
-            rest = &rest[at + "crate::".len()..];
-            let heads: Vec<&str> = if let Some(group) = rest.strip_prefix('{') {
-                let end = group.find('}').unwrap_or(group.len());
-                group[..end]
-                    .split(',')
-                    .map(|item| item.trim().split("::").next().unwrap_or(""))
-                    .collect()
-            } else {
-                let end = rest
-                    .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-                    .unwrap_or(rest.len());
-                vec![&rest[..end]]
-            };
-            for head in heads.into_iter().filter(|h| !h.is_empty()) {
-                let module = exports.get(head).cloned().unwrap_or_else(|| head.to_string());
-                out.push((no + 1, module));
+    let mut from = 0;
+    while let Some(at) = text[from..].find("crate::") {
+        let start = from + at + "crate::".len();
+        let line = text[..start].matches('\n').count() + 1;
+        let rest = &text[start..];
+        let mut heads = Vec::new();
+        if let Some(group) = rest.strip_prefix('{') {
+            // The items of the group at brace depth 0, each named by its first segment.
+            let (mut depth, mut item) = (0usize, String::new());
+            for c in group.chars() {
+                match c {
+                    '{' => depth += 1,
+                    '}' if depth == 0 => break,
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => heads.push(ident(&std::mem::take(&mut item))),
+                    _ if depth == 0 => item.push(c),
+                    _ => {}
+                }
             }
+            heads.push(ident(&item));
+        } else {
+            heads.push(ident(rest));
         }
+        for head in heads.into_iter().filter(|h| !h.is_empty()) {
+            let module = exports.get(&head).cloned().unwrap_or(head);
+            out.push((line, module));
+        }
+        from = start;
     }
     out
 }
@@ -88,6 +107,7 @@ fn violations(file: &str, own: &str, code: &str, order: &[String], exports: &BTr
         match rank(&target) {
             Some(r) if r > mine => out.push(format!("{file}:{line}: `{own}` imports `{target}`, a later layer")),
             Some(_) => {}
+            None if target == "*" => out.push(format!("{file}:{line}: `crate::*`: name what is imported")),
             None => out.push(format!("{file}:{line}: `crate::{target}` names no module of lib.rs")),
         }
     }
@@ -121,15 +141,19 @@ fn the_check_sees_plain_grouped_and_reexported_upward_imports() {
     let order: Vec<String> = ["error", "model", "run"].map(String::from).to_vec();
     let exports = BTreeMap::from([("Flow".to_string(), "run".to_string())]);
     let code = "use crate::error::Error;\nuse crate::{model::Model, run::Observer};\n\
-                // crate::run in a comment\nfn f() -> crate::Flow { todo!() }\nlet x = crate::run::run(m);";
+                // crate::run in a comment\nfn f() -> crate::Flow { todo!() }\nlet x = crate::run::run(m);\n\
+                use crate::{\n    error::{Error, Result},\n    run::{Flow, Observer},\n};";
     let v = violations("model/mod.rs", "model", code, &order, &exports);
-    assert_eq!(v.len(), 3, "{v:?}");
-    assert!(v[0].starts_with("model/mod.rs:2:"), "{v:?}");
-    assert!(
-        v[1].starts_with("model/mod.rs:4:") && v[2].starts_with("model/mod.rs:5:"),
-        "{v:?}"
+    assert_eq!(v.len(), 4, "{v:?}");
+    let lines: Vec<&str> = v.iter().map(|m| m.split(": ").next().unwrap()).collect();
+    assert_eq!(
+        lines,
+        ["model/mod.rs:2", "model/mod.rs:4", "model/mod.rs:5", "model/mod.rs:6"]
     );
+    assert!(v.iter().all(|m| m.contains("imports `run`")), "{v:?}");
     assert!(violations("run/mod.rs", "run", code, &order, &exports).is_empty());
     let unknown = violations("error.rs", "error", "use crate::nothing::X;", &order, &exports);
     assert_eq!(unknown.len(), 1, "{unknown:?}");
+    let glob = violations("run/mod.rs", "run", "use crate::*;", &order, &exports);
+    assert!(glob.len() == 1 && glob[0].contains("`crate::*`"), "{glob:?}");
 }

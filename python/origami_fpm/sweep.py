@@ -111,7 +111,7 @@ def sweep(
         if executor is None:
             summaries = _core.sweep(scenes, threads, callback)
         else:
-            pool = executor if isinstance(executor, Executor) else executor.get_executor()
+            pool = executor.get_executor() if hasattr(executor, "get_executor") else executor
             futures: List[Future[SweepRow]] = [pool.submit(run_case, s) for s in scenes]
             summaries = []
             for i, f in enumerate(futures):

@@ -13,7 +13,7 @@ when they do not apply.
 
 from __future__ import annotations
 
-from typing import List, Literal, Optional, Tuple, TypedDict, Union, final
+from typing import List, Literal, Optional, TypedDict, Union, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -169,14 +169,15 @@ class Summary(TypedDict):
 
 class Check(TypedDict):
     """What ``Scene.check()`` (``origami-fpm check --json``) gives: time steps in s, the
-    stored spring energy in J."""
+    stored spring energy in J. A bound that nothing sets (rigid bars, no damping) is
+    ``None``, as the JSON's ``null``."""
 
     bars: BarMode
     dt: float
-    dt_critical: float
-    dt_critical_bars: float
-    dt_critical_creases: float
-    dt_critical_damping: float
+    dt_critical: Optional[float]
+    dt_critical_bars: Optional[float]
+    dt_critical_creases: Optional[float]
+    dt_critical_damping: Optional[float]
     mass_scaling: float
     model: ModelSizes
     stored_energy: float
@@ -271,7 +272,7 @@ class CreaseGroupTable(TypedDict):
     lock: bool
     release_at: Optional[float]
     ramp_from_deg: Optional[float]
-    ramp: Optional[Tuple[float, float]]
+    ramp: Optional[List[float]]
 
 
 class SupportTable(TypedDict):

@@ -12,10 +12,14 @@ const BASE: &str = "[pattern]\nkind = \"resch\"\nloops = 2\nside = 0.03\n";
 
 #[test]
 fn unknown_keys_are_named() {
-    let e = parse(&format!("{BASE}[solver]\ndtt = 1e-5\n")).unwrap_err().to_string();
+    let e = parse(&format!("{BASE}[solver]\ndtt = 1e-5\n")).unwrap_err();
+    assert_eq!(e.field(), Some("solver.dtt"), "{e}");
+    let e = e.to_string();
     assert!(e.contains("dtt") && e.contains("line 6"), "{e}");
-    let e = parse(&format!("{BASE}[solvr]\n")).unwrap_err().to_string();
-    assert!(e.contains("solvr"), "{e}");
+    let e = parse(&format!("{BASE}[solvr]\n")).unwrap_err();
+    assert_eq!(e.field(), Some("solvr"), "{e}");
+    let e = e.to_string();
+    assert!(e.starts_with("test.toml: line 5: unknown field `solvr`"), "{e}");
     assert!(!e.contains('\n'), "one line: {e}");
 }
 

@@ -305,10 +305,9 @@ fn print_run(s: &Summary) {
         e.balance_error
     );
     let layers = serde_json::to_string(&c.layers).unwrap_or_default();
-    let mode = serde_json::to_value(c.mode).ok();
     say!(
         "contact: mode {}, layers {}, {} events, {} passes, {} steps in impact zones, {} unresolved, max penetration {:.3e} m",
-        mode.as_ref().and_then(|m| m.as_str()).unwrap_or("?"),
+        c.mode.name(),
         layers,
         c.events,
         c.passes,

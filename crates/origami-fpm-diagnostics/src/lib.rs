@@ -3,7 +3,11 @@
 //! (`state-hash`), the physics tests' scene builders and independent penetration check
 //! (`contact-matrix`).
 
+// The physics tests' own files, compiled here too: the reports run the tests' scenes and
+// measure penetrations with the tests' independent check.
+#[path = "../../../tests/physics/support/penetration.rs"]
 pub mod penetration;
+#[path = "../../../tests/physics/support/scenes.rs"]
 pub mod scenes;
 
 /// FNV-1a, 64 bits: a hash of exact bit patterns, for "bitwise the same" checks.

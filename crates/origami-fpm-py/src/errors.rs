@@ -22,8 +22,12 @@ pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
         Error::Unstable(i) => unstable(py, i).map_or_else(|err| err, PyErr::from_value),
         Error::Io { path, source } => match source.raw_os_error() {
             Some(errno) => {
-                let message = source.to_string();
-                let strerror = message.trim_end_matches(&format!(" (os error {errno})")).to_string();
+                // Python's own text for the errno, as `open()` would raise it.
+                let strerror = py
+                    .import("os")
+                    .and_then(|os| os.call_method1("strerror", (errno,)))
+                    .and_then(|s| s.extract::<String>())
+                    .unwrap_or_else(|_| source.kind().to_string());
                 PyOSError::new_err((errno, strerror, path.to_string_lossy().into_owned()))
             }
             None => PyOSError::new_err(e.to_string()),

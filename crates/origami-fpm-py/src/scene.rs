@@ -9,9 +9,11 @@ use pyo3::types::{PyBool, PyDict, PyList, PyMapping, PyString, PyTuple};
 use serde::Serialize;
 use std::path::PathBuf;
 
-/// A typed record as a Python dict (structs become dicts, `None` fields `None`).
+/// A typed record as a Python dict, with the JSON file's values: structs become dicts, arrays
+/// lists, `None` and non-finite numbers `None` (through `serde_json::Value`, as the CLI's files).
 pub fn to_dict<'py, T: Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyDict>> {
-    Ok(pythonize::pythonize(py, value)?.cast_into::<PyDict>()?)
+    let value = serde_json::to_value(value).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    Ok(pythonize::pythonize(py, &value)?.cast_into::<PyDict>()?)
 }
 
 /// The scene of nested tables `obj`, validated by the core's rules; a bad value raises a

@@ -4,7 +4,7 @@
 //! Data flows one way: [`Scene`] (what to simulate) → [`compile()`] → [`Model`] (immutable
 //! bars, springs, masses) → [`State`] (positions, velocities, time) → [`run()`] (steps,
 //! observers) → [`RunReport`] and the outputs of [`io`]; [`simulate()`] is that whole path, the
-//! one the CLI and the Python module call.
+//! one `origami-fpm run` and the Python module's `run` and `sweep` call.
 //!
 //! Modules are layered: each imports only the modules listed before it (`tests/layers.rs`
 //! checks this): [`error`], `parallel`, [`geometry`], [`pattern`], [`model`], [`scene`],

@@ -1,4 +1,5 @@
-//! The one run path of every front end (the CLI, the Python module): a compiled scene run to
+//! The one run path of the front ends (`origami-fpm run`, the Python module's `run` and
+//! `sweep`, `python -m origami_fpm run`): a compiled scene run to
 //! its end with the outputs it asks for — the scene's MCAP log, frames kept in memory, a
 //! progress callback, an interrupt flag — and the files of [`Outputs`] written afterwards.
 

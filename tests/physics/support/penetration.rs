@@ -1,8 +1,8 @@
 //! An independent penetration check for panel meshes (shares no code with the contact
 //! solver): all pairs of panels, edge-through-triangle tests, and for panels hinged on a crease
 //! the tracked dihedral leaving [0, 2π]. The contact tests measure penetrations with it, never
-//! with the contact code's own figures. (`origami-fpm-diagnostics` carries a copy for its
-//! `contact-matrix` report: keep the two in step.)
+//! with the contact code's own figures. (`origami-fpm-diagnostics` compiles this same file for
+//! its `contact-matrix` report.)
 
 use nalgebra::Vector3;
 use origami_fpm::{Model, State};
@@ -95,7 +95,7 @@ pub fn deepest_now(model: &Model, state: &State, tol: f64) -> f64 {
 }
 
 /// Prints which edges of panels a and b pass through the other, and where their particles are
-/// (for the failure message of a test that finds a penetration).
+/// (for the failure message of a test, or the report, that finds a penetration).
 pub fn explain(model: &Model, state: &State, a: usize, b: usize, tol: f64) {
     let x = &state.position;
     for (p, q) in [(a, b), (b, a)] {

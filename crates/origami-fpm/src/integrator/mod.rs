@@ -2,13 +2,14 @@
 //! keeps rigid bars at their length, locks and supports, the estimate of the critical time
 //! step, and the stepper's workspace.
 
-pub mod central_difference;
-pub(crate) mod constraints;
+mod central_difference;
+mod constraints;
 pub mod critical_dt;
-pub(crate) mod envelope;
-pub mod rigid_bars;
-pub mod workspace;
+mod envelope;
+mod rigid_bars;
+mod workspace;
 
 pub use central_difference::step;
 pub use critical_dt::{critical_dt, CriticalDt};
+pub use rigid_bars::RigidStats;
 pub use workspace::Workspace;

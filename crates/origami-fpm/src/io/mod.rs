@@ -1,5 +1,6 @@
-//! What a run writes: summaries, FOLD files, meshes, MCAP logs and crease-pattern pictures,
-//! each through a temporary file and a rename.
+//! What a run writes: summaries, FOLD files, meshes and crease-pattern pictures (each through
+//! a temporary file and a rename), and MCAP logs (streamed in compressed chunks, so a killed
+//! run leaves every complete chunk readable).
 
 pub mod fold;
 pub mod mcap_log;

@@ -6,7 +6,7 @@
 use crate::analysis::{crease_angles, surface_curvature, symmetry::symmetry_deviations};
 use crate::error::Instability;
 use crate::integrator::critical_dt;
-use crate::integrator::rigid_bars::RigidStats;
+use crate::integrator::RigidStats;
 use crate::model::{ContactMode, Model};
 use crate::run::RunReport;
 use crate::state::State;
@@ -344,5 +344,47 @@ pub fn state_file<'a>(model: &'a Model, state: &State) -> StateFile<'a> {
     StateFile {
         panels: &model.panel_nodes,
         positions: state.position.iter().map(|p| [p.x, p.y, p.z]).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::{run, NoObserver};
+    use crate::scene::{BarMode, Scene};
+
+    /// The records' fields are declared in alphabetical order, so serialising them directly
+    /// gives the same JSON as through `serde_json::Value` (whose maps sort their keys): a
+    /// field out of order fails here. The scene has rigid bars (`solver.rigid`) and contact
+    /// (`contact.margin`); the instability record is set by hand.
+    #[test]
+    fn every_summary_record_serialises_with_sorted_keys() {
+        let mut scene = Scene::default();
+        scene.pattern.loops = Some(2);
+        scene.solver.bars = BarMode::Rigid;
+        scene.solver.mass_scaling = 4e4.into();
+        scene.solver.dt = 2e-2.into();
+        scene.solver.t_end = 0.2;
+        scene.contact.mode = ContactMode::On;
+        let model = crate::compile(&scene).unwrap();
+        let mut state = State::new(&model);
+        let report = run(&model, &mut state, &mut NoObserver).unwrap();
+        let mut s = summary(&model, &state, &report);
+        assert!(s.solver.rigid.is_some() && s.contact.margin.is_some());
+        s.solver.instability = Some(Instability {
+            element: "bar 1".into(),
+            step: 2,
+            suggested_dt: 1e-3,
+            time: 0.04,
+            what: "strain".into(),
+        });
+        let direct = serde_json::to_string(&s).unwrap();
+        let sorted = serde_json::to_value(&s).unwrap().to_string();
+        assert_eq!(direct, sorted);
+        let check = check(&model);
+        assert_eq!(
+            serde_json::to_string(&check).unwrap(),
+            serde_json::to_value(check).unwrap().to_string()
+        );
     }
 }

@@ -78,3 +78,14 @@ pub enum ContactMode {
     /// No contact: panels may pass through each other.
     Off,
 }
+
+impl ContactMode {
+    /// Name used in scenes and summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactMode::Auto => "auto",
+            ContactMode::On => "on",
+            ContactMode::Off => "off",
+        }
+    }
+}

@@ -2,7 +2,7 @@
 
 use crate::analysis::energy::{EnergyLedger, EnergySample};
 use crate::error::{Error, Instability, Result};
-use crate::integrator::rigid_bars::RigidStats;
+use crate::integrator::RigidStats;
 
 /// Why a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

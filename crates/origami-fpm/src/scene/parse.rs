@@ -43,8 +43,8 @@ impl Scene {
     }
 }
 
-/// "line N: `table.key`: " for a byte offset into scene text, and the dotted key when the
-/// offset is on a `key = value` line.
+/// "line N: `table.key`: " for a byte offset into scene text, and the dotted key the offset
+/// is on: that of a `key = value` line, or the name of a `[table]` header.
 fn locate(text: &str, offset: usize) -> (String, Option<String>) {
     let offset = offset.min(text.len());
     let line_no = text[..offset].matches('\n').count() + 1;
@@ -55,13 +55,18 @@ fn locate(text: &str, offset: usize) -> (String, Option<String>) {
         .map(str::trim)
         .find(|l| l.starts_with('['))
         .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
-    let field = match (line.split_once('='), table) {
+    let key = match (line.split_once('='), table) {
         (Some((key, _)), Some(t)) if !line.starts_with('[') => Some(format!("{t}.{}", key.trim())),
         (Some((key, _)), None) => Some(key.trim().to_string()),
         _ => None,
     };
-    match field {
+    match key {
         Some(f) => (format!("line {line_no}: `{f}`: "), Some(f)),
-        None => (format!("line {line_no}: "), None),
+        None => {
+            let header = line
+                .starts_with('[')
+                .then(|| line.trim_matches(|c| c == '[' || c == ']').trim());
+            (format!("line {line_no}: "), header.map(str::to_string))
+        }
     }
 }
