@@ -13,6 +13,9 @@ use nalgebra::Vector3;
 
 /// Forces of bars `first..first + energy.len()` into their two slots each (node 0, node 1),
 /// and their strain energies.
+// Out of line: inlined into the chunk closure of `evaluate`, the loop compiles to more
+// instructions per element (callgrind, bench profile).
+#[inline(never)]
 pub(crate) fn forces(model: &Model, x: &[Vector3<f64>], first: usize, slots: &mut [Vector3<f64>], energy: &mut [f64]) {
     for (o, e) in energy.iter_mut().enumerate() {
         let b = first + o;

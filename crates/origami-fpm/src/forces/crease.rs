@@ -21,6 +21,9 @@ pub struct Tracked<'a> {
 /// Temporary guard until panel contact exists: θ is tracked continuously (previous θ plus its
 /// change over the step), so a crease closing through 0 reads negative and its spring pushes
 /// it back open instead of wrapping to 2π and driving the panels through each other.
+// Out of line: inlined into the chunk closure of `evaluate`, the loop compiles to more
+// instructions per element (callgrind, bench profile).
+#[inline(never)]
 pub(crate) fn forces(
     model: &Model,
     x: &[Vector3<f64>],
