@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -123,3 +124,21 @@ def test_python_m_run_reports_a_bad_scene_in_one_line(tmp_path):
     assert done.returncode == 1
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "pattern.loops" in lines[0]
+
+
+def test_an_unwritable_output_path_fails_before_the_run(tmp_path):
+    # resch-3-physical runs 4 million steps; the refusal comes before the first.
+    scene = ROOT / "examples" / "resch-3-physical.toml"
+    missing = tmp_path / "no-such-folder" / "s.json"
+    started = time.monotonic()
+    done = subprocess.run(
+        [sys.executable, "-m", "origami_fpm", "run", "--quiet", str(scene), "--summary", str(missing)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 1, done.stderr
+    assert "cannot be written" in done.stderr and str(missing) in done.stderr, done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1, done.stderr
+    with pytest.raises(OSError, match="cannot be written"):
+        of.run(of.Scene.load(scene), progress=False, state=str(missing))
+    assert time.monotonic() - started < 10.0

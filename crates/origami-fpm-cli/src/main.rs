@@ -1,6 +1,7 @@
 //! `origami-fpm`: run, check and draw origami unfolding scenes from the command line.
 //!
-//! Every failure ends the process with a non-zero status and one line on stderr.
+//! A failed run ends the process with a non-zero status and one line on stderr; an argument
+//! error shows clap's whole message (what is wrong, the usage) and exits with 2.
 
 /// `println!` that ignores a closed stdout (`origami-fpm run ... | head` must not panic).
 macro_rules! say {
@@ -30,7 +31,8 @@ use std::sync::Arc;
 #[command(
     name = "origami-fpm",
     version,
-    about = "Free unfolding of origami tessellations (bar-and-particle FPM)"
+    about = "Free unfolding of origami tessellations (bar-and-particle FPM)",
+    arg_required_else_help = true
 )]
 struct Cli {
     #[command(subcommand)]
@@ -115,14 +117,10 @@ enum PatternCommand {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
+        // Help and version on stdout; argument errors whole (usage, "did you mean") on stderr.
         Err(e) => {
-            let text = e.render().to_string();
-            eprintln!("{}", text.lines().next().unwrap_or("error: bad arguments"));
-            return ExitCode::from(2);
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
     match execute(cli.command) {

@@ -166,9 +166,6 @@ fn bad_input_fails_with_one_line() {
     let out = bin().args(["run", "/nonexistent.toml"]).output().unwrap();
     assert!(!out.status.success());
     assert!(stderr_line(&out).contains("/nonexistent.toml"));
-    let out = bin().args(["run"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    stderr_line(&out);
     let out = bin()
         .args(["pattern", "resch", "--loops", "0", "--svg", "/tmp/x.svg"])
         .output()
@@ -314,4 +311,55 @@ fn pattern_resch_writes_fold_that_a_fold_scene_runs() {
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
     assert_eq!(json["model"]["particles"], 49);
     assert_eq!(json["model"]["creases"], 84);
+}
+
+/// A missing output folder fails at once, before any step: the run would take minutes.
+#[test]
+fn an_unwritable_output_path_fails_before_the_run() {
+    for flag in ["--summary", "--state", "--fold", "--obj", "--vtk"] {
+        let started = std::time::Instant::now();
+        let out = bin()
+            .args(["run", "--quiet", flag, "/nonexistent-folder/out.file"])
+            .arg(examples().join("resch-3-physical.toml"))
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{flag}");
+        let line = stderr_line(&out);
+        assert!(
+            line.contains("/nonexistent-folder/out.file") && line.contains("cannot be written"),
+            "{flag}: {line}"
+        );
+        assert!(out.stdout.is_empty(), "{flag}: the run started");
+        // The scene runs 4 million steps to t_end; the refusal comes before the first.
+        assert!(started.elapsed().as_secs_f64() < 1.0, "{flag}: {:?}", started.elapsed());
+    }
+    let folder = tmp("");
+    let out = bin()
+        .args(["run", "--quiet", "--summary"])
+        .arg(&folder)
+        .arg(examples().join("simple-fold.toml"))
+        .output()
+        .unwrap();
+    assert!(stderr_line(&out).contains("is a folder"));
+}
+
+/// Argument errors come whole, as clap words them: the missing argument, the usage, the
+/// subcommands of a bare call, "a similar argument exists".
+#[test]
+fn argument_errors_show_the_usage() {
+    let out = bin().args(["run"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("<SCENE>") && err.contains("Usage:"), "{err}");
+    let out = bin().output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    for command in ["run", "check", "tradeoff", "pattern"] {
+        assert!(err.contains(command), "bare call lists `{command}`: {err}");
+    }
+    let out = bin().args(["run", "--summry", "s.json", "x.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--summary"));
+    let out = bin().args(["--help"]).output().unwrap();
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("Usage:"));
 }

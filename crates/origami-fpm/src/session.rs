@@ -32,6 +32,52 @@ pub struct Outputs {
     pub vtk: Option<PathBuf>,
 }
 
+impl Outputs {
+    /// The requested paths, in the order they are written.
+    fn paths(&self) -> impl Iterator<Item = &PathBuf> {
+        [&self.summary, &self.state, &self.fold, &self.obj, &self.vtk]
+            .into_iter()
+            .flatten()
+    }
+
+    /// Checks, before a run starts, that every requested file can be written: its folder
+    /// exists and takes a new file (a probe file is created and removed), so a typo in a path
+    /// does not lose a long run.
+    pub fn check(&self) -> Result<()> {
+        for path in self.paths() {
+            if path.is_dir() {
+                return Err(Error::Io {
+                    path: path.clone(),
+                    source: std::io::Error::other("is a folder: give a file name"),
+                });
+            }
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let dir = match path.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d,
+                _ => std::path::Path::new("."),
+            };
+            let probe = dir.join(format!(".{name}.probe{}", std::process::id()));
+            let made = std::fs::OpenOptions::new().write(true).create_new(true).open(&probe);
+            match made {
+                Ok(_) => {
+                    let _ = std::fs::remove_file(&probe);
+                }
+                Err(e) => {
+                    let reason = format!("cannot be written, folder `{}`: {e}", dir.display());
+                    return Err(Error::Io {
+                        path: path.clone(),
+                        source: std::io::Error::new(e.kind(), reason),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// What a front end asks of a run besides the scene.
 #[derive(Default)]
 pub struct Request<'a> {
@@ -85,6 +131,7 @@ impl Simulation {
 /// what `request` asks for; then writes the requested files. A run stopped as unstable still
 /// writes them and returns `Ok`: [`Simulation::check`] turns it into the error.
 pub fn simulate(scene: &Scene, model: &Model, request: Request) -> Result<Simulation> {
+    request.outputs.check()?;
     let mut state = State::new(model);
     let mut frames = request.frames.map(|every| Recorder::new(every, model, &state));
     let mut log = McapLog::from_scene(model, scene)?;
