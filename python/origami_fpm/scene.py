@@ -11,6 +11,8 @@ import copy
 import os
 from typing import Any, Dict, Mapping, Union, cast
 
+import numpy as np
+
 from . import _core
 from .errors import SceneError
 from .types import Check, SceneDict
@@ -18,6 +20,20 @@ from .types import Check, SceneDict
 _TABLES = ("pattern", "material", "creases", "solver", "contact", "output")
 # Arrays of tables (`[[crease_group]]`, `[[support]]`): an override replaces the whole list.
 _LISTS = ("crease_group", "support")
+
+
+def _plain(value: Any) -> Any:
+    """``value`` with NumPy scalars and arrays replaced by the Python numbers and lists they
+    hold (``np.int64(3)``, ``np.arange(...)`` elements, ``np.bool_``), as the core reads them."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
 
 
 def _default() -> Dict[str, Any]:
@@ -31,7 +47,7 @@ class Scene:
     __slots__ = ("_data",)
 
     def __init__(self, data: Mapping[str, Any]) -> None:
-        self._data: SceneDict = _core.normalize_scene(data)
+        self._data: SceneDict = _core.normalize_scene(_plain(data))
 
     # -- construction -------------------------------------------------------------------
     @classmethod

@@ -76,3 +76,18 @@ def test_an_invalid_override_gives_an_error_row_naming_the_field():
     rows = of.sweep(paper_unit(), [{"solver.damping": -1.0}, {}], progress=False, as_frame=False)
     assert rows[0]["stop_reason"] == "error" and rows[0]["error_field"] == "solver.damping"
     assert rows[1]["stop_reason"] in ("rest", "t_end")
+
+
+def test_numpy_values_are_taken_as_the_numbers_they_hold(reference):
+    import numpy as np
+
+    # A grid of NumPy arrays: the same rows (values and figures) as the plain-float grid.
+    grid = {key: np.array(values) for key, values in GRID.items()}
+    rows = of.sweep(paper_unit(), grid, progress=False, as_frame=False)
+    _same(rows, reference)
+    # np.arange of integers and NumPy scalars in a scene.
+    looped = of.sweep(paper_unit(**{"solver.t_end": 0.5}), {"pattern.loops": np.arange(1, 3)}, progress=False, as_frame=False)
+    assert [r["stop_reason"] for r in looped] == ["t_end", "t_end"]
+    scene = of.Scene.resch(loops=np.int64(2), side=np.float64(0.03), **{"solver.t_end": np.float32(0.5)})
+    assert scene.get("pattern.loops") == 2 and type(scene.get("pattern.loops")) is int
+    assert scene.with_(**{"contact.hinge": np.bool_(False)}).get("contact.hinge") is False
