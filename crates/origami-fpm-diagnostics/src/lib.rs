@@ -4,7 +4,9 @@
 //! (`contact-matrix`).
 
 // The physics tests' own files, compiled here too: the reports run the tests' scenes and
-// measure penetrations with the tests' independent check.
+// measure penetrations with the tests' independent check and its observer.
+#[path = "../../../tests/physics/support/observers.rs"]
+pub mod observers;
 #[path = "../../../tests/physics/support/penetration.rs"]
 pub mod penetration;
 #[path = "../../../tests/physics/support/scenes.rs"]

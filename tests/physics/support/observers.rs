@@ -1,6 +1,6 @@
 //! Observers shared by the tests: each watches a run sample by sample and keeps one figure
 //! (the deepest penetration, the lowest crease angle, the drift of locked creases, a crease's
-//! angle over time).
+//! angle over time). `origami-fpm-diagnostics` compiles this file too.
 
 use super::penetration::{explain, penetrations};
 use nalgebra::Vector3;

@@ -35,7 +35,8 @@ use origami_fpm::analysis::symmetry::{symmetry_deviation, symmetry_deviations};
 use origami_fpm::model::ContactMode;
 use origami_fpm::pattern::CreaseKind;
 use origami_fpm::{run, Flow, Model, Observer, State};
-use origami_fpm_diagnostics::penetration::{deepest_now, explain, penetrations};
+use origami_fpm_diagnostics::observers::PenetrationWatch;
+use origami_fpm_diagnostics::penetration::deepest_now;
 use origami_fpm_diagnostics::scenes::{resch, resch_paper};
 use std::process::ExitCode;
 use std::str::FromStr;
@@ -118,32 +119,20 @@ fn parse(mut args: impl Iterator<Item = String>) -> Result<(Options, Vec<String>
     Ok((o, cases))
 }
 
-/// Runs the independent penetration check every `every` samples; keeps the deepest, and
-/// follows the D3 deviation and a pair of panels when asked.
+/// The tests' penetration watch, and with it the D3 deviation and a pair of panels when asked.
 struct Watch {
-    /// First penetration seen: (time, panels).
-    first: Option<(f64, (usize, usize))>,
+    /// The independent penetration check every few samples (the deepest, the first).
+    pen: PenetrationWatch,
     /// With `--track-d3`: the last decade (from 1e-9 rad) the D3 deviation of the crease angles
     /// passed, and when; each new decade is printed as it is passed.
     asym: Option<(f64, f64)>,
     track_d3: bool,
     /// `--trace-panels`: panels A, B and times T0, T1 in 1e-4 s.
     trace: Option<[usize; 4]>,
-    every: u64,
-    seen: u64,
-    frames: u64,
-    deepest: f64,
-    /// Panels (or crease twice) of the deepest penetration.
-    worst: (usize, usize),
-    tol: f64,
 }
 
 impl Observer for Watch {
-    fn observe(&mut self, model: &Model, state: &State, _: &EnergySample) -> Flow {
-        self.seen += 1;
-        if self.seen % self.every == 0 {
-            self.frames += 1;
-        }
+    fn observe(&mut self, model: &Model, state: &State, sample: &EnergySample) -> Flow {
         if self.track_d3 {
             let d = symmetry_deviation(model, &state.crease_theta);
             let next = self.asym.map_or(1e-9, |(_, a)| a * 10.0);
@@ -153,47 +142,42 @@ impl Observer for Watch {
             }
         }
         if let Some(ids) = self.trace {
-            let (t0, t1) = (ids[2] as f64 * 1e-4, ids[3] as f64 * 1e-4);
-            if state.time >= t0 && state.time <= t1 {
-                let x = &state.position;
-                let (pa, pb) = (model.panel_nodes[ids[0]], model.panel_nodes[ids[1]]);
-                let tri = |n: [u32; 3]| n.map(|v| x[v as usize]);
-                let ta = tri(pa);
-                let nrm = (ta[1] - ta[0]).cross(&(ta[2] - ta[0])).normalize();
-                let dist: Vec<String> = pb
-                    .iter()
-                    .map(|&v| format!("{v}:{:+.3e}", nrm.dot(&(x[v as usize] - ta[0]))))
-                    .collect();
-                let pts: Vec<String> = pa
-                    .iter()
-                    .chain(&pb)
-                    .map(|&v| {
-                        let y = x[v as usize] * 1e3;
-                        format!("{v}({:.3},{:.3},{:.3})", y.x, y.y, y.z)
-                    })
-                    .collect();
-                println!(
-                    "  t={:.5} B-from-A-plane {} | {}",
-                    state.time,
-                    dist.join(" "),
-                    pts.join(" ")
-                );
-            }
+            trace_panels(model, state, ids);
         }
-        if self.seen % self.every == 0 {
-            for p in penetrations(model, state, self.tol) {
-                if self.first.is_none() {
-                    explain(model, state, p.a, p.b, self.tol);
-                }
-                self.first.get_or_insert((state.time, (p.a, p.b)));
-                if p.depth > self.deepest {
-                    self.deepest = p.depth;
-                    self.worst = (p.a, p.b);
-                }
-            }
-        }
-        Flow::Continue
+        self.pen.observe(model, state, sample)
     }
+}
+
+/// Prints where panel B's corners are from panel A's plane, and both panels' corners (mm),
+/// while the time is within [T0, T1] of `ids` = [A, B, T0, T1] (times in 1e-4 s).
+fn trace_panels(model: &Model, state: &State, ids: [usize; 4]) {
+    let (t0, t1) = (ids[2] as f64 * 1e-4, ids[3] as f64 * 1e-4);
+    if state.time < t0 || state.time > t1 {
+        return;
+    }
+    let x = &state.position;
+    let (pa, pb) = (model.panel_nodes[ids[0]], model.panel_nodes[ids[1]]);
+    let tri = |n: [u32; 3]| n.map(|v| x[v as usize]);
+    let ta = tri(pa);
+    let nrm = (ta[1] - ta[0]).cross(&(ta[2] - ta[0])).normalize();
+    let dist: Vec<String> = pb
+        .iter()
+        .map(|&v| format!("{v}:{:+.3e}", nrm.dot(&(x[v as usize] - ta[0]))))
+        .collect();
+    let pts: Vec<String> = pa
+        .iter()
+        .chain(&pb)
+        .map(|&v| {
+            let y = x[v as usize] * 1e3;
+            format!("{v}({:.3},{:.3},{:.3})", y.x, y.y, y.z)
+        })
+        .collect();
+    println!(
+        "  t={:.5} B-from-A-plane {} | {}",
+        state.time,
+        dist.join(" "),
+        pts.join(" ")
+    );
 }
 
 fn report(case: &str, o: &Options) -> Result<(), String> {
@@ -241,16 +225,10 @@ fn report(case: &str, o: &Options) -> Result<(), String> {
     let mut state = State::new(&model);
     let side = scene.pattern.side;
     let mut watch = Watch {
-        first: None,
+        pen: PenetrationWatch::new(o.watch_every.unwrap_or(5), 1e-9 * side),
         asym: None,
         track_d3: o.track_d3,
         trace: o.trace,
-        every: o.watch_every.unwrap_or(5),
-        seen: 0,
-        frames: 0,
-        deepest: 0.0,
-        worst: (0, 0),
-        tol: 1e-9 * side,
     };
     let started = std::time::Instant::now();
     let report = run(&model, &mut state, &mut watch).map_err(|e| e.to_string())?;
@@ -273,9 +251,9 @@ fn report(case: &str, o: &Options) -> Result<(), String> {
         report.sim_time,
         report.steps,
         1e6 * wall / report.steps as f64,
-        watch.frames,
-        watch.deepest,
-        watch.worst,
+        watch.pen.frames,
+        watch.pen.deepest,
+        watch.pen.worst,
         state.contact_events,
         state.contact_passes,
         state.contact_zone_steps,
@@ -293,7 +271,7 @@ fn report(case: &str, o: &Options) -> Result<(), String> {
     if let Some((t, d)) = watch.asym {
         println!("  D3 deviation last passed {d:.0e} rad at t={t:.3}");
     }
-    if let Some((t, (a, b))) = watch.first {
+    if let Some((t, (a, b))) = watch.pen.first {
         let tucks = origami_fpm::io::mesh::panel_tucks(&model);
         let na = model.panel_nodes[a];
         let nb = model.panel_nodes[b];
