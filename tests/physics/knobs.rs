@@ -2,7 +2,7 @@
 //! in accuracy against elastic bars in each inertia regime. (Their thread parity is in
 //! `thread_parity.rs`.)
 
-use crate::support::{resch, resch_paper, simple_fold, y_creases};
+use crate::support::{resch, resch_paper, simple_fold, y_creases, y_difference_up_to_symmetry};
 use origami_fpm::integrator::critical_dt;
 use origami_fpm::scene::{BarMode, OrAuto};
 use origami_fpm::{run, Model, NoObserver, State, StopReason};
@@ -125,9 +125,10 @@ fn rigid_bars_with_physical_masses_run_at_one_millisecond() {
     let (_, report, theta) = go(1e-3, 2.0);
     let rigid = report.rigid.unwrap();
     let balance = report.energy.balance_error();
-    let worst = y_creases(&model)
-        .map(|c| (theta[c] - reference[c]).abs().to_degrees())
-        .fold(0.0, f64::max);
+    // The rest shape breaks the pattern's 120° symmetry (by 0.66 rad); which of its symmetric
+    // copies a run ends in is decided at rounding level, so the shapes are compared up to the
+    // pattern's symmetries.
+    let worst = y_difference_up_to_symmetry(&model, &theta, &reference);
     println!(
         "physical, rigid, dt 1e-3: {:?} after {} steps ({} split into {} sub-steps, {} fallbacks), \
          balance {balance:.2e}, Y dihedrals within {worst:.2e}° of dt 2e-4 (balance {:.2e}); \

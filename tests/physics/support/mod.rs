@@ -25,3 +25,35 @@ pub fn momentum(model: &Model, state: &State) -> Vector3<f64> {
 pub fn y_creases(model: &Model) -> impl Iterator<Item = usize> + '_ {
     (0..model.creases()).filter(|&c| model.crease_kind[c] == CreaseKind::Y)
 }
+
+/// Every crease permutation of the pattern's symmetry group, the identity first: the closure of
+/// the model's generators under composition.
+pub fn crease_symmetry_group(model: &Model) -> Vec<Vec<u32>> {
+    let identity: Vec<u32> = (0..model.creases() as u32).collect();
+    let mut group = vec![identity];
+    let mut i = 0;
+    while i < group.len() {
+        for g in &model.crease_symmetries {
+            let composed: Vec<u32> = group[i].iter().map(|&c| g[c as usize]).collect();
+            if !group.contains(&composed) {
+                group.push(composed);
+            }
+        }
+        i += 1;
+    }
+    group
+}
+
+/// The largest difference (degrees) between the Y-crease angles `a` and `b` (rad), taken for
+/// the symmetric copy of `a` (image under the pattern's symmetry group) nearest to `b`: two
+/// runs that end in mirror or rotated copies of one symmetry-breaking shape differ by 0.
+pub fn y_difference_up_to_symmetry(model: &Model, a: &[f64], b: &[f64]) -> f64 {
+    crease_symmetry_group(model)
+        .iter()
+        .map(|g| {
+            y_creases(model)
+                .map(|c| (a[g[c] as usize] - b[c]).abs().to_degrees())
+                .fold(0.0, f64::max)
+        })
+        .fold(f64::INFINITY, f64::min)
+}

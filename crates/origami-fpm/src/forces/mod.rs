@@ -1,6 +1,11 @@
 //! Element forces: bars (app. A) and rotational springs (§3.2, app. B), computed per element
 //! into per-element force slots. Particles gather their slots in a fixed order
 //! ([`crate::integrator`]), so the result does not depend on the number of threads.
+//!
+//! The kernels run blocks of elements at a time as plain loops over per-coordinate arrays,
+//! which the compiler vectorises; [`multiversion`] picks the AVX2 build of each kernel at run
+//! time where the CPU has it. Neither the SIMD width nor the thread count changes a single
+//! operation, so every CPU and thread count gives the same bits.
 
 pub(crate) mod bar;
 pub(crate) mod crease;
@@ -12,12 +17,25 @@ use crate::parallel::CHUNK;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+/// The force (x, y, z) of one element on one of its particles, N.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
+pub struct Slot(pub [f64; 3]);
+
+impl Slot {
+    /// The slot holding force `f`, N.
+    #[inline(always)]
+    pub fn new(f: [f64; 3]) -> Slot {
+        Slot(f)
+    }
+}
+
 /// The element forces and energies of the last evaluation, overwritten by every evaluation.
 #[derive(Clone, Debug)]
 pub struct Forces {
-    /// (2·bars + 4·creases) force on one particle from one element, N (layout: see
+    /// (2·bars + 4·creases) force on one particle from one element (layout: see
     /// [`Model::particle_slots`]).
-    pub slot_force: Vec<Vector3<f64>>,
+    pub slot_force: Vec<Slot>,
     /// (bars) strain energy ½·(EA/ℓ0)·(ℓ − ℓ0)² at the last evaluation, J.
     pub bar_energy: Vec<f64>,
     /// (creases) spring energy ½·k·ℓ·(θ − θN)² at the last evaluation, J.
@@ -28,7 +46,7 @@ impl Forces {
     /// Buffers sized for `model`.
     pub fn new(model: &Model) -> Forces {
         Forces {
-            slot_force: vec![Vector3::zeros(); model.slots()],
+            slot_force: vec![Slot::default(); model.slots()],
             bar_energy: vec![0.0; model.bars()],
             crease_energy: vec![0.0; model.creases()],
         }
@@ -89,9 +107,30 @@ pub fn evaluate(
 }
 
 /// One work item of bars: their slots and energies.
-type BarChunk<'a> = (&'a mut [Vector3<f64>], &'a mut [f64]);
+type BarChunk<'a> = (&'a mut [Slot], &'a mut [f64]);
 /// One work item of creases: slots, energies, tracked θ and directions.
-type CreaseChunk<'a> = (
-    ((&'a mut [Vector3<f64>], &'a mut [f64]), &'a mut [f64]),
-    &'a mut [[f64; 2]],
-);
+type CreaseChunk<'a> = (((&'a mut [Slot], &'a mut [f64]), &'a mut [f64]), &'a mut [[f64; 2]]);
+
+/// The sum of the force slots `slots` of `slot_force`, N: the even-numbered and the
+/// odd-numbered ones in two running sums (two independent add chains), then the two added.
+#[inline]
+pub fn gather(slots: &[u32], slot_force: &[Slot]) -> Vector3<f64> {
+    let mut f = [[0.0; 3]; 2];
+    let pairs = slots.chunks_exact(2);
+    let last = pairs.remainder();
+    for pair in pairs {
+        for (f, &s) in f.iter_mut().zip(pair) {
+            let add = &slot_force[s as usize].0;
+            for a in 0..3 {
+                f[a] += add[a];
+            }
+        }
+    }
+    if let [s] = last {
+        let add = &slot_force[*s as usize].0;
+        for a in 0..3 {
+            f[0][a] += add[a];
+        }
+    }
+    Vector3::new(f[0][0] + f[1][0], f[0][1] + f[1][1], f[0][2] + f[1][2])
+}

@@ -11,10 +11,11 @@
 use super::rigid_bars::{BarMobility, Projection, RigidBars};
 use super::Workspace;
 use crate::contact;
-use crate::forces::{self, crease::Tracked};
+use crate::forces::{self, crease::Tracked, Slot};
 use crate::model::{ContactModel, Model};
 use crate::parallel::CHUNK;
 use crate::state::State;
+use multiversion::multiversion;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -166,34 +167,21 @@ fn element_forces(model: &Model, state: &mut State, ws: &mut Workspace, t: f64) 
 ///    the chunks whose particles it moved). With contact, each chunk records whether its
 ///    prediction is finite.
 fn predict(model: &Model, state: &mut State, ws: &mut Workspace, k: Coefficients, final_prediction: bool) {
-    let Coefficients { c1, c2, c3, inv_2dt } = k;
-    let mu = model.opt.damping;
     let check_finite = model.contact.is_some();
     let slot_force = &ws.forces.slot_force;
     let x = &state.position;
     let x_prev = &state.prev_position;
+    let inputs = PredictInputs {
+        model,
+        slot_force,
+        x,
+        x_prev,
+        k,
+        final_prediction,
+        check_finite,
+    };
     let predict = |(chunk, ((next, vel), (power, finite))): (usize, ParticleChunk)| {
-        let mut p_sum = 0.0;
-        for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
-            let p = chunk * CHUNK + o;
-            let (a, b) = (
-                model.particle_slot_start[p] as usize,
-                model.particle_slot_start[p + 1] as usize,
-            );
-            let mut f = Vector3::zeros();
-            for &s in &model.particle_slots[a..b] {
-                f += slot_force[s as usize];
-            }
-            let m = model.particle_mass[p];
-            *xn = f * (c1 / m) + x[p] * c2 - x_prev[p] * c3;
-            if final_prediction {
-                *v = (*xn - x_prev[p]) * inv_2dt;
-                p_sum += mu * m * v.norm_squared();
-            }
-        }
-        *power = p_sum;
-        // (A sum is finite only if every term is: one test per chunk.)
-        *finite = !check_finite || next.iter().map(|xn| xn.x + xn.y + xn.z).sum::<f64>().is_finite();
+        (*power, *finite) = predict_chunk(&inputs, chunk * CHUNK, next, vel);
     };
     if ws.parallel {
         let chunks = ws
@@ -207,6 +195,44 @@ fn predict(model: &Model, state: &mut State, ws: &mut Workspace, k: Coefficients
         let sums = ws.chunk_power.iter_mut().zip(ws.chunk_finite.iter_mut());
         chunks.zip(sums).enumerate().for_each(predict);
     }
+}
+
+/// What [`predict_chunk`] reads.
+struct PredictInputs<'a> {
+    model: &'a Model,
+    slot_force: &'a [Slot],
+    x: &'a [Vector3<f64>],
+    x_prev: &'a [Vector3<f64>],
+    k: Coefficients,
+    final_prediction: bool,
+    check_finite: bool,
+}
+
+/// The prediction of particles `first..first + next.len()` (see [`predict`]): returns their
+/// damping power Σ μ·m·v² (on a final prediction) and whether every prediction is finite.
+#[multiversion(targets("x86_64+avx2+fma", "x86_64+avx"))]
+fn predict_chunk(i: &PredictInputs, first: usize, next: &mut [Vector3<f64>], vel: &mut [Vector3<f64>]) -> (f64, bool) {
+    let Coefficients { c1, c2, c3, inv_2dt } = i.k;
+    let model = i.model;
+    let mu = model.opt.damping;
+    let mut p_sum = 0.0;
+    for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
+        let p = first + o;
+        let (a, b) = (
+            model.particle_slot_start[p] as usize,
+            model.particle_slot_start[p + 1] as usize,
+        );
+        let f = forces::gather(&model.particle_slots[a..b], i.slot_force);
+        let m = model.particle_mass[p];
+        *xn = f * (c1 / m) + i.x[p] * c2 - i.x_prev[p] * c3;
+        if i.final_prediction {
+            *v = (*xn - i.x_prev[p]) * inv_2dt;
+            p_sum += mu * m * v.norm_squared();
+        }
+    }
+    // (A sum is finite only if every term is: one test per chunk.)
+    let finite = !i.check_finite || next.iter().map(|xn| xn.x + xn.y + xn.z).sum::<f64>().is_finite();
+    (p_sum, finite)
 }
 
 /// 3. Locks and supports as they hold at `t1` = t_{n+1}, before the rigid bars, which keep
