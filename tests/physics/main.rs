@@ -7,6 +7,7 @@ mod support;
 
 // The pattern and its geometry.
 mod dihedral_gradient;
+mod element_kernels;
 mod pattern_geometry;
 
 // Dynamics without contact.
