@@ -15,7 +15,7 @@ ifeq ($(CI),true)
 export CARGO_INCREMENTAL := 0
 endif
 
-.PHONY: demo test bench bench-report memory-check python-env wheel-test tradeoff paper-figures docs
+.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff paper-figures docs
 
 # Set everything up (optimized build, the Python module in .venv) and run an example
 # unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python.
@@ -51,6 +51,22 @@ wheel-test:
 	$(VENV)-wheel/bin/pip install --quiet target/wheel-test/origami_fpm-*.whl
 	cd target/wheel-test && $(CURDIR)/$(VENV)-wheel/bin/python $(CURDIR)/python/tests/wheel_smoke.py
 
+# The portable kernels (built without runtime CPU dispatch, for the x86-64 baseline) against the
+# dispatched ones (AVX2 on a CPU that has it): the same state hashes for a physical-mass run, a
+# paper-regime run with contact and a rigid-bar run.
+PARITY_RUNS = "examples/resch-3-physical.toml 3 0.01 1" "examples/resch-3-paper.toml 8 3 1" \
+  "examples/resch-3-rigid.toml 3 2 1"
+portable-parity:
+	$(CARGO) build --release --quiet -p origami-fpm-diagnostics --bin state-hash --no-default-features
+	cp target/release/state-hash target/release/state-hash-portable
+	$(CARGO) build --release --quiet -p origami-fpm-diagnostics --bin state-hash
+	@for run in $(PARITY_RUNS); do \
+	  a=$$(target/release/state-hash $$run | sed 's/ wall .*//') && \
+	  b=$$(target/release/state-hash-portable $$run | sed 's/ wall .*//') || exit 1; \
+	  if [ "$$a" != "$$b" ]; then echo "portable-parity: $$run: dispatched $$a, portable $$b"; exit 1; fi; \
+	  echo "portable-parity: $$run: $$a"; \
+	done
+
 # Every test: formatting, lints as errors, docs as errors, the Rust suites (optimized), then, in
 # a fresh virtual environment, the Python type checks (mypy --strict on the package; stubtest:
 # the extension's stub against the compiled module) and the Python suite, then the wheel test.
@@ -59,6 +75,7 @@ test:
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
 	set -o pipefail; $(CARGO) test --release --workspace 2>&1 | tee .test.log
+	$(MAKE) --no-print-directory portable-parity
 	$(MAKE) --no-print-directory python-env
 	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy
 	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy.stubtest --mypy-config-file pyproject.toml origami_fpm._core

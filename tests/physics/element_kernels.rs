@@ -54,7 +54,10 @@ fn kernels_give_the_element_formulas_for_every_bar_and_crease() {
         let dev = theta[c] - model.crease_neutral[c];
         let moment = kl * dev;
         let energy = 0.5 * kl * dev * dev;
-        assert!((out.crease_energy[c] - energy).abs() <= 1e-15 * energy, "crease {c} energy");
+        assert!(
+            (out.crease_energy[c] - energy).abs() <= 1e-15 * energy,
+            "crease {c} energy"
+        );
         let scale = grad.iter().map(|g| g.norm()).fold(0.0, f64::max) * moment.abs();
         for (s, g) in grad.iter().enumerate() {
             let got = out.slot_force[2 * nb + 4 * c + s].0;
