@@ -27,6 +27,9 @@ pub struct Candidate {
     pub(crate) vertex: u32,
     /// The panel.
     pub(crate) panel: u32,
+    /// Its particles: the vertex, then the panel's corners (kept with the pair: every check
+    /// reads them).
+    pub(crate) nodes: [u32; 4],
     /// Distance from the vertex to the panel when the list was built, m.
     pub(crate) distance: f64,
     /// Distance bounds carried between steps ([`Bound`]).
@@ -35,9 +38,8 @@ pub struct Candidate {
 
 impl Candidate {
     /// Its particles: the vertex, then the panel's corners.
-    pub(crate) fn particles(&self, model: &Model) -> [u32; 4] {
-        let [a, b, c] = model.panel_nodes[self.panel as usize];
-        [self.vertex, a, b, c]
+    pub(crate) fn particles(&self) -> [u32; 4] {
+        self.nodes
     }
 }
 
@@ -64,6 +66,9 @@ impl Bound {
 pub struct EdgeCandidate {
     /// The two edges (bar ids).
     pub(crate) edges: [u32; 2],
+    /// Its particles: the first edge's ends, then the second's (kept with the pair: every
+    /// check reads them).
+    pub(crate) nodes: [u32; 4],
     /// Distance between the segments when the list was built, m.
     pub(crate) distance: f64,
     /// Distance bounds carried between steps ([`Bound`]).
@@ -72,9 +77,8 @@ pub struct EdgeCandidate {
 
 impl EdgeCandidate {
     /// Its particles: the first edge's ends, then the second's.
-    pub(crate) fn particles(&self, model: &Model) -> [u32; 4] {
-        let [p, q] = self.edges.map(|e| model.bar_nodes[e as usize]);
-        [p[0], p[1], q[0], q[1]]
+    pub(crate) fn particles(&self) -> [u32; 4] {
+        self.nodes
     }
 }
 
@@ -96,25 +100,26 @@ pub struct CandidateList {
     /// (particles) path length travelled, summed over the steps (start to end of each), m:
     /// it bounds how far a particle can have come toward any feature since a pair's bound.
     pub(crate) travel: Vec<f64>,
-    /// (2 tiers × particles) travel at which one of a particle's pairs of that tier (near, far:
-    /// `CandidateList::is_far`) may come within the thickness: at most `travel` (when the pair's
+    /// (`TIERS` tiers × particles) travel at which one of a particle's pairs of that tier
+    /// (`CandidateList::tier`) may come within the thickness: at most `travel` (when the pair's
     /// bound was taken) + (bound − thickness)/2 over its pairs that are not resting
     /// (`resting`). A pair's features move relative to each other by at most the largest travel
     /// on one side plus the largest on the other, so a step whose travel (start, plus the
     /// predicted motion) stays below the trigger for all four particles of a pair cannot bring
     /// that pair within the thickness: the first pass of a step visits only the pairs of the
-    /// tier whose trigger a particle reached. The tiers keep a particle resting on one feature
-    /// (its near trigger reached every step) from revisiting all its other, farther pairs every
-    /// step.
-    pub(crate) trigger: [Vec<f64>; 2],
+    /// tiers whose trigger a particle reached. The tiers keep a particle resting on one feature
+    /// (its nearest trigger reached every step) from revisiting all its other, farther pairs
+    /// every step.
+    pub(crate) trigger: [Vec<f64>; TIERS],
     /// (particles) `travel` plus the step's predicted motion, m, as the triggers were checked
     /// against it at the start of the step's first pass.
     pub(crate) now: Vec<f64>,
-    /// (2 layers × ⌈candidates/64⌉) a bit per candidate, vertex–panel then edge–edge: whether
-    /// it is in the far tier (its trigger share at least `far_share`: it lowers its particles'
-    /// far triggers, and is visited only when one of them reaches its far trigger). A bit array
-    /// stays in cache for `ContactWorkspace::fire`, where the candidates do not.
-    pub(crate) far: [Vec<u64>; 2],
+    /// (2 layers × candidates) a byte per candidate, vertex–panel then edge–edge: its trigger
+    /// tier ([`tier_of`]: it lowers its particles' triggers of that tier, and is visited only
+    /// when one of them reaches its trigger of that tier), or [`RESTING`] for a resting pair,
+    /// which no trigger visits. A byte array stays in cache for `ContactWorkspace::fire`, where
+    /// the candidates do not.
+    pub(crate) tier: [Vec<u8>; 2],
     /// (2 layers) the pairs *resting* on a separating plane, with its unit normal (from the
     /// panel to the vertex, from the first edge to the second, as in `separation`): pairs found
     /// clear by that plane when they were within a near-tier share of h. Every first pass tests
@@ -123,9 +128,8 @@ pub struct CandidateList {
     /// otherwise fire its particles, and with them all their pairs, every step. One that fails
     /// its plane is checked in full and leaves the set.
     pub resting: [Vec<(u32, Vector3<f64>)>; 2],
-    /// (2 layers × ⌈candidates/64⌉) a bit per candidate: whether it is in `resting`.
-    pub(crate) resting_bits: [Vec<u64>; 2],
     /// Trigger share (m) from which a pair is in the far tier: `FAR_SHARE` of the margin.
+    /// The near tiers below it split the shares by factors of [`TIER_RATIO`].
     pub(crate) far_share: f64,
     /// (particles + 1) CSR offsets into `vf_of`: the vertex–panel candidates of each particle.
     pub(crate) vf_start: Vec<u32>,
@@ -166,12 +170,7 @@ fn fitted<'t>(tree: &'t mut Bvh, boxes: &[Aabb], fresh: bool) -> &'t Bvh {
     tree
 }
 
-/// Bit k of a packed bit array (a bit per candidate: `CandidateList::far`, `resting_bits`).
-pub(super) fn bit(words: &[u64], k: usize) -> bool {
-    words[k / 64] >> (k % 64) & 1 == 1
-}
-
-/// Sets bit k of a packed bit array to `on`.
+/// Sets bit k of a packed bit array (a bit per candidate, `visit::collect_in_order`) to `on`.
 pub(super) fn set_bit(words: &mut [u64], k: usize, on: bool) {
     let mask = 1 << (k % 64);
     words[k / 64] = if on {
@@ -183,6 +182,31 @@ pub(super) fn set_bit(words: &mut [u64], k: usize, on: bool) {
 
 /// Fraction of the margin from which a pair's trigger share puts it in the far tier.
 const FAR_SHARE: f64 = 1.0 / 128.0;
+
+/// Trigger tiers: the far tier (shares from `far_share`) and below it near tiers whose shares
+/// shrink by [`TIER_RATIO`] each. A particle that reaches the trigger of one tier visits only
+/// that tier's pairs. Two: more near tiers visit hardly fewer pairs, as the near pairs of a
+/// fired particle are nearly all within a share of h (docs/design/decisions.md, "Trigger
+/// tiers"). At most 7 (a flag bit each, and one for the hinge trigger).
+pub(crate) const TIERS: usize = 2;
+
+/// Ratio of the shares (m) that bound consecutive near tiers.
+const TIER_RATIO: f64 = 4.0;
+
+/// The tier byte of a resting pair (`CandidateList::tier`): above every tier's flag bit.
+pub(crate) const RESTING: u8 = 7;
+
+/// The trigger tier of a pair whose trigger share is `share` (m): `TIERS − 1` (far) from
+/// `far_share`, one lower for each factor of [`TIER_RATIO`] below it, 0 at the least (also
+/// for the −∞ share of a NaN distance).
+fn tier_of(share: f64, far_share: f64) -> u8 {
+    let (mut tier, mut bound) = (TIERS - 1, far_share);
+    while tier > 0 && share < bound {
+        tier -= 1;
+        bound /= TIER_RATIO;
+    }
+    tier as u8
+}
 
 /// The smallest box holding `points`: (lower, upper) corners, m.
 fn span(points: impl Iterator<Item = Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
@@ -257,33 +281,38 @@ impl CandidateList {
     /// Candidate k of a layer (vertex–panel, or edge–edge with `edges`): its distance at the
     /// build (m), its bound, and its particles (the vertex then the panel's corners, or the two
     /// edges' ends).
-    pub(crate) fn pair(&self, model: &Model, edges: bool, k: usize) -> (f64, Bound, [usize; 4]) {
+    pub(crate) fn pair(&self, edges: bool, k: usize) -> (f64, Bound, [usize; 4]) {
         let (distance, bound, ps) = if edges {
             let cand = &self.edge_candidates[k];
-            (cand.distance, cand.bound, cand.particles(model))
+            (cand.distance, cand.bound, cand.particles())
         } else {
             let cand = &self.candidates[k];
-            (cand.distance, cand.bound, cand.particles(model))
+            (cand.distance, cand.bound, cand.particles())
         };
         (distance, bound, ps.map(|p| p as usize))
     }
 
     /// Whether candidate k of a layer (as in `CandidateList::pair`) is in the far tier
-    /// (`far`).
+    /// (`tier`).
     pub fn is_far(&self, edges: bool, k: u32) -> bool {
-        bit(&self.far[edges as usize], k as usize)
+        self.tier[edges as usize][k as usize] == (TIERS - 1) as u8
+    }
+
+    /// The trigger tier of candidate k of a layer (`tier`; [`RESTING`] for a resting pair).
+    pub(crate) fn tier(&self, edges: bool, k: u32) -> u8 {
+        self.tier[edges as usize][k as usize]
     }
 
     /// Whether candidate k of a layer (as in [`CandidateList::pair`]) is resting on its plane
     /// (`resting`).
     pub(crate) fn is_resting(&self, edges: bool, k: u32) -> bool {
-        bit(&self.resting_bits[edges as usize], k as usize)
+        self.tier[edges as usize][k as usize] == RESTING
     }
 
     /// Puts candidate k of a layer to rest on the plane of unit normal `n` (`resting`).
     pub(crate) fn rest(&mut self, edges: bool, k: u32, n: Vector3<f64>) {
         self.resting[edges as usize].push((k, n));
-        set_bit(&mut self.resting_bits[edges as usize], k as usize, true);
+        self.tier[edges as usize][k as usize] = RESTING;
     }
 
     /// The resting pairs of a layer that the plane no longer holds over the step x0 → x1 (the
@@ -291,7 +320,6 @@ impl CandidateList {
     /// `clear(k, c)` gets each one it holds with its clearance c = separation − near (m).
     pub(crate) fn wake(
         &mut self,
-        model: &Model,
         edges: bool,
         (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]),
         near: f64,
@@ -300,22 +328,23 @@ impl CandidateList {
     ) {
         woken.clear();
         let layer = edges as usize;
-        let (resting, bits) = (&mut self.resting[layer], &mut self.resting_bits[layer]);
+        let (resting, tier) = (&mut self.resting[layer], &mut self.tier[layer]);
         let (candidates, edge_candidates) = (&self.candidates, &self.edge_candidates);
         let at = |p: u32| [x0[p as usize], x1[p as usize]];
         resting.retain(|&(k, n)| {
             let sep = if edges {
-                let [a, b, c, d] = edge_candidates[k as usize].particles(model);
+                let [a, b, c, d] = edge_candidates[k as usize].particles();
                 separation(n, &[at(a), at(b)], &[at(c), at(d)])
             } else {
-                let [v, a, b, c] = candidates[k as usize].particles(model);
+                let [v, a, b, c] = candidates[k as usize].particles();
                 separation(n, &[at(a), at(b), at(c)], &[at(v)])
             };
             if sep >= near {
                 clear(k as usize, sep - near);
                 return true;
             }
-            set_bit(bits, k as usize, false);
+            // (Checked in full in this pass, which gives it its tier again.)
+            tier[k as usize] = 0;
             woken.push(k);
             false
         });
@@ -337,8 +366,8 @@ impl CandidateList {
         } else {
             0.5 * (distance - thickness)
         };
-        let far = share >= self.far_share;
-        let trigger = &mut self.trigger[far as usize];
+        let tier = tier_of(share, self.far_share);
+        let trigger = &mut self.trigger[tier as usize];
         for &p in &particles {
             trigger[p] = trigger[p].min(self.travel[p] + share);
         }
@@ -351,7 +380,11 @@ impl CandidateList {
         } else {
             self.candidates[k].bound = bound;
         }
-        set_bit(&mut self.far[edges as usize], k, far);
+        // (A resting pair that a later pass re-takes stays resting: only its plane wakes it.)
+        let byte = &mut self.tier[edges as usize][k];
+        if *byte != RESTING {
+            *byte = tier;
+        }
     }
 
     /// How far corrections may move a pair of this tier with these particles (summed, m)
@@ -359,8 +392,8 @@ impl CandidateList {
     /// particle's `now` stays below its trigger. (Each particle's motion since the pair's bound
     /// is then below its share by that margin, so the features stay that much farther apart
     /// than the thickness; negative if a particle reached its trigger.)
-    pub(crate) fn slack(&self, particles: [usize; 4], far: bool) -> f64 {
-        let trigger = &self.trigger[far as usize];
+    pub(crate) fn slack(&self, particles: [usize; 4], tier: u8) -> f64 {
+        let trigger = &self.trigger[tier as usize];
         let least = particles
             .iter()
             .map(|&p| trigger[p] - self.now[p])
@@ -510,9 +543,11 @@ impl CandidateList {
                     continue;
                 }
                 // (Its bound is set with the triggers, once the list is complete.)
+                let [a, b, c] = corners;
                 self.candidates.push(Candidate {
                     vertex: v as u32,
                     panel,
+                    nodes: [v as u32, a, b, c],
                     distance,
                     bound: Bound::default(),
                 });
@@ -526,8 +561,8 @@ impl CandidateList {
         });
         self.build_edges(model, cm, (x0, x1, &step), (&mut trees[1], fresh));
         self.trees = trees;
-        (self.vf_start, self.vf_of) = by_particle(np, self.candidates.iter().map(|c| c.particles(model)));
-        (self.ee_start, self.ee_of) = by_particle(np, self.edge_candidates.iter().map(|c| c.particles(model)));
+        (self.vf_start, self.vf_of) = by_particle(np, self.candidates.iter().map(|c| c.particles()));
+        (self.ee_start, self.ee_of) = by_particle(np, self.edge_candidates.iter().map(|c| c.particles()));
         self.anchor = x0.to_vec();
         self.builds += 1;
         // Every pair's bound is its distance at the build, and the triggers follow from them,
@@ -538,25 +573,22 @@ impl CandidateList {
             trigger.resize(np, f64::INFINITY);
         }
         let near = cm.thickness;
-        for ((far, resting), count) in self
-            .far
+        for (tier, count) in self
+            .tier
             .iter_mut()
-            .zip(&mut self.resting_bits)
             .zip([self.candidates.len(), self.edge_candidates.len()])
         {
-            far.clear();
-            far.resize(count.div_ceil(64), 0);
-            resting.clear();
-            resting.resize(count.div_ceil(64), 0);
+            tier.clear();
+            tier.resize(count, 0);
         }
         self.resting.iter_mut().for_each(Vec::clear);
         for i in 0..self.candidates.len() {
             let c = self.candidates[i];
-            self.refer((false, i), c.particles(model).map(|p| p as usize), c.distance, near);
+            self.refer((false, i), c.particles().map(|p| p as usize), c.distance, near);
         }
         for i in 0..self.edge_candidates.len() {
             let c = self.edge_candidates[i];
-            self.refer((true, i), c.particles(model).map(|p| p as usize), c.distance, near);
+            self.refer((true, i), c.particles().map(|p| p as usize), c.distance, near);
         }
     }
 
@@ -635,6 +667,7 @@ impl CandidateList {
             // (Its bound is set with the triggers, in `build`.)
             list.push(EdgeCandidate {
                 edges: [e, f],
+                nodes: [p[0], p[1], q[0], q[1]],
                 distance,
                 bound: Bound::default(),
             });

@@ -27,8 +27,8 @@ pub(crate) enum Event {
 pub(crate) fn event_particles(model: &Model, list: &CandidateList, e: &Event) -> [u32; 4] {
     match *e {
         Event::Hinge(c) => model.crease_nodes[c as usize],
-        Event::Pair(k, _, _) => list.candidates[k as usize].particles(model),
-        Event::Edge(k, _, _, _) => list.edge_candidates[k as usize].particles(model),
+        Event::Pair(k, _, _) => list.candidates[k as usize].particles(),
+        Event::Edge(k, _, _, _) => list.edge_candidates[k as usize].particles(),
     }
 }
 

@@ -77,19 +77,19 @@ impl Clearances {
     }
 
     /// Whether a later pass of round r may skip pair k, of particles `ps` in trigger tier
-    /// `far`, after corrections that moved each particle by `corrected` (m): its clearance
+    /// `tier`, after corrections that moved each particle by `corrected` (m): its clearance
     /// from the round's first pass holds, or (unless `exact`: visiting exhaustively, or a
     /// resting pair, which is not part of the triggers) the triggers' slack does.
     fn later_pass_skips(
         &self,
         (k, r): (usize, u32),
-        (ps, far): ([usize; 4], bool),
+        (ps, tier): ([usize; 4], u8),
         list: &CandidateList,
         corrected: &[f64],
         exact: bool,
     ) -> bool {
         let moved = ps.iter().map(|&p| corrected[p]).sum();
-        self.holds(k, r, moved) || (!exact && list.slack(ps, far) > moved)
+        self.holds(k, r, moved) || (!exact && list.slack(ps, tier) > moved)
     }
 }
 
@@ -154,7 +154,7 @@ pub(crate) fn detect_pairs(
     if all {
         // (Exhaustively, every resting pair is woken: none is left to its plane.)
         let holds = if exhaustive { f64::INFINITY } else { cm.thickness };
-        list.wake(model, edges, (x0, x1), holds, woken, |k, c| clear.set(k, round, c));
+        list.wake(edges, (x0, x1), holds, woken, |k, c| clear.set(k, round, c));
         *rest_wakes += woken.len() as u64;
         if !woken.is_empty() {
             merge_sorted(ids, woken, merged);
@@ -165,7 +165,7 @@ pub(crate) fn detect_pairs(
     let check = |list: &CandidateList, k: usize| check_candidate(model, cm, (x0, x1), list, k, (all, edges, rest));
     let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
         if let Some(d) = found.refer {
-            let ps = list.pair(model, edges, k).2;
+            let ps = list.pair(edges, k).2;
             list.refer((edges, k), ps, d, cm.thickness);
         }
         if let Some(n) = found.rest {
@@ -187,10 +187,10 @@ pub(crate) fn detect_pairs(
     for &k in ids.iter() {
         let k = k as usize;
         if !all {
-            let (ps, far) = (list.pair(model, edges, k).2, list.is_far(edges, k as u32));
+            let (ps, tier) = (list.pair(edges, k).2, list.tier(edges, k as u32));
             // (A resting pair adds nothing to the triggers: only its clearance can skip it.)
             let exact = exhaustive || list.is_resting(edges, k as u32);
-            if clear.later_pass_skips((k, round), (ps, far), list, corrected, exact) {
+            if clear.later_pass_skips((k, round), (ps, tier), list, corrected, exact) {
                 continue;
             }
         }
@@ -230,7 +230,7 @@ fn check_candidate(
     (all, edges, rest): (bool, bool, Option<f64>),
 ) -> Checked {
     let near = cm.thickness;
-    let (distance, bound, ps) = list.pair(model, edges, k);
+    let (distance, bound, ps) = list.pair(edges, k);
     let [p0, p1, p2, p3] = ps;
     let lower = bound.now(list.travel_of(ps));
     let reach = &list.reach;

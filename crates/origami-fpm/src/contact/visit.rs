@@ -2,7 +2,7 @@
 //! round's first pass) or that the last pass moved (later passes), each once and in a fixed
 //! order, and the checks of those items, on the rayon pool when they are many.
 
-use super::broad_phase;
+use super::broad_phase::{self, TIERS};
 use super::pairs::Checked;
 use super::workspace::ContactWorkspace;
 use crate::parallel::ITEMS_PER_TASK;
@@ -10,8 +10,8 @@ use crate::parallel::ITEMS_PER_TASK;
 /// The candidates and creases a pass visits, and the buffers that select them.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Selection {
-    /// Particles that reached a trigger this step, with the tiers they reached (bit 0 near,
-    /// bit 1 far).
+    /// Particles that reached a trigger this step, with the tiers they reached (bit t: tier t,
+    /// `broad_phase::TIERS`).
     pub(crate) fired: Vec<(u32, u8)>,
     /// Candidate ids to check in this pass: in the first pass of a round the vertex–panel ones
     /// of the particles that reached their trigger (sorted; the edge–edge ones are in
@@ -49,22 +49,28 @@ impl ContactWorkspace {
         let list = &mut self.list;
         self.selection.fired.clear();
         self.hinges.fired.clear();
-        let ([near, far], all) = (&list.trigger, self.exhaustive);
-        // (A plain scan, a flag byte per particle that the compiler vectorises, read back eight
-        // at a time: a comparison per particle costs less than a parallel loop's start.)
-        let triggers = near.iter().zip(far).zip(&self.hinges.node_trigger);
-        let flag = |(&now, ((&near, &far), &hinge)): (&f64, ((&f64, &f64), &f64))| {
-            (all || now >= near) as u8 | ((all || now >= far) as u8) << 1 | ((now >= hinge) as u8) << 2
-        };
-        self.selection.flags.clear();
-        self.selection.flags.extend(list.now.iter().zip(triggers).map(flag));
-        debug_assert!(self.selection.flags.len() == list.now.len());
+        let all = self.exhaustive;
+        // (Plain scans, a flag byte per particle that the compiler vectorises, read back eight
+        // at a time: a comparison per particle and tier costs less than a parallel loop's
+        // start.) Bit t: trigger tier t reached; bit `HINGE`: the hinge trigger.
+        const HINGE: u8 = 1 << 7;
+        const TIER_BITS: u8 = (1 << TIERS) - 1;
+        let flags = &mut self.selection.flags;
+        flags.clear();
+        let hinge = |(&now, &hinge): (&f64, &f64)| ((now >= hinge) as u8) << 7;
+        flags.extend(list.now.iter().zip(&self.hinges.node_trigger).map(hinge));
+        debug_assert!(flags.len() == list.now.len());
+        for (tier, trigger) in list.trigger.iter().enumerate() {
+            for ((f, &now), &trigger) in flags.iter_mut().zip(&list.now).zip(trigger) {
+                *f |= ((all || now >= trigger) as u8) << tier;
+            }
+        }
         let (fired, hinge_fired) = (&mut self.selection.fired, &mut self.hinges.fired);
         for_flagged(&self.selection.flags, |p, flag| {
-            if flag & 3 != 0 {
-                fired.push((p, flag & 3));
+            if flag & TIER_BITS != 0 {
+                fired.push((p, flag & TIER_BITS));
             }
-            if flag & 4 != 0 {
+            if flag & HINGE != 0 {
                 hinge_fired.push((p, 1));
             }
         });
@@ -76,34 +82,24 @@ impl ContactWorkspace {
             }
         }
         let list = &self.list;
-        // (Resting pairs are tested against their planes instead: tier 2, which no particle
-        // reaches.)
-        let tier = |edges: bool, k: u32| {
-            if list.is_resting(edges, k) {
-                2
-            } else {
-                list.is_far(edges, k) as u8
-            }
-        };
-        let vf_csr = (&list.vf_start[..], &list.vf_of[..], list.candidates.len(), |k| {
-            tier(false, k)
+        // (Resting pairs are tested against their planes instead: their tier byte, `RESTING`,
+        // is no tier's bit.)
+        let [vf_tier, ee_tier] = &list.tier;
+        let vf_csr = (&list.vf_start[..], &list.vf_of[..], vf_tier.len(), |k| {
+            vf_tier[k as usize]
         });
         let selection = &mut self.selection;
         collect_in_order(&selection.fired, vf_csr, &mut selection.bits, &mut selection.ids);
-        collect_in_order(
-            &selection.fired,
-            (&list.ee_start, &list.ee_of, list.edge_candidates.len(), |k| {
-                tier(true, k)
-            }),
-            &mut selection.bits,
-            &mut selection.edge_ids,
-        );
+        let ee_csr = (&list.ee_start[..], &list.ee_of[..], ee_tier.len(), |k| {
+            ee_tier[k as usize]
+        });
+        collect_in_order(&selection.fired, ee_csr, &mut selection.bits, &mut selection.edge_ids);
     }
 }
 
-/// The candidates (CSR `start`, `of`, `count` of them; `tier` gives a candidate's tier: 0 near,
-/// 1 far, 2 none) of the tiers each of the `particles` reached, each once, in id order (a bit
-/// per candidate, read back word by word).
+/// The candidates (CSR `start`, `of`, `count` of them; `tier` gives a candidate's tier, or
+/// `RESTING`) of the tiers each of the `particles` reached (a bit per tier), each once, in id
+/// order (a bit per candidate, read back word by word).
 pub(crate) fn collect_in_order(
     particles: &[(u32, u8)],
     (start, of, count, tier): (&[u32], &[u32], usize, impl Fn(u32) -> u8),
@@ -114,7 +110,8 @@ pub(crate) fn collect_in_order(
     bits.resize(count.div_ceil(64), 0);
     for &(p, tiers) in particles {
         for &k in &of[start[p as usize] as usize..start[p as usize + 1] as usize] {
-            if tiers >> tier(k) & 1 == 1 {
+            // (`u32` shifts: `RESTING` is above every tier's bit.)
+            if (tiers as u32) >> tier(k) & 1 == 1 {
                 broad_phase::set_bit(bits, k as usize, true);
             }
         }

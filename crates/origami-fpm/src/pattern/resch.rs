@@ -63,11 +63,12 @@ pub const RUN_BYTES: [u64; 4] = [164, 88, 226, 12];
 /// 150) and per crease (hinge triggers, the panels on either side, 25).
 pub const CONTACT_ELEMENT_BYTES: [u64; 2] = [150, 25];
 
-/// With contact: bytes per candidate pair: its list entry (32), resting plane (32), particle
-/// index (16) and generation stamps (16), clearance (12), a first pass's check (120), and, since
-/// in the folded start nearly every pair is an event in the first steps, an event (56) and its
-/// row in the contact solve (the row, four Jacobian entries and the solver's vectors: 209).
-pub const CANDIDATE_BYTES: u64 = 493;
+/// With contact: bytes per candidate pair: its list entry with its particles (48), trigger tier
+/// (1), resting plane (32), particle index (16) and generation stamps (16), clearance (12), a
+/// first pass's check (120), and, since in the folded start nearly every pair is an event in the
+/// first steps, an event (56) and its row in the contact solve (the row, four Jacobian entries
+/// and the solver's vectors: 209).
+pub const CANDIDATE_BYTES: u64 = 510;
 
 /// Memory a run of the n-loop pattern needs at its peak, bytes, from the buffers it allocates
 /// per particle, bar, crease and panel and, with `contact`, per candidate pair: the model build,
