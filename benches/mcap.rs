@@ -2,9 +2,11 @@
 //! masses ×4e4) run for 20 s of simulated time, without a log and with 60 frames per simulated
 //! second (a frame every 17 steps) written to a temporary file. Target: ≤ +10%.
 
+mod api;
+
+use api::{compile, ContactMode};
 use criterion::{criterion_group, criterion_main, Criterion};
 use origami_fpm::io::mcap_log::McapLog;
-use origami_fpm::model::ContactMode;
 use origami_fpm::{run, NoObserver, Scene, State};
 use std::time::Instant;
 
@@ -21,7 +23,7 @@ fn scene() -> Scene {
 }
 
 fn bench_mcap(c: &mut Criterion) {
-    let model = origami_fpm::compile(&scene()).expect("bench scene builds");
+    let model = compile(&scene()).expect("bench scene builds");
     let path = std::env::temp_dir().join(format!("origami-fpm-bench-{}.mcap", std::process::id()));
     let mut group = c.benchmark_group("run-3-loop-paper-20s");
     group.sample_size(10);
