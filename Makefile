@@ -69,19 +69,24 @@ test:
 	      END {printf "tests: %d passed, %d failed\n", p, f}' .test.log
 	@rm -f .test.log
 
-# Criterion benchmarks (the benches/ package: criterion is built for it alone, not for the
-# tests): one time step; what MCAP logging costs a run.
+# The benchmarks, written to docs/results/benchmarks.md (command, date, commit and machine in
+# its first line) by benches/bench.py: every case of the criterion benchmarks (the benches/
+# package: criterion is built for it alone, not for the tests; one time step, what MCAP logging
+# costs) in a process of its own, 3 rounds, and the 8-loop paper scene run to rest by the CLI
+# with contact auto and off, on 1 thread and 2; about 12 min on 2 cores.
+# BASELINE=<commit>: the same benchmarks built from a worktree of that commit (under target/ab/,
+# with this tree's benches/), run in alternation with this tree's, a baseline column and the
+# ratio new / baseline; about 25 min. QUICK=1: one round of short criterion settings and the
+# whole runs on 2 threads only (a few minutes). BENCH_ARGS go to criterion (default
+# "--sample-size 20 --warm-up-time 1 --measurement-time 3"), ROUNDS the rounds; BENCH_FILTER
+# selects cases by regex.
 bench:
-	$(CARGO) bench --bench step
-	$(CARGO) bench --bench mcap
+	$(PYTHON) benches/bench.py $(if $(BASELINE),--baseline "$(BASELINE)") $(if $(QUICK),--quick) \
+	  $(if $(ROUNDS),--rounds $(ROUNDS)) --bench-args="$(BENCH_ARGS)" --filter="$(BENCH_FILTER)"
 
-# The benchmarks, then docs/results/benchmarks.md from criterion's results (command, date,
-# commit and machine in its first line). BENCH_ARGS go to criterion: `BENCH_ARGS="--quick"` for a
-# short run, or a filter such as `BENCH_ARGS="1-loop"`.
+# docs/results/benchmarks.md again from the raw results of the last `make bench` (out/bench/).
 bench-report:
-	$(CARGO) bench --bench step -- $(BENCH_ARGS)
-	$(CARGO) bench --bench mcap -- $(BENCH_ARGS)
-	$(PYTHON) benches/report.py --criterion target/criterion --out docs/results/benchmarks.md --bench-args="$(BENCH_ARGS)"
+	$(PYTHON) benches/report.py --results out/bench --out docs/results/benchmarks.md
 
 # The memory estimate that scene validation refuses scenes by, against the measured peak of
 # `check` and of a run's first steps at 50, 100 and 300 loops: docs/results/memory.md. The
