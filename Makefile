@@ -73,10 +73,10 @@ test:
 # its first line) by benches/bench.py: every case of the criterion benchmarks (the benches/
 # package: criterion is built for it alone, not for the tests; one time step, what MCAP logging
 # costs) in a process of its own, 3 rounds, and the 8-loop paper scene run to rest by the CLI
-# with contact auto and off, on 1 thread and 2; about 12 min on 2 cores.
+# with contact auto and off, on 1 thread and 2; about 10 min on 2 free cores.
 # BASELINE=<commit>: the same benchmarks built from a worktree of that commit (under target/ab/,
 # with this tree's benches/), run in alternation with this tree's, a baseline column and the
-# ratio new / baseline; about 25 min. QUICK=1: one round of short criterion settings and the
+# ratio new / baseline; about 20 min. QUICK=1: one round of short criterion settings and the
 # whole runs on 2 threads only (a few minutes). BENCH_ARGS go to criterion (default
 # "--sample-size 20 --warm-up-time 1 --measurement-time 3"), ROUNDS the rounds; BENCH_FILTER
 # selects cases by regex.
