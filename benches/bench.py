@@ -145,6 +145,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         shutil.rmtree(results)
     results.mkdir(parents=True)
 
+    # The commit the figures belong to, taken before the runs: the page may be written later.
+    revision = report.commit()
     new = Build("new", ROOT, pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")).resolve())
     builds = [baseline_build(args.baseline), new] if args.baseline else [new]
     for b in builds:
@@ -170,7 +172,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                 runs.append(whole_run(b, contact, threads, results))
     (results / "runs.json").write_text(json.dumps(runs, indent=1))
 
-    meta = {"rounds": rounds, "bench_args": bench_args, "quick": args.quick,
+    meta = {"commit": revision, "rounds": rounds, "bench_args": bench_args, "quick": args.quick,
             "baseline": args.baseline, "baseline_commit": report.short_commit(args.baseline) if args.baseline else "",
             "command": "make bench" + (f" BASELINE={args.baseline}" if args.baseline else "")
             + (" QUICK=1" if args.quick else "") + (f" ROUNDS={args.rounds}" if args.rounds else "") + (f' BENCH_ARGS="{args.bench_args}"' if args.bench_args.strip() else "")

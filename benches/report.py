@@ -1,6 +1,6 @@
 """Writes docs/results/benchmarks.md from the raw results benches/bench.py leaves in out/bench/.
 
-Reads ``meta.json`` (command, rounds, criterion's arguments, the baseline), ``runs.json`` (the
+Reads ``meta.json`` (command, the commit measured, rounds, criterion's arguments, the baseline), ``runs.json`` (the
 whole runs to rest) and, per build (``new``, ``baseline``) and round, criterion's last result of
 every case (``<build>/round-<r>/<group>/<case>/new/{benchmark,estimates,sample}.json``). A case's
 figure is the median over the rounds of criterion's mean. The page starts with the command, the
@@ -325,7 +325,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"error: no benchmark results in {results}: run `make bench` first", file=sys.stderr)
         return 1
     today = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
-    text = report(results, today, commit(), machine())
+    text = report(results, today, str(json.loads((results / "meta.json").read_text()).get("commit") or commit()), machine())
     out = pathlib.Path(args.out)
     tmp = out.with_name(out.name + ".tmp")
     tmp.write_text(text)
