@@ -3,6 +3,9 @@
 //! with θ and ∂θ/∂x of the scalar dihedral (app. B), on a perturbed pattern whose bar and
 //! crease counts leave a partial block.
 
+// Elements are indexed by number across several per-element arrays.
+#![allow(clippy::needless_range_loop)]
+
 use crate::support::resch;
 use nalgebra::Vector3;
 use origami_fpm::forces::{self, Forces, Tracked};
