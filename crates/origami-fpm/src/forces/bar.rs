@@ -11,7 +11,7 @@
 // Lane loops index several per-lane arrays by the lane number.
 #![allow(clippy::needless_range_loop)]
 
-use super::Slot;
+use super::{exact, exact_mut, Slot};
 use crate::model::Model;
 use multiversion::multiversion;
 use nalgebra::Vector3;
@@ -33,8 +33,8 @@ pub(crate) fn forces(model: &Model, x: &[Vector3<f64>], first: usize, slots: &mu
             nodes: exact(&model.bar_nodes[b..]),
             rest: exact(&model.bar_rest_length[b..]),
             ea: exact(&model.bar_ea[b..]),
-            slots: slots.try_into().expect("2·L slots"),
-            energy: energy.try_into().expect("L bars"),
+            slots: exact_mut(slots),
+            energy: exact_mut(energy),
         };
         block_forces(x, block);
     }
@@ -47,11 +47,6 @@ pub(crate) fn forces(model: &Model, x: &[Vector3<f64>], first: usize, slots: &mu
         slots[2 * o + 1] = Slot::new(f.map(|f| -f));
         energy[o] = e;
     }
-}
-
-/// The first `N` items of `s` as an array.
-fn exact<T, const N: usize>(s: &[T]) -> &[T; N] {
-    s[..N].try_into().expect("N items")
 }
 
 /// `L` consecutive bars: their constants and outputs.

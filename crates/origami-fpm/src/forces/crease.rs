@@ -12,8 +12,8 @@
 // Lane loops index several per-lane arrays by the lane number.
 #![allow(clippy::needless_range_loop)]
 
-use super::Slot;
-use crate::geometry::{crease_lane, SERIES_COS};
+use super::{exact, exact_mut, Slot};
+use crate::geometry::{crease_lane, tracked_dihedral_and_gradient, SERIES_COS};
 use crate::model::Model;
 use multiversion::multiversion;
 use nalgebra::Vector3;
@@ -73,34 +73,16 @@ pub(crate) fn forces(
     for o in full..n {
         let c = first + o;
         let [i, j, k, l] = model.crease_nodes[c].map(|p| p as usize);
-        let (r_ij, r_kj, r_kl) = (x[i] - x[j], x[k] - x[j], x[k] - x[l]);
-        let v = |r: Vector3<f64>| [r.x, r.y, r.z];
-        let lane = crease_lane(v(r_ij), v(r_kj), v(r_kl), dir[o]);
-        let delta = if lane.turn[0] > SERIES_COS {
-            lane.delta
-        } else {
-            lane.turn[1].atan2(lane.turn[0])
-        };
+        let (delta, grad) = tracked_dihedral_and_gradient(&x[i], &x[j], &x[k], &x[l], &mut dir[o]);
         let kl = model.crease_stiffness[c] * model.crease_length[c];
         theta[o] += delta;
         let dev = theta[o] - neutral[c];
         let moment = kl * dev;
         energy[o] = 0.5 * kl * dev * dev;
-        dir[o] = lane.dir;
-        for (slot, g) in slots[4 * o..4 * o + 4].iter_mut().zip(&lane.grad) {
-            *slot = Slot::new(g.map(|g| g * (-moment)));
+        for (slot, g) in slots[4 * o..4 * o + 4].iter_mut().zip(&grad) {
+            *slot = Slot((*g * (-moment)).into());
         }
     }
-}
-
-/// The first `N` items of `s` as an array.
-fn exact<T, const N: usize>(s: &[T]) -> &[T; N] {
-    s[..N].try_into().expect("N items")
-}
-
-/// `s` (of length `N`) as an array.
-fn exact_mut<T, const N: usize>(s: &mut [T]) -> &mut [T; N] {
-    s.try_into().expect("N items")
 }
 
 /// [`LANES`] consecutive creases: their constants and outputs.

@@ -111,6 +111,16 @@ type BarChunk<'a> = (&'a mut [Slot], &'a mut [f64]);
 /// One work item of creases: slots, energies, tracked θ and directions.
 type CreaseChunk<'a> = (((&'a mut [Slot], &'a mut [f64]), &'a mut [f64]), &'a mut [[f64; 2]]);
 
+/// The first `N` items of `s` as an array (a kernel block's constants).
+fn exact<T, const N: usize>(s: &[T]) -> &[T; N] {
+    s[..N].try_into().expect("N items")
+}
+
+/// `s`, of length `N`, as an array (a kernel block's outputs).
+fn exact_mut<T, const N: usize>(s: &mut [T]) -> &mut [T; N] {
+    s.try_into().expect("N items")
+}
+
 /// The sum of the force slots `slots` of `slot_force`, N: the even-numbered and the
 /// odd-numbered ones in two running sums (two independent add chains), then the two added.
 #[inline]
