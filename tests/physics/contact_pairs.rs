@@ -3,7 +3,7 @@
 //! pairs and hinges that stay clear (bitwise the same trajectory as visiting all), and tied
 //! corners of locked tucks paired as one.
 
-use crate::support::{resch, resch_paper, simple_fold};
+use crate::support::{axis_ad_lock, resch, resch_paper, simple_fold};
 use origami_fpm::model::ContactMode;
 use origami_fpm::{run, State};
 
@@ -108,19 +108,10 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
 /// 4 loops at 120°, AD axis locked, paper's regime, 1 s.
 #[test]
 fn tied_corners_of_locked_tucks_are_not_paired_and_their_steps_converge() {
-    use origami_fpm::pattern::selection::{OneOrMany, TuckSelection};
-    use origami_fpm::scene::CreaseGroup;
     let mut scene = resch_paper(4);
     scene.creases.neutral_angle_deg = 120.0;
     scene.contact.mode = ContactMode::On;
-    scene.crease_group.push(CreaseGroup {
-        select: TuckSelection {
-            axis: Some(OneOrMany::One("AD".into())),
-            ..TuckSelection::default()
-        },
-        lock: true,
-        ..CreaseGroup::default()
-    });
+    scene.crease_group.push(axis_ad_lock(None));
     scene.solver.t_end = 1.0;
     let model = origami_fpm::compile(&scene).unwrap();
     let cm = model.contact.as_ref().unwrap();

@@ -2,11 +2,9 @@
 //! panels that met there must not pass through each other as they do.
 
 use crate::support::penetration::penetrations;
-use crate::support::resch_paper;
+use crate::support::{axis_ad_lock, resch_paper};
 use origami_fpm::analysis::energy::EnergySample;
 use origami_fpm::model::ContactMode;
-use origami_fpm::pattern::selection::{OneOrMany, TuckSelection};
-use origami_fpm::scene::CreaseGroup;
 use origami_fpm::{run, Flow, Model, Observer, State};
 
 /// Runs the independent penetration check on every sample from `after` (s) on: samples
@@ -59,15 +57,7 @@ fn panels_stay_apart_after_a_lock_is_released() {
     s.contact.mode = ContactMode::Auto;
     s.solver.t_end = 3.0;
     s.solver.sample_interval = 0.05;
-    s.crease_group.push(CreaseGroup {
-        select: TuckSelection {
-            axis: Some(OneOrMany::One("AD".into())),
-            ..TuckSelection::default()
-        },
-        lock: true,
-        release_at: Some(release),
-        ..CreaseGroup::default()
-    });
+    s.crease_group.push(axis_ad_lock(Some(release)));
     let model = origami_fpm::compile(&s).unwrap();
     let locked = &model.constraints.as_ref().unwrap().locked_crease;
     let start: Vec<f64> = (0..model.creases())

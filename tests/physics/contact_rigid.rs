@@ -4,7 +4,7 @@
 
 use crate::support::observers::PenetrationWatch;
 use crate::support::penetration::deepest_now;
-use crate::support::{resch, resch_paper, y_creases};
+use crate::support::{axis_ad_lock, resch, resch_paper, y_creases};
 use origami_fpm::analysis::crease_angles;
 use origami_fpm::analysis::symmetry::symmetry_deviation;
 use origami_fpm::model::ContactMode;
@@ -114,23 +114,13 @@ fn rigid_bars_with_contact_converge_without_impact_zones_on_8_loops() {
 #[test]
 #[ignore = "needs a scene whose rigid bars jam under contact: this one jammed only because three locked creases started on the 2π side, which compile now prevents"]
 fn rigid_bars_that_cannot_make_room_for_contact_stop_with_a_clear_error() {
-    use origami_fpm::pattern::selection::{OneOrMany, TuckSelection};
-    use origami_fpm::scene::CreaseGroup;
     let mut scene = resch_paper(4);
     scene.contact.mode = ContactMode::Auto;
     scene.creases.neutral_angle_deg = 120.0;
     scene.solver.bars = BarMode::Rigid;
     scene.solver.dt = 2e-2.into();
     scene.solver.t_end = 2.0;
-    scene.crease_group.push(CreaseGroup {
-        select: TuckSelection {
-            axis: Some(OneOrMany::One("AD".into())),
-            ..TuckSelection::default()
-        },
-        lock: true,
-        release_at: Some(0.0),
-        ..CreaseGroup::default()
-    });
+    scene.crease_group.push(axis_ad_lock(Some(0.0)));
     let model = origami_fpm::compile(&scene).unwrap();
     let mut state = State::new(&model);
     let report = run(&model, &mut state, &mut origami_fpm::NoObserver).unwrap();

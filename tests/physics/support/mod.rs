@@ -6,7 +6,7 @@ pub mod observers;
 pub mod penetration;
 pub mod scenes;
 
-pub use scenes::{resch, resch_paper, simple_fold};
+pub use scenes::{axis_ad_lock, resch, resch_paper, simple_fold};
 
 use nalgebra::Vector3;
 use origami_fpm::pattern::CreaseKind;

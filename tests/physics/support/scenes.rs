@@ -2,7 +2,8 @@
 //! runs exactly the scenes the tests assert on).
 
 use origami_fpm::model::ContactMode;
-use origami_fpm::scene::{PatternKind, PatternSpec, Scene};
+use origami_fpm::pattern::selection::{OneOrMany, TuckSelection};
+use origami_fpm::scene::{CreaseGroup, PatternKind, PatternSpec, Scene};
 
 /// Mass scaling of the paper's regime: makes Δt = 1e-3 s stable for the Ice-paper Resch
 /// pattern (about 0.6 of the critical step), see `examples/resch-3-paper.toml`.
@@ -53,4 +54,18 @@ pub fn simple_fold(initial_deg: f64, neutral_deg: f64) -> Scene {
     s.solver.threads = 1;
     s.solver.dt = 5e-6.into();
     s
+}
+
+/// A crease group that locks the creases of the tucks on the axis AD (released at
+/// `release_at`, s, if given).
+pub fn axis_ad_lock(release_at: Option<f64>) -> CreaseGroup {
+    CreaseGroup {
+        select: TuckSelection {
+            axis: Some(OneOrMany::One("AD".into())),
+            ..TuckSelection::default()
+        },
+        lock: true,
+        release_at,
+        ..CreaseGroup::default()
+    }
 }
