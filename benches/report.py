@@ -152,37 +152,44 @@ def step_section(new: Dict[str, Case], base: Optional[Dict[str, Case]], meta: Di
         lines += ["", "¹ The steps criterion timed (in the round that timed fewest) cover less than one window:",
                   "the figure is the mean over part of it. A longer `--measurement-time` covers it."]
 
-    contact = pairs(names)
-    if contact:
-        lines += ["", "### What contact costs", "",
-                  "The same window with contact (`auto`) against without, per step.", ""]
-        head, rule = "| case | with contact | without | ratio |", "|---|---|---|---|"
-        if base is not None:
-            head += " baseline ratio |"
-            rule += "---|"
-        lines += [head, rule]
-        for with_name, without_name in contact:
-            w, wo = new[with_name], new[without_name]
-            row = f"| `{with_name}` | {duration(w.median)} | {duration(wo.median)} | {ratio(w, wo)} |"
-            if base is not None:
-                row += f" {ratio(base.get(with_name), base.get(without_name))} |"
-            lines.append(row)
-
+    lines += ratio_table(
+        "What contact costs",
+        "The same window with contact (`auto`) against without, per step.",
+        ("with contact", "without"),
+        pairs(names),
+        new,
+        base,
+    )
     threads = [(n, n.replace("/2-threads/", "/1-threads/")) for n in names
                if "/2-threads/" in n and n.replace("/2-threads/", "/1-threads/") in new]
-    if threads:
-        lines += ["", "### What the second thread buys", "",
-                  "The step on a pool of 2 threads against a pool of 1 (below 1: faster on 2).", ""]
-        head, rule = "| case | 2 threads | 1 thread | ratio |", "|---|---|---|---|"
+    lines += ratio_table(
+        "What the second thread buys",
+        "The step on a pool of 2 threads against a pool of 1 (below 1: faster on 2).",
+        ("2 threads", "1 thread"),
+        threads,
+        new,
+        base,
+    )
+    return lines
+
+
+def ratio_table(title: str, intro: str, columns: Tuple[str, str], cases: List[Tuple[str, str]],
+                new: Dict[str, Case], base: Optional[Dict[str, Case]]) -> List[str]:
+    """A section comparing each pair (a, b) of ``cases`` by the ratio a / b, with the baseline's
+    ratio beside it when there is a baseline; nothing when there are no pairs."""
+    if not cases:
+        return []
+    lines = ["", f"### {title}", "", intro, ""]
+    head, rule = f"| case | {columns[0]} | {columns[1]} | ratio |", "|---|---|---|---|"
+    if base is not None:
+        head += " baseline ratio |"
+        rule += "---|"
+    lines += [head, rule]
+    for a, b in cases:
+        row = f"| `{a}` | {duration(new[a].median)} | {duration(new[b].median)} | {ratio(new[a], new[b])} |"
         if base is not None:
-            head += " baseline ratio |"
-            rule += "---|"
-        lines += [head, rule]
-        for two, one in threads:
-            row = f"| `{two}` | {duration(new[two].median)} | {duration(new[one].median)} | {ratio(new[two], new[one])} |"
-            if base is not None:
-                row += f" {ratio(base.get(two), base.get(one))} |"
-            lines.append(row)
+            row += f" {ratio(base.get(a), base.get(b))} |"
+        lines.append(row)
     return lines
 
 
