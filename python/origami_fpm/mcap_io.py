@@ -12,7 +12,7 @@ import numpy as np
 from ._extras import needs_extra
 from .types import CreaseKind, EnergyHistory, FloatArray, IntArray
 
-ENERGY_KEYS = ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact", "actuation")
+ENERGY_KEYS = ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact", "actuation", "numerical")
 
 
 class McapCrease(TypedDict):
@@ -119,6 +119,7 @@ def load_mcap(path: "os.PathLike[str] | str") -> McapResult:
             "damping": columns["damping"],
             "contact": columns["contact"],
             "actuation": columns["actuation"],
+            "numerical": columns["numerical"],
         },
         panels=panels,
         creases=json.loads(meta["creases"]),

@@ -77,10 +77,12 @@ def energy(result: Result, title: Optional[str] = None) -> Figure:
     if np.any(e["contact"] != 0):
         ax.plot(t, e["contact"], label="contact work")
     ax.plot(t, e["strain"] - strain0, label="strain gained")
-    balance = e["strain"] - strain0 + e["kinetic"] + e["damping"] + e["contact"] - e["actuation"]
+    balance = e["strain"] - strain0 + e["kinetic"] + e["damping"] + e["contact"] + e["numerical"] - e["actuation"]
     if np.any(e["actuation"] != 0):
         ax.plot(t, e["actuation"], label="ramp work W_act")
-    ax.plot(t, balance, "k--", lw=1, label="strain + kinetic + damping + contact - ramp work")
+    if np.any(e["numerical"] != 0):
+        ax.plot(t, e["numerical"], label="numerical dissipation (implicit)")
+    ax.plot(t, balance, "k--", lw=1, label="strain + kinetic + damping + contact + numerical - ramp work")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("energy [J]")
     ax.set_title(title or f"energy balance error {result.balance_error:.2e}")

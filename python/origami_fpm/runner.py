@@ -25,7 +25,8 @@ class Result:
             convention in degrees (0 = pressed together, 180 = flat).
         energy: named (samples,) arrays, J: ``time`` (s), ``stored``, ``released``,
             ``remaining``, ``strain``, ``kinetic``, ``damping``, ``contact``, ``actuation``
-            (work of neutral-angle ramps).
+            (work of neutral-angle ramps), ``numerical`` (the implicit method's numerical
+            dissipation; 0 for the explicit one).
         crease_kind: (creases,) ``"y"``, ``"axis"``, ``"tuck_edge"``, ``"fold"`` or ``"facet"``.
         crease_tuck, crease_ring: (creases,) tuck and ring of each crease, -1 where none.
         crease_group: (creases,) the crease group of each Y crease, which is its tuck's id

@@ -58,7 +58,7 @@ def figures(row: SweepRow) -> Row:
         "balance_error": e["balance_error"],
     }
     energies: Mapping[str, object] = e
-    for key in ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact", "actuation"):
+    for key in ("stored", "released", "remaining", "strain", "kinetic", "damping", "contact", "actuation", "numerical"):
         out[f"energy_{key}"] = energies[key]
     by_kind: Dict[str, List[float]] = {}
     for c in row["creases"]:

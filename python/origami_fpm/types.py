@@ -25,6 +25,8 @@ IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
 
 BarMode = Literal["elastic", "rigid"]
+#: ``solver.method``.
+Method = Literal["explicit", "implicit"]
 ContactMode = Literal["auto", "on", "off"]
 StopReason = Literal["rest", "t_end", "interrupted", "unstable"]
 CreaseKind = Literal["y", "axis", "tuck_edge", "fold", "facet"]
@@ -68,6 +70,18 @@ class RigidStats(TypedDict):
     contact_strain: float
 
 
+class ImplicitStats(TypedDict):
+    """``solver.implicit``: what the implicit method's Newton iterations cost over the run."""
+
+    factorisations: int
+    matrix_entries: int
+    max_step: float
+    newton_iterations: int
+    projected_factorisations: int
+    rejected_steps: int
+    unknowns: int
+
+
 class _SolverSummary(TypedDict):
     bar_stiffness_scale: float
     bars: BarMode
@@ -75,6 +89,7 @@ class _SolverSummary(TypedDict):
     dt: float
     dt_critical: float
     mass_scaling: float
+    method: Method
     peak_bar_strain: float
     sim_time: float
     steps: int
@@ -85,8 +100,10 @@ class _SolverSummary(TypedDict):
 
 class SolverSummary(_SolverSummary, total=False):
     """``solver``: the time step, the run's length and cost, and why it ended; ``instability``
-    only for a run stopped as unstable, ``rigid`` only with rigid bars."""
+    only for a run stopped as unstable, ``rigid`` only with rigid bars, ``implicit`` only with
+    the implicit method."""
 
+    implicit: ImplicitStats
     instability: Instability
     rigid: RigidStats
 
@@ -99,6 +116,7 @@ class EnergySummary(TypedDict):
     contact: float
     damping: float
     kinetic: float
+    numerical: float
     released: float
     remaining: float
     stored: float
@@ -238,6 +256,10 @@ class SolverTable(TypedDict):
     damping: float
     mass_scaling: OrAuto
     bars: BarMode
+    method: Method
+    dt_max: float
+    newton_tolerance: float
+    newton_max_iterations: int
     bar_stiffness_scale: float
     rigid_tolerance: float
     rigid_max_iterations: int
@@ -327,6 +349,7 @@ class EnergyHistory(TypedDict):
     damping: FloatArray
     contact: FloatArray
     actuation: FloatArray
+    numerical: FloatArray
 
 
 class RunOutput(TypedDict):

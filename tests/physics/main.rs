@@ -7,11 +7,13 @@ mod support;
 
 // The pattern and its geometry.
 mod dihedral_gradient;
+mod element_hessians;
 mod element_kernels;
 mod pattern_geometry;
 
 // Dynamics without contact.
 mod energy_balance;
+mod implicit;
 mod simple_fold_analytic;
 mod thread_parity;
 

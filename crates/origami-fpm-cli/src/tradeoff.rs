@@ -10,7 +10,7 @@ use origami_fpm::error::count;
 use origami_fpm::io::write_atomic;
 use origami_fpm::model::ContactMode;
 use origami_fpm::pattern::CreaseKind;
-use origami_fpm::scene::{BarMode, OrAuto, PatternKind, PatternSpec, Scene};
+use origami_fpm::scene::{BarMode, Method, OrAuto, PatternKind, PatternSpec, Scene};
 use origami_fpm::{analysis, run, Model, NoObserver, State};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -105,6 +105,13 @@ fn cases(loops: u32) -> Vec<Case> {
         add("rigid bars", format!("rigid, dt {} ms", dt * 1e3), &|s| {
             s.solver.bars = BarMode::Rigid;
             s.solver.dt = dt.into();
+        });
+    }
+    // Backward Euler from 1 ms, its step growing to dt_max (contact off: it does not model it).
+    for dt_max in [1.0, 10.0, 100.0] {
+        add("implicit", format!("implicit, dt 1 ms to {dt_max} s"), &|s| {
+            s.solver.method = Method::Implicit;
+            s.solver.dt_max = dt_max;
         });
     }
     // Contact is off in every other case: these show what keeping panels apart costs, and

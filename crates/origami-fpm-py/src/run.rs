@@ -134,6 +134,7 @@ fn output<'py>(py: Python<'py>, model: &Model, sim: Simulation) -> PyResult<Boun
     energy.set_item("damping", column(|s| s.damping).into_pyarray(py))?;
     energy.set_item("contact", column(|s| s.contact).into_pyarray(py))?;
     energy.set_item("actuation", column(|s| s.actuation).into_pyarray(py))?;
+    energy.set_item("numerical", column(|s| s.numerical).into_pyarray(py))?;
     d.set_item("energy", energy)?;
     let kinds: Vec<&str> = model.crease_kind.iter().map(|k| k.name()).collect();
     d.set_item("crease_kind", kinds)?;

@@ -42,6 +42,9 @@ pub struct State {
     pub crease_neutral: Vec<f64>,
     /// Work done on the springs by the neutral-angle ramps so far, Σ ∂U/∂θN·dθN, J.
     pub actuation_work: f64,
+    /// Energy taken out by the implicit method's numerical dissipation so far (backward
+    /// Euler's ½·Δvᵀ·M·Δv and the remainder of its one-sided force work), J; 0 for explicit.
+    pub numerical_dissipation: f64,
     /// Contact events so far (penetrations found and removed).
     pub contact_events: u64,
     /// Deepest penetration left after any step so far, m.
@@ -116,6 +119,7 @@ impl State {
                 model.crease_neutral.clone()
             },
             actuation_work: 0.0,
+            numerical_dissipation: 0.0,
             contact_events: 0,
             contact_max_penetration: 0.0,
             contact_passes: 0,

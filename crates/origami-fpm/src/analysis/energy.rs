@@ -33,6 +33,9 @@ pub struct EnergySample {
     pub contact: f64,
     /// Work put into the springs by neutral-angle ramps, W_act.
     pub actuation: f64,
+    /// Energy taken out by the implicit method's numerical dissipation, W_num (0 for the
+    /// explicit method).
+    pub numerical: f64,
 }
 
 impl EnergySample {
@@ -49,8 +52,14 @@ impl EnergySample {
                 .zip(&model.particle_mass)
                 .map(|(v, m)| m * v.norm_squared())
                 .sum::<f64>();
+        // The explicit velocity is that of t_{n−1}; the implicit one that of the state's time.
+        let time = if model.implicit() {
+            state.time
+        } else {
+            state.step.saturating_sub(1) as f64 * model.opt.dt
+        };
         EnergySample {
-            time: state.step.saturating_sub(1) as f64 * model.opt.dt,
+            time,
             stored,
             released: stored - remaining,
             remaining,
@@ -59,6 +68,7 @@ impl EnergySample {
             damping: state.damping_work,
             contact: state.contact_work,
             actuation: state.actuation_work,
+            numerical: state.numerical_dissipation,
         }
     }
 
@@ -93,9 +103,9 @@ impl EnergyLedger {
         self.history.push(s);
     }
 
-    /// W_rel + W_act − (ΔW_strain + W_kin + W_damp + W_con) of one sample, J.
+    /// W_rel + W_act − (ΔW_strain + W_kin + W_damp + W_con + W_num) of one sample, J.
     pub fn imbalance(&self, s: &EnergySample) -> f64 {
-        s.released + s.actuation - (s.strain - self.strain0 + s.kinetic + s.damping + s.contact)
+        s.released + s.actuation - (s.strain - self.strain0 + s.kinetic + s.damping + s.contact + s.numerical)
     }
 
     /// Balance error: max over time of |imbalance| / max over time of W_rel (W_rel passes

@@ -17,7 +17,7 @@ mod gather;
 mod pattern;
 mod time_step;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::{Constraints, Model, Options};
 use crate::pattern::{CreaseKind, Pattern};
 use crate::scene::{Scene, Solver};
@@ -92,6 +92,14 @@ pub fn from_pattern(pattern: &Pattern, scene: &Scene) -> Result<Model> {
         opt: options(&scene.solver, mass_scaling),
     };
     model.contact = contact::contact_model(&model, scene, pattern, el.crease_panels)?;
+    if model.implicit() && model.contact.is_some() {
+        return Err(Error::invalid(
+            "contact.mode",
+            format!("\"{}\"", scene.contact.mode.name()),
+            "turns contact on for this scene, which the implicit method does not model: set contact.mode = \"off\" \
+             (panels may then pass through each other) or use solver.method = \"explicit\"",
+        ));
+    }
     time_step::pick_time_step(&mut model, &scene.solver)?;
     Ok(model)
 }
@@ -119,6 +127,10 @@ fn options(s: &Solver, mass_scaling: f64) -> Options {
         mass_scaling,
         bar_stiffness_scale: s.bar_stiffness_scale,
         bars: s.bars,
+        method: s.method,
+        dt_max: s.dt_max,
+        newton_tolerance: s.newton_tolerance,
+        newton_max_iterations: s.newton_max_iterations,
         rigid_tolerance: s.rigid_tolerance,
         rigid_max_iterations: s.rigid_max_iterations,
         max_step_rotation: s.max_step_rotation_deg.to_radians(),

@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::integrator::critical_dt;
+use crate::model::Method;
 use crate::model::Model;
 use crate::scene::{OrAuto, Solver};
 
@@ -23,7 +24,8 @@ pub(super) fn pick_time_step(model: &mut Model, s: &Solver) -> Result<()> {
             ))
         }
         OrAuto::Value(dt) => {
-            if dt > c.value && !s.allow_unstable_dt {
+            // The implicit method is stable beyond the critical step.
+            if dt > c.value && !s.allow_unstable_dt && s.method == Method::Explicit {
                 return Err(Error::invalid(
                     "solver.dt",
                     dt,
@@ -38,6 +40,7 @@ pub(super) fn pick_time_step(model: &mut Model, s: &Solver) -> Result<()> {
         }
     };
     model.opt.dt = dt;
+    model.opt.dt_max = model.opt.dt_max.max(dt);
     model.opt.sample_steps = ((s.sample_interval / dt).round() as u64).max(1);
     Ok(())
 }

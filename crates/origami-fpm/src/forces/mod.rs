@@ -9,6 +9,7 @@
 
 pub(crate) mod bar;
 pub(crate) mod crease;
+pub mod hessian;
 
 pub use crease::Tracked;
 

@@ -31,7 +31,14 @@ const CONTACT_ROUNDS: u32 = 16;
 /// then turn bars so far in one step that SHAKE has no solution and the explicit crease forces
 /// gain energy. A change of step size is the variable-step leapfrog: the velocity kick spans
 /// the mean of the two steps (see `advance`), so splitting keeps the scheme second order.
+///
+/// With `solver.method = "implicit"` the step is one of backward Euler instead
+/// ([`super::backward_euler`]), of the adaptive length it chooses.
 pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
+    if let Some(imp) = ws.implicit.as_mut() {
+        super::backward_euler::step(model, state, imp, &mut ws.forces);
+        return;
+    }
     let dt = model.opt.dt;
     let k = substeps(model, state);
     if k == 1 {

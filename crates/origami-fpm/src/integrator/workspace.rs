@@ -1,6 +1,7 @@
 //! The stepper's working buffers: everything a step needs besides the model and the state,
 //! overwritten or carried from step to step (the contact lists, the rigid-bar factorisation).
 
+use super::backward_euler::Implicit;
 use super::rigid_bars::{Projection, RigidBars};
 use crate::contact::ContactWorkspace;
 use crate::forces::Forces;
@@ -33,9 +34,21 @@ pub struct Workspace {
     pub(crate) rigid: Option<RigidBars>,
     /// (ramps) neutral angles before the last ramp move, rad.
     pub(crate) ramp_old: Vec<f64>,
+    /// The implicit method's system, step size and buffers (`solver.method = "implicit"`).
+    pub(crate) implicit: Option<Implicit>,
 }
 
 impl Workspace {
+    /// What the implicit steps did so far; `None` for the explicit method.
+    pub fn implicit_stats(&self) -> Option<super::ImplicitStats> {
+        self.implicit.as_ref().map(|i| i.stats)
+    }
+
+    /// Why the last implicit step failed at the smallest step size, if it did.
+    pub(crate) fn implicit_failure(&self) -> Option<&str> {
+        self.implicit.as_ref().and_then(|i| i.failure.as_deref())
+    }
+
     /// Buffers sized for `model`; `parallel` is decided once from its size and the pool.
     pub fn new(model: &Model) -> Workspace {
         let chunks = model.particles().div_ceil(CHUNK);
@@ -50,6 +63,7 @@ impl Workspace {
             projection: None,
             rigid: (!model.elastic_bars()).then(|| RigidBars::new(model, 0.0)),
             ramp_old: Vec::with_capacity(model.crease_ramps.len()),
+            implicit: model.implicit().then(|| Implicit::new(model)),
         }
     }
 }

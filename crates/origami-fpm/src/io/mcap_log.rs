@@ -35,7 +35,7 @@ use std::thread::JoinHandle;
 const ENERGY_SCHEMA: &str = r#"{"title": "origami_fpm.Energy", "type": "object", "properties": {
 "stored": {"type": "number"}, "released": {"type": "number"}, "remaining": {"type": "number"},
 "strain": {"type": "number"}, "kinetic": {"type": "number"}, "damping": {"type": "number"},
-"contact": {"type": "number"}, "actuation": {"type": "number"}}}"#;
+"contact": {"type": "number"}, "actuation": {"type": "number"}, "numerical": {"type": "number"}}}"#;
 
 /// JSON schema of the `/dihedrals` messages (degrees, one per crease).
 const DIHEDRAL_SCHEMA: &str = r#"{"title": "origami_fpm.Dihedrals", "type": "object", "properties": {"deg": {"type": "array", "items": {"type": "number"}}}}"#;
@@ -100,6 +100,7 @@ struct EnergyMsg {
     damping: f64,
     contact: f64,
     actuation: f64,
+    numerical: f64,
 }
 
 /// The `/dihedrals` message (degrees).
@@ -344,6 +345,7 @@ impl Writer {
             damping: s.damping,
             contact: s.contact,
             actuation: s.actuation,
+            numerical: s.numerical,
         };
         self.json.clear();
         if serde_json::to_writer(&mut self.json, &e).is_ok() {

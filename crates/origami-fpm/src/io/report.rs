@@ -94,14 +94,18 @@ pub fn run_lines(s: &Summary, report: &RunReport) -> Vec<String> {
 
 /// The energy balance of the run's last sample (eq. 10 with the work of the ramps and of
 /// contact), J, each term to 6 significant digits: `stored + actuation = remaining + strain
-/// gained + kinetic + damping + contact + residual`, then the balance error (largest residual
+/// gained + kinetic + damping + contact [+ numerical, implicit method] + residual`, then the balance error (largest residual
 /// over the run / largest released energy). Locks and supports have no term: they do no work
 /// (tied particles share one velocity, held ones have none).
 fn energy_line(report: &RunReport) -> String {
     let ledger = &report.energy;
     let e = report.final_energy();
+    let numerical = match report.implicit {
+        Some(_) => format!(" + numerical {:.5e}", e.numerical),
+        None => String::new(),
+    };
     format!(
-        "energy [J]: stored {:.5e} + actuation {:.5e} = remaining {:.5e} + strain gained {:.5e} + kinetic {:.5e} + damping {:.5e} + contact {:.5e} + residual {:.5e}; balance error {:.3e}",
+        "energy [J]: stored {:.5e} + actuation {:.5e} = remaining {:.5e} + strain gained {:.5e} + kinetic {:.5e} + damping {:.5e} + contact {:.5e}{numerical} + residual {:.5e}; balance error {:.3e}",
         e.stored,
         e.actuation,
         e.remaining,

@@ -6,7 +6,7 @@
 use crate::analysis::{crease_angles, surface_curvature, symmetry::symmetry_deviations};
 use crate::error::Instability;
 use crate::integrator::critical_dt;
-use crate::integrator::RigidStats;
+use crate::integrator::{ImplicitStats, RigidStats};
 use crate::model::{ContactMode, Model};
 use crate::run::RunReport;
 use crate::state::State;
@@ -63,11 +63,16 @@ pub struct SolverSummary {
     pub dt: f64,
     /// Critical step of the model, s.
     pub dt_critical: f64,
+    /// The implicit method: what its Newton iterations and factorisations cost.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub implicit: Option<ImplicitStats>,
     /// Why the run was stopped as unstable, if it was.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub instability: Option<Instability>,
     /// Factor on every particle mass.
     pub mass_scaling: f64,
+    /// `"explicit"` or `"implicit"`.
+    pub method: &'static str,
     /// Largest bar strain |ℓ − ℓ0|/ℓ0 over the samples.
     pub peak_bar_strain: f64,
     /// Rigid bars: what the projection cost.
@@ -98,6 +103,8 @@ pub struct EnergySummary {
     pub damping: f64,
     /// Kinetic energy.
     pub kinetic: f64,
+    /// Energy taken out by the implicit method's numerical dissipation (0 for explicit).
+    pub numerical: f64,
     /// Released spring energy.
     pub released: f64,
     /// Spring energy left.
@@ -252,6 +259,7 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Summary {
             contact: e.contact,
             damping: e.damping,
             kinetic: e.kinetic,
+            numerical: e.numerical,
             released: e.released,
             remaining: e.remaining,
             stored: e.stored,
@@ -264,8 +272,10 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Summary {
             damping: model.opt.damping,
             dt: model.opt.dt,
             dt_critical: critical_dt(model).value,
+            implicit: report.implicit,
             instability: report.instability.clone(),
             mass_scaling: model.opt.mass_scaling,
+            method: model.opt.method.name(),
             peak_bar_strain: report.peak_bar_strain,
             rigid: report.rigid,
             sim_time: report.sim_time,

@@ -10,7 +10,7 @@ mod options;
 pub use constraints::Constraints;
 pub(crate) use constraints::Groups;
 pub use contact::ContactModel;
-pub use options::{BarMode, ContactMode, Options};
+pub use options::{BarMode, ContactMode, Method, Options};
 
 use crate::pattern::{Assignment, CreaseKind};
 use nalgebra::Vector3;
@@ -145,6 +145,10 @@ impl Model {
         events
     }
 
+    /// Whether steps are taken by the implicit solver.
+    pub fn implicit(&self) -> bool {
+        self.opt.method == Method::Implicit
+    }
     /// Whether bar forces are computed (elastic bars); rigid bars are constraints instead.
     pub fn elastic_bars(&self) -> bool {
         self.opt.bars == BarMode::Elastic

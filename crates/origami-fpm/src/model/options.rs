@@ -15,6 +15,15 @@ pub struct Options {
     pub bar_stiffness_scale: f64,
     /// Elastic bars, or rigid bars enforced by projection.
     pub bars: BarMode,
+    /// The time integrator.
+    pub method: Method,
+    /// Implicit: the largest step the adaptive step size grows to, s (`dt` is the smallest).
+    pub dt_max: f64,
+    /// Implicit: a step's Newton iteration has converged when its last correction moves no
+    /// particle farther than this fraction of the shortest bar.
+    pub newton_tolerance: f64,
+    /// Implicit: most Newton iterations of one step before it is retried with a smaller step.
+    pub newton_max_iterations: u32,
     /// Rigid bars: relative length tolerance of the projection.
     pub rigid_tolerance: f64,
     /// Rigid bars: most projection sweeps per step.
@@ -39,6 +48,29 @@ pub struct Options {
     pub max_bar_strain: f64,
     /// Instability bound on the energy accounted for beyond the energy put in, as a fraction.
     pub max_energy_growth: f64,
+}
+
+/// The time integrator (`solver.method`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The damped central difference of eq. (2): follows the dynamics, Δt below the critical step.
+    #[default]
+    Explicit,
+    /// Backward Euler, each step a Newton minimisation of the incremental potential on a sparse
+    /// Cholesky factor: steps far beyond the critical one along the damped path to rest
+    /// (docs/design/implicit.md).
+    Implicit,
+}
+
+impl Method {
+    /// Name used in scenes and summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Explicit => "explicit",
+            Method::Implicit => "implicit",
+        }
+    }
 }
 
 /// How bars resist stretching.

@@ -44,6 +44,9 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
     let mut ledger = EnergyLedger::default();
     let opt = &model.opt;
     let end_step = (opt.t_end / opt.dt).round() as u64;
+    // An implicit step is long and chosen by the solver: each is sampled, and the run ends at
+    // t_end (on which the steps land).
+    let implicit = model.implicit();
     let mut peak_kinetic: f64 = 0.0;
     let mut quiet_since: Option<f64> = None;
     // The start sample: potentials of the start configuration, at rest.
@@ -80,8 +83,12 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
             instability = Some(i);
             break StopReason::Unstable;
         }
-        let last = state.step >= end_step;
-        if state.step % opt.sample_steps != 0 && !last {
+        let last = if implicit {
+            state.time >= opt.t_end * (1.0 - 1e-12)
+        } else {
+            state.step >= end_step
+        };
+        if !implicit && state.step % opt.sample_steps != 0 && !last {
             continue;
         }
         let sample = EnergySample::take(model, state, &ws.forces, stored);
@@ -126,6 +133,7 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
         energy: ledger,
         peak_bar_strain: peak_strain,
         rigid: ws.rigid.as_ref().map(|r| r.stats),
+        implicit: ws.implicit_stats(),
         instability,
     })
 }

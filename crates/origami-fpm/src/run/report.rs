@@ -2,7 +2,7 @@
 
 use crate::analysis::energy::{EnergyLedger, EnergySample};
 use crate::error::{Error, Instability, Result};
-use crate::integrator::RigidStats;
+use crate::integrator::{ImplicitStats, RigidStats};
 
 /// Why a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -49,6 +49,8 @@ pub struct RunReport {
     pub energy: EnergyLedger,
     /// Rigid bars: what the projection cost.
     pub rigid: Option<RigidStats>,
+    /// The implicit method: what its steps cost.
+    pub implicit: Option<ImplicitStats>,
     /// Largest bar strain |ℓ − ℓ0|/ℓ0 over the samples.
     pub peak_bar_strain: f64,
     /// Why the run was stopped as unstable, if it was.

@@ -25,9 +25,22 @@ pub(super) fn unstable(model: &Model, state: &State, element: String, what: Stri
 /// while the energy balance drifts; the error says to use elastic bars there.
 const CONTACT_STRAINED_STEPS: u32 = 10;
 
-/// Checked every step: positions finite, rigid bars converged, and contact with rigid bars
-/// not leaving them strained step after step.
+/// Checked every step: the implicit step converged, positions finite, rigid bars converged,
+/// and contact with rigid bars not leaving them strained step after step.
 pub(super) fn step_failure(model: &Model, state: &State, ws: &Workspace) -> Option<Instability> {
+    if let Some(why) = ws.implicit_failure() {
+        return Some(Instability {
+            step: state.step,
+            time: state.time,
+            element: "the implicit step".into(),
+            what: format!(
+                "{why} at the smallest step solver.dt = {:.3e} s: lower solver.dt, raise solver.newton_max_iterations, \
+                 or use solver.method = \"explicit\"",
+                model.opt.dt
+            ),
+            suggested_dt: 0.5 * model.opt.dt,
+        });
+    }
     if let Some(p) = state.position.iter().position(|x| !x.iter().all(|c| c.is_finite())) {
         return Some(unstable(
             model,
@@ -92,11 +105,13 @@ pub(super) fn sample_failure(
         sample.kinetic,
         sample.damping,
         sample.contact,
+        sample.numerical,
     ];
     if !energies.iter().all(|e| e.is_finite()) {
         return Some(unstable(model, state, fastest(), "an energy term is not finite".into()));
     }
-    let accounted = sample.remaining + sample.strain + sample.kinetic + sample.damping + sample.contact;
+    let accounted =
+        sample.remaining + sample.strain + sample.kinetic + sample.damping + sample.contact + sample.numerical;
     let growth = accounted - input - sample.actuation;
     if growth > (model.opt.max_energy_growth * (input + sample.actuation.max(0.0))).max(rounding) {
         return Some(unstable(

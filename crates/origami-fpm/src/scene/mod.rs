@@ -8,7 +8,7 @@ mod or_auto;
 mod parse;
 mod validate;
 
-pub use crate::model::{BarMode, ContactMode};
+pub use crate::model::{BarMode, ContactMode, Method};
 pub use crate::pattern::selection::{OneOrMany, TuckSelection};
 pub use or_auto::OrAuto;
 use serde::{Deserialize, Serialize};
@@ -252,6 +252,16 @@ pub struct Solver {
     pub mass_scaling: OrAuto,
     /// `"elastic"` (default) or `"rigid"` bars.
     pub bars: BarMode,
+    /// `"explicit"` (default: the central difference of eq. 2) or `"implicit"` (backward
+    /// Euler with Newton's method: large steps along the damped path to rest).
+    pub method: Method,
+    /// Implicit: the largest step, s; the step size adapts between `dt` and this.
+    pub dt_max: f64,
+    /// Implicit: Newton has converged when its last correction moves no particle farther than
+    /// this fraction of the shortest bar.
+    pub newton_tolerance: f64,
+    /// Implicit: most Newton iterations of one step before it is retried with a smaller step.
+    pub newton_max_iterations: u32,
     /// Factor on every bar's E·A (elastic bars): below 1 raises the critical step as
     /// 1/√factor at the price of larger in-plane strain.
     pub bar_stiffness_scale: f64,
@@ -293,6 +303,10 @@ impl Default for Solver {
             damping: 1.6,
             mass_scaling: OrAuto::Value(1.0),
             bars: BarMode::Elastic,
+            method: Method::Explicit,
+            dt_max: 10.0,
+            newton_tolerance: 1e-6,
+            newton_max_iterations: 30,
             bar_stiffness_scale: 1.0,
             rigid_tolerance: 1e-10,
             rigid_max_iterations: 1000,

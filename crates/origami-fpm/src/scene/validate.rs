@@ -1,7 +1,7 @@
 //! The range checks of a scene: every value against its physical range, in table order; an
 //! error names the dotted field and what would be accepted.
 
-use super::{BarMode, ContactMode, OrAuto, PatternKind, Scene};
+use super::{BarMode, ContactMode, Method, OrAuto, PatternKind, Scene};
 
 /// Bytes per GiB.
 const GIB: f64 = (1u64 << 30) as f64;
@@ -181,6 +181,35 @@ impl Scene {
                 s.max_substeps,
                 "must be in [1, 4096]",
             ));
+        }
+        if s.method == Method::Implicit {
+            if s.bars == BarMode::Rigid {
+                return Err(Error::invalid(
+                    "solver.bars",
+                    "\"rigid\"",
+                    "is a constraint of the explicit method; use bars = \"elastic\" with method = \"implicit\"",
+                ));
+            }
+            positive("solver.dt_max", s.dt_max)?;
+            if let OrAuto::Value(dt) = s.dt {
+                if s.dt_max < dt {
+                    return Err(Error::invalid(
+                        "solver.dt_max",
+                        s.dt_max,
+                        format!("must be at least solver.dt = {dt:e} s (the smallest implicit step)"),
+                    ));
+                }
+            }
+        }
+        range(
+            "solver.newton_tolerance",
+            s.newton_tolerance,
+            0.0,
+            1e-2,
+            "must be in (0, 1e-2] (a fraction of the shortest bar)",
+        )?;
+        if s.newton_max_iterations == 0 {
+            return Err(Error::invalid("solver.newton_max_iterations", 0, "must be at least 1"));
         }
         positive("solver.t_end", s.t_end)?;
         positive("solver.rest_tolerance", s.rest_tolerance)?;

@@ -1,0 +1,479 @@
+//! One step of the implicit method: backward Euler on the damped model, each step a Newton
+//! minimisation of the incremental potential, with an adaptive step size.
+//!
+//! M·(v₁ − v₀)/h + μ·M·v₁ = f(x₁) with v₁ = (x₁ − x₀)/h is the stationarity condition of
+//! E(x) = (1 + μh)/(2h²)·(x − x̂)ᵀ·M·(x − x̂) + U(x), x̂ = x₀ + h·v₀/(1 + μh), whose Hessian is
+//! (1 + μh)/h²·M + ∇²U. Newton's direction comes from the sparse Cholesky factor of that matrix
+//! (the element Hessians exact while it stays definite, projected per element otherwise), and
+//! a backtracking line search on E makes every iteration lower E. A step that does not converge
+//! is taken again at a quarter of its length; one that converges in a few iterations lets the
+//! next one grow, up to `dt_max`.
+//!
+//! Energy: backward Euler takes out W_num = ½·Δvᵀ·M·Δv + (x₁ − x₀)·∇U(x₁) − (U(x₁) − U(x₀)) per
+//! step besides the damping work μ·h·v₁ᵀ·M·v₁, so the ledger closes to the Newton tolerance.
+
+// Per-particle loops index several per-particle arrays by the particle id.
+#![allow(clippy::needless_range_loop)]
+
+use super::sparse_system::{Definite, Dofs, SparseSystem, NONE};
+use crate::forces::{self, crease::Tracked, Forces};
+use crate::model::Model;
+use crate::state::State;
+use nalgebra::Vector3;
+
+/// A step that converged with at most this many factorisations lets the next one double.
+const EASY_FACTORISATIONS: u64 = 3;
+/// A step that needed more than this many factorisations halves the next one.
+const HARD_FACTORISATIONS: u64 = 6;
+/// Most halvings of the line search before the Newton iteration is given up.
+const LINE_SEARCH_HALVINGS: u32 = 30;
+/// Armijo's sufficient-decrease factor of the line search.
+const ARMIJO: f64 = 1e-4;
+/// A Newton iteration reusing the factor whose correction is more than this fraction of the
+/// last one's makes the next iteration factor anew.
+const REFACTOR_RATIO: f64 = 0.25;
+
+/// What the implicit method keeps between steps.
+#[derive(Clone, Debug)]
+pub(crate) struct Implicit {
+    /// The Newton system of the free degrees of freedom in force.
+    system: Option<SparseSystem>,
+    /// Tie groups released when `system` was built.
+    released: usize,
+    /// The next step's length, s.
+    pub(crate) h: f64,
+    /// Totals over the run.
+    pub(crate) stats: ImplicitStats,
+    /// Why the last step failed at the smallest step size, if it did.
+    pub(crate) failure: Option<String>,
+    /// Working buffers: the iterate (particles, m), the x̂ of the step (particles, m), the
+    /// Newton right-hand side and direction (3·nodes), the trial positions (particles, m),
+    /// tracked crease angles of the trial (creases, rad) and their directions, the neutral
+    /// angles at the step's end (creases, rad).
+    x: Vec<Vector3<f64>>,
+    x_hat: Vec<Vector3<f64>>,
+    rhs: Vec<f64>,
+    trial: Vec<Vector3<f64>>,
+    theta: Vec<f64>,
+    dir: Vec<[f64; 2]>,
+    neutral: Vec<f64>,
+    /// Forces and energies at the trial point.
+    trial_forces: Forces,
+}
+
+/// What the implicit steps of a run did (the summary's `solver.implicit`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct ImplicitStats {
+    /// Factorisations of the Newton matrix, all.
+    pub factorisations: u64,
+    /// Stored entries of the matrix's upper triangle.
+    pub matrix_entries: u64,
+    /// Largest step taken, s.
+    pub max_step: f64,
+    /// Newton iterations, all steps.
+    pub newton_iterations: u64,
+    /// Factorisations with every element's Hessian projected (the exact matrix was not
+    /// positive definite, or gave no descent).
+    pub projected_factorisations: u64,
+    /// Steps taken again at a quarter of their length after Newton failed.
+    pub rejected_steps: u64,
+    /// Unknowns of the Newton system (3 per free node).
+    pub unknowns: u64,
+}
+
+impl Implicit {
+    /// The solver's buffers for `model`; the system is built at the first step.
+    pub(crate) fn new(model: &Model) -> Implicit {
+        let (np, nc) = (model.particles(), model.creases());
+        Implicit {
+            system: None,
+            released: 0,
+            h: model.opt.dt,
+            stats: ImplicitStats::default(),
+            failure: None,
+            x: vec![Vector3::zeros(); np],
+            x_hat: vec![Vector3::zeros(); np],
+            rhs: Vec::new(),
+            trial: vec![Vector3::zeros(); np],
+            theta: vec![0.0; nc],
+            dir: vec![[1.0, 0.0]; nc],
+            neutral: model.crease_neutral.clone(),
+            trial_forces: Forces::new(model),
+        }
+    }
+}
+
+/// Advances `state` by one implicit step (of the adaptive length `imp.h`, cut to land on
+/// the next scheduled change and on `t_end`); `forces` ends holding the evaluation at the new
+/// positions. On failure at the smallest step (`opt.dt`), `imp.failure` says why and `state`
+/// is unchanged.
+pub(crate) fn step(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces) {
+    if state.step == 0 {
+        // The energies at the start, which the first step's ledger entries start from.
+        imp.theta.copy_from_slice(&state.crease_theta);
+        imp.dir.copy_from_slice(&state.crease_dir);
+        let tracked = Tracked {
+            theta: &mut imp.theta,
+            dir: &mut imp.dir,
+        };
+        let parallel = crate::parallel::worth_it(model.bars() + model.creases());
+        forces::evaluate(
+            model,
+            (&state.position, state.neutral(model)),
+            tracked,
+            forces,
+            parallel,
+        );
+    }
+    let planned = imp.h;
+    let mut h = planned.min(until_next_change(model, state.time));
+    let cut = h < planned;
+    loop {
+        let before = imp.stats.factorisations;
+        match attempt(model, state, imp, forces, h) {
+            Ok(_) => {
+                let factorisations = imp.stats.factorisations - before;
+                imp.stats.max_step = imp.stats.max_step.max(h);
+                // A step cut short to land on a scheduled change says nothing against the
+                // planned length.
+                let base = if cut { planned.max(h) } else { h };
+                let next = if factorisations > HARD_FACTORISATIONS {
+                    0.5 * h
+                } else if factorisations <= EASY_FACTORISATIONS {
+                    2.0 * base
+                } else {
+                    base
+                };
+                imp.h = next.clamp(model.opt.dt, model.opt.dt_max);
+                return;
+            }
+            Err(why) => {
+                if h <= model.opt.dt {
+                    imp.failure = Some(why);
+                    return;
+                }
+                imp.stats.rejected_steps += 1;
+                h = (0.25 * h).max(model.opt.dt);
+            }
+        }
+    }
+}
+
+/// The time from `t` to the next lock release, ramp start or end, or `t_end`, s: steps end on
+/// them, so that a step's neutral angles and ties are those of its end throughout.
+fn until_next_change(model: &Model, t: f64) -> f64 {
+    let ramps = model.crease_ramps.iter().flat_map(|r| [r.t0, r.t1]);
+    let releases = model.constraints.iter().flat_map(|c| c.tie_release.iter().copied());
+    let next = ramps
+        .chain(releases)
+        .chain([model.opt.t_end])
+        .filter(|&s| s.is_finite() && s > t * (1.0 + 1e-12) + 1e-300)
+        .fold(f64::INFINITY, f64::min);
+    next - t
+}
+
+/// One step of length `h`: Newton on E from x̂. Returns the Newton iterations on success
+/// (then `state` and `forces` are at the step's end), why it failed otherwise (`state`
+/// untouched).
+fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces, h: f64) -> Result<u32, String> {
+    let t1 = state.time + h;
+    let opt = &model.opt;
+    let released = model.constraints.as_ref().map_or(0, |c| c.released_by(t1));
+    if imp.system.is_none() || released != imp.released {
+        let system = SparseSystem::new(model, Dofs::of(model, t1))?;
+        imp.stats.unknowns = 3 * system.dofs.nodes() as u64;
+        imp.stats.matrix_entries = system.entries() as u64;
+        imp.rhs = vec![0.0; 3 * system.dofs.nodes()];
+        imp.system = Some(system);
+        imp.released = released;
+    }
+    let Implicit {
+        system,
+        x,
+        x_hat,
+        rhs,
+        trial,
+        theta,
+        dir,
+        neutral,
+        trial_forces,
+        stats,
+        ..
+    } = imp;
+    let system = system.as_mut().expect("built above");
+    // The neutral angles at the step's end.
+    neutral.clear();
+    neutral.extend_from_slice(state.neutral(model));
+    for r in &model.crease_ramps {
+        neutral[r.crease as usize] = r.at(t1);
+    }
+    let mu = opt.damping;
+    let mass_factor = (1.0 + mu * h) / (h * h);
+    // x̂, moved onto the constraints: a tie group to its mass-weighted mean (which keeps its
+    // momentum), a held particle to its start.
+    for p in 0..model.particles() {
+        x_hat[p] = state.position[p] + state.velocity[p] * (h / (1.0 + mu * h));
+    }
+    hold(model, &system.dofs, x_hat);
+    // Newton starts from x₀ + h·v₀, where the step ends if the velocity stays as it is (on the
+    // slow, damped path most of a run follows, closer than x̂, which the damping holds back).
+    for p in 0..model.particles() {
+        x[p] = state.position[p] + state.velocity[p] * h;
+    }
+    hold(model, &system.dofs, x);
+    let tolerance = opt.newton_tolerance * model.bar_rest_length.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut e = incremental_potential(
+        model,
+        state,
+        (x, x_hat),
+        (neutral, theta, dir),
+        trial_forces,
+        mass_factor,
+    );
+    // The factor is taken anew at a step's first iteration and whenever the corrections stop
+    // shrinking fast; in between, iterations reuse it (each then costs a solve, not a
+    // factorisation).
+    let mut last_correction = f64::INFINITY;
+    let mut refactor = true;
+    for iteration in 1..=opt.newton_max_iterations {
+        // The gradient of E on the nodes: mass_factor·m·(x − x̂) − f.
+        gradient(model, &system.dofs, (x, x_hat), trial_forces, mass_factor, rhs);
+        let slope = newton_direction(model, system, (x, theta, neutral), mass_factor, rhs, refactor, stats)?;
+        let dofs = &system.dofs;
+        // rhs now holds the direction p; slope = ∇E·p < 0.
+        let largest = (0..dofs.nodes())
+            .map(|n| Vector3::new(rhs[3 * n], rhs[3 * n + 1], rhs[3 * n + 2]).norm())
+            .fold(0.0, f64::max);
+        let mut alpha = 1.0;
+        let mut accepted = false;
+        for _ in 0..=LINE_SEARCH_HALVINGS {
+            trial.copy_from_slice(x);
+            for (n, &p) in dofs.particle.iter().enumerate() {
+                trial[p as usize] += Vector3::new(rhs[3 * n], rhs[3 * n + 1], rhs[3 * n + 2]) * alpha;
+            }
+            spread(dofs, trial);
+            let e_trial = incremental_potential(
+                model,
+                state,
+                (trial, x_hat),
+                (neutral, theta, dir),
+                trial_forces,
+                mass_factor,
+            );
+            if e_trial.is_finite() && e_trial <= e + ARMIJO * alpha * slope {
+                e = e_trial;
+                accepted = true;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if !accepted {
+            // At rounding level the line search cannot tell E apart: a direction already
+            // that short has converged.
+            if largest <= tolerance {
+                incremental_potential(
+                    model,
+                    state,
+                    (x, x_hat),
+                    (neutral, theta, dir),
+                    trial_forces,
+                    mass_factor,
+                );
+                accept(model, state, (x, trial_forces, forces), (theta, dir), h, neutral);
+                return Ok(iteration);
+            }
+            return Err(format!(
+                "the line search of Newton iteration {iteration} found no lower incremental potential \
+                 (step h = {h:.3e} s)"
+            ));
+        }
+        x.copy_from_slice(trial);
+        refactor = alpha < 1.0 || largest > REFACTOR_RATIO * last_correction;
+        last_correction = largest;
+        stats.newton_iterations += 1;
+        if alpha * largest <= tolerance {
+            // Converged: E and the forces were taken at x by the line search.
+            accept(model, state, (x, trial_forces, forces), (theta, dir), h, neutral);
+            return Ok(iteration);
+        }
+    }
+    Err(format!(
+        "Newton did not converge in solver.newton_max_iterations = {} iterations (step h = {h:.3e} s)",
+        opt.newton_max_iterations
+    ))
+}
+
+/// Newton's direction −H⁻¹·∇E into `rhs` (which holds ∇E), and the slope ∇E·p: with the last
+/// factor unless `refactor` (or it gives no descent), else with the exact Hessian, else with
+/// the projected one where the exact one is not definite or gives no descent.
+fn newton_direction(
+    model: &Model,
+    system: &mut SparseSystem,
+    at: (&[Vector3<f64>], &[f64], &[f64]),
+    mass_factor: f64,
+    rhs: &mut [f64],
+    refactor: bool,
+    stats: &mut ImplicitStats,
+) -> Result<f64, String> {
+    let grad = rhs.to_vec();
+    if !refactor && system.factored() {
+        system.solve(rhs);
+        rhs.iter_mut().for_each(|v| *v = -*v);
+        let slope: f64 = grad.iter().zip(rhs.iter()).map(|(g, p)| g * p).sum();
+        if slope < 0.0 && slope.is_finite() {
+            return Ok(slope);
+        }
+    }
+    for definite in [Definite::Exact, Definite::Projected] {
+        stats.factorisations += 1;
+        if definite == Definite::Projected {
+            stats.projected_factorisations += 1;
+        }
+        if !system.assemble_and_factor(model, at, mass_factor, definite) {
+            continue;
+        }
+        rhs.copy_from_slice(&grad);
+        system.solve(rhs);
+        rhs.iter_mut().for_each(|v| *v = -*v);
+        let slope: f64 = grad.iter().zip(rhs.iter()).map(|(g, p)| g * p).sum();
+        if slope < 0.0 && slope.is_finite() {
+            return Ok(slope);
+        }
+    }
+    Err("the Newton matrix is not positive definite even with every element's Hessian projected".into())
+}
+
+/// E at `x` (J), with the forces and energies there into `out`; the crease angles are tracked
+/// from the start of the step (`state`) into `theta`/`dir`.
+fn incremental_potential(
+    model: &Model,
+    state: &State,
+    (x, x_hat): (&[Vector3<f64>], &[Vector3<f64>]),
+    (neutral, theta, dir): (&[f64], &mut [f64], &mut [[f64; 2]]),
+    out: &mut Forces,
+    mass_factor: f64,
+) -> f64 {
+    theta.copy_from_slice(&state.crease_theta);
+    dir.copy_from_slice(&state.crease_dir);
+    let parallel = crate::parallel::worth_it(model.bars() + model.creases());
+    forces::evaluate(model, (x, neutral), Tracked { theta, dir }, out, parallel);
+    let potential: f64 = out.bar_energy.iter().sum::<f64>() + out.crease_energy.iter().sum::<f64>();
+    let inertia: f64 = (x.iter().zip(x_hat))
+        .zip(&model.particle_mass)
+        .map(|((x, xh), m)| m * (x - xh).norm_squared())
+        .sum();
+    0.5 * mass_factor * inertia + potential
+}
+
+/// ∇E on the nodes into `out` (3·nodes): mass_factor·m·(x − x̂) − f, summed over each node's
+/// particles.
+fn gradient(
+    model: &Model,
+    dofs: &Dofs,
+    (x, x_hat): (&[Vector3<f64>], &[Vector3<f64>]),
+    f: &Forces,
+    mass_factor: f64,
+    out: &mut [f64],
+) {
+    out.fill(0.0);
+    for p in 0..model.particles() {
+        let n = dofs.node[p];
+        if n == NONE {
+            continue;
+        }
+        let (a, b) = (
+            model.particle_slot_start[p] as usize,
+            model.particle_slot_start[p + 1] as usize,
+        );
+        let force = forces::gather(&model.particle_slots[a..b], &f.slot_force);
+        let g = (x[p] - x_hat[p]) * (mass_factor * model.particle_mass[p]) - force;
+        for k in 0..3 {
+            out[3 * n as usize + k] += g[k];
+        }
+    }
+}
+
+/// Moves every tie group to its mass-weighted mean and every held particle to its start.
+fn hold(model: &Model, dofs: &Dofs, x: &mut [Vector3<f64>]) {
+    let mut sum = vec![Vector3::zeros(); dofs.nodes()];
+    for p in 0..model.particles() {
+        let n = dofs.node[p];
+        if n == NONE {
+            x[p] = model.particle_initial[p];
+        } else {
+            sum[n as usize] += x[p] * model.particle_mass[p];
+        }
+    }
+    for (n, &p) in dofs.particle.iter().enumerate() {
+        x[p as usize] = sum[n] / dofs.mass[n];
+    }
+    spread(dofs, x);
+}
+
+/// Puts every tied particle at its node's particle.
+fn spread(dofs: &Dofs, x: &mut [Vector3<f64>]) {
+    for (p, &n) in dofs.node.iter().enumerate() {
+        if n != NONE {
+            let q = dofs.particle[n as usize] as usize;
+            if q != p {
+                x[p] = x[q];
+            }
+        }
+    }
+}
+
+/// Ends the step at `x1` (its forces in `trial`, its tracked crease angles in `theta`/`dir`):
+/// books the damping, numerical and ramp work, and moves the state to t + h. `forces` holds
+/// the evaluation at the step's start (the neutral angles of its start), and that at `x1` on
+/// return.
+fn accept(
+    model: &Model,
+    state: &mut State,
+    (x1, trial, forces): (&[Vector3<f64>], &Forces, &mut Forces),
+    (theta, dir): (&[f64], &[[f64; 2]]),
+    h: f64,
+    neutral: &[f64],
+) {
+    let mu = model.opt.damping;
+    let potential = |f: &Forces| f.bar_energy.iter().sum::<f64>() + f.crease_energy.iter().sum::<f64>();
+    // U at the step's start with the end's neutral angles: the ramps' work is the change at x₀.
+    let mut actuation = 0.0;
+    for r in &model.crease_ramps {
+        let c = r.crease as usize;
+        let kl = model.crease_stiffness[c] * model.crease_length[c];
+        let th = state.crease_theta[c];
+        let (was, now) = (state.neutral(model)[c], neutral[c]);
+        actuation += 0.5 * kl * ((th - now).powi(2) - (th - was).powi(2));
+    }
+    let u0 = potential(forces) + actuation;
+    let u1 = potential(trial);
+    let (mut damping, mut kick, mut work) = (0.0, 0.0, 0.0);
+    for p in 0..model.particles() {
+        let m = model.particle_mass[p];
+        let dx = x1[p] - state.position[p];
+        let v1 = dx / h;
+        damping += mu * h * m * v1.norm_squared();
+        kick += 0.5 * m * (v1 - state.velocity[p]).norm_squared();
+        let (a, b) = (
+            model.particle_slot_start[p] as usize,
+            model.particle_slot_start[p + 1] as usize,
+        );
+        work -= dx.dot(&forces::gather(&model.particle_slots[a..b], &trial.slot_force));
+        state.velocity[p] = v1;
+    }
+    state.damping_work += damping;
+    state.numerical_dissipation += kick + work - (u1 - u0);
+    state.actuation_work += actuation;
+    state.damping_power = damping / h;
+    std::mem::swap(&mut state.prev_position, &mut state.position);
+    state.position.copy_from_slice(x1);
+    state.crease_theta.copy_from_slice(theta);
+    state.crease_dir.copy_from_slice(dir);
+    if !state.crease_neutral.is_empty() {
+        state.crease_neutral.copy_from_slice(neutral);
+    }
+    forces.clone_from(trial);
+    state.prev_dt = h;
+    state.step += 1;
+    state.time += h;
+}

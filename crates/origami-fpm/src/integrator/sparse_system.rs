@@ -1,0 +1,306 @@
+//! The implicit solver's linear system: the Newton matrix of the incremental potential on the
+//! free degrees of freedom, in a sparsity pattern fixed by the elements, and its sparse
+//! Cholesky factor (`faer`), whose symbolic analysis (fill-reducing ordering, elimination
+//! tree, column counts) is done once per pattern and reused by every factorisation.
+
+// Per-particle loops index several per-particle arrays by the particle id.
+#![allow(clippy::needless_range_loop)]
+
+use crate::forces::hessian::{bar_stiffness, dihedral_hessian, Matrix12};
+use crate::model::{Groups, Model};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side};
+use nalgebra::Vector3;
+use std::sync::Arc;
+
+/// No degree of freedom: a held particle, or a skipped matrix entry.
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// The free degrees of freedom at one time: a node per tie group held then (its first
+/// particle stands for it) and per other particle, none for held particles (supports).
+#[derive(Clone, Debug)]
+pub(crate) struct Dofs {
+    /// (particles) the node each particle moves with, or [`NONE`] if it is held.
+    pub(crate) node: Vec<u32>,
+    /// (nodes) the particle standing for each node (the first of its tie group).
+    pub(crate) particle: Vec<u32>,
+    /// (nodes) mass of each node: its tie group's summed mass, kg.
+    pub(crate) mass: Vec<f64>,
+}
+
+impl Dofs {
+    /// The nodes of `model` while the ties held at time `t` (s) hold.
+    pub(crate) fn of(model: &Model, t: f64) -> Dofs {
+        let groups = Groups::of(model, t);
+        let np = model.particles();
+        let mut node_of_first = vec![NONE; np];
+        let (mut particle, mut mass) = (Vec::new(), Vec::new());
+        for p in 0..np {
+            let first = groups.first[p] as usize;
+            if first == p && groups.inv_mass[p] > 0.0 {
+                node_of_first[p] = particle.len() as u32;
+                particle.push(p as u32);
+                mass.push(1.0 / groups.inv_mass[p]);
+            }
+        }
+        let node = (0..np).map(|p| node_of_first[groups.first[p] as usize]).collect();
+        Dofs { node, particle, mass }
+    }
+
+    /// Number of nodes (three unknowns each).
+    pub(crate) fn nodes(&self) -> usize {
+        self.particle.len()
+    }
+}
+
+/// The matrix, its pattern and its factor.
+#[derive(Clone, Debug)]
+pub(crate) struct SparseSystem {
+    /// The free degrees of freedom the matrix is over.
+    pub(crate) dofs: Dofs,
+    /// (3·nodes + 1) CSC column starts of the upper triangle.
+    col_ptr: Vec<u32>,
+    /// (entries) row of each stored entry, ascending within a column.
+    row_idx: Vec<u32>,
+    /// (entries) the matrix, N/m (kg/s² on the mass term).
+    values: Vec<f64>,
+    /// (3·nodes) index of each diagonal entry in `values`.
+    diagonal: Vec<u32>,
+    /// (bars × 36) index in `values` of each entry of a bar's 6×6 block (p then q, three rows
+    /// each), [`NONE`] where the entry is held, or is the lower copy of a symmetric pair.
+    bar_entry: Vec<u32>,
+    /// (creases × 144) the same for each crease's 12×12 block over (i, j, k, l).
+    crease_entry: Vec<u32>,
+    /// The symbolic factorisation of the pattern (shared by clones of the workspace).
+    symbolic: Arc<SymbolicCholesky<u32>>,
+    /// (factor entries) the last numeric factor L.
+    factor: Vec<f64>,
+    /// Whether `factor` holds the factor of the last assembled matrix.
+    factored: bool,
+}
+
+/// Whether the element Hessians are made positive semi-definite before assembly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Definite {
+    /// The exact Hessian (the bars' compressive transverse term and the creases' curvature
+    /// term kept): Newton's quadratic convergence, while the sum stays definite.
+    Exact,
+    /// Each element's Hessian projected to its positive semi-definite part (negative
+    /// eigenvalues set to 0; projected Newton): always definite with the mass term.
+    Projected,
+}
+
+impl SparseSystem {
+    /// The pattern of `model`'s elements on `dofs`, and its symbolic factorisation (which
+    /// fails only when memory runs out: the message says so).
+    pub(crate) fn new(model: &Model, dofs: Dofs) -> Result<SparseSystem, String> {
+        let n = 3 * dofs.nodes();
+        let mut rows: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for (c, column) in rows.iter_mut().enumerate() {
+            column.push(c as u32);
+        }
+        let elements = (model.bar_nodes.iter().map(|b| &b[..])).chain(model.crease_nodes.iter().map(|c| &c[..]));
+        for nodes in elements.clone() {
+            for_entries(&dofs, nodes, |_, row, col| rows[col as usize].push(row));
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0u32);
+        for column in &mut rows {
+            column.sort_unstable();
+            column.dedup();
+            row_idx.extend_from_slice(column);
+            col_ptr.push(row_idx.len() as u32);
+        }
+        let find = |row: u32, col: u32| {
+            let (a, b) = (col_ptr[col as usize] as usize, col_ptr[col as usize + 1] as usize);
+            a as u32 + row_idx[a..b].binary_search(&row).expect("entry in the pattern") as u32
+        };
+        let diagonal = (0..n as u32).map(|c| find(c, c)).collect();
+        let entries = |nodes: &[u32]| {
+            let mut out = vec![NONE; 9 * nodes.len() * nodes.len()];
+            let w = 3 * nodes.len();
+            for_entries(&dofs, nodes, |local, row, col| {
+                out[local.0 * w + local.1] = find(row, col)
+            });
+            out
+        };
+        let bar_entry = model.bar_nodes.iter().flat_map(|b| entries(b)).collect();
+        let crease_entry = model.crease_nodes.iter().flat_map(|c| entries(c)).collect();
+        let values = vec![0.0; row_idx.len()];
+        // faer picks supernodal or simplicial by the flop ratio: supernodal on these patterns
+        // (an 8-loop run to rest takes a third of the time the simplicial factor needs).
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::AUTO,
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_cholesky(
+            pattern_view(&col_ptr, &row_idx),
+            Side::Upper,
+            SymmetricOrdering::Amd,
+            params,
+        )
+        .map_err(|e| format!("the sparse analysis of the Newton matrix ({n} unknowns) failed: {e:?}"))?;
+        let factor = vec![0.0; symbolic.len_val()];
+        Ok(SparseSystem {
+            dofs,
+            col_ptr,
+            row_idx,
+            values,
+            diagonal,
+            bar_entry,
+            crease_entry,
+            symbolic: Arc::new(symbolic),
+            factor,
+            factored: false,
+        })
+    }
+
+    /// Stored entries of the upper triangle.
+    pub(crate) fn entries(&self) -> usize {
+        self.values.len()
+    }
+
+    /// Assembles `mass_factor`·M + ∇²U at `x` (m) with the neutral angles `neutral` and the
+    /// crease angles `theta` (rad) of that configuration, then factors it. Returns false if
+    /// the matrix is not positive definite.
+    pub(crate) fn assemble_and_factor(
+        &mut self,
+        model: &Model,
+        (x, theta, neutral): (&[Vector3<f64>], &[f64], &[f64]),
+        mass_factor: f64,
+        definite: Definite,
+    ) -> bool {
+        self.values.fill(0.0);
+        for (node, &m) in self.dofs.mass.iter().enumerate() {
+            for a in 0..3 {
+                self.values[self.diagonal[3 * node + a] as usize] += mass_factor * m;
+            }
+        }
+        if model.elastic_bars() {
+            for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+                let (xp, xq) = (&x[p as usize], &x[q as usize]);
+                let k = bar_stiffness(
+                    xp,
+                    xq,
+                    model.bar_ea[b],
+                    model.bar_rest_length[b],
+                    definite == Definite::Projected,
+                );
+                let entry = &self.bar_entry[36 * b..36 * b + 36];
+                for (r, c) in (0..6).flat_map(|r| (0..6).map(move |c| (r, c))) {
+                    let e = entry[6 * r + c];
+                    if e != NONE {
+                        let sign = if (r < 3) == (c < 3) { 1.0 } else { -1.0 };
+                        self.values[e as usize] += sign * k[(r % 3, c % 3)];
+                    }
+                }
+            }
+        }
+        for (c, nodes) in model.crease_nodes.iter().enumerate() {
+            let h = crease_hessian(model, c, nodes, x, theta[c] - neutral[c], definite);
+            let entry = &self.crease_entry[144 * c..144 * c + 144];
+            for (r, col) in (0..12).flat_map(|r| (0..12).map(move |col| (r, col))) {
+                let e = entry[12 * r + col];
+                if e != NONE {
+                    self.values[e as usize] += h[(r, col)];
+                }
+            }
+        }
+        let pattern = pattern_view(&self.col_ptr, &self.row_idx);
+        let matrix = SparseColMatRef::new(pattern, &self.values);
+        let scratch = self
+            .symbolic
+            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        let result = self.symbolic.factorize_numeric_llt(
+            &mut self.factor,
+            matrix,
+            Side::Upper,
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut MemBuffer::new(scratch)),
+            Default::default(),
+        );
+        self.factored = result.is_ok();
+        self.factored
+    }
+
+    /// Whether a factor is at hand (the last assembly was positive definite).
+    pub(crate) fn factored(&self) -> bool {
+        self.factored
+    }
+
+    /// Solves the last factored matrix against `rhs` (3·nodes), in place.
+    pub(crate) fn solve(&self, rhs: &mut [f64]) {
+        debug_assert!(self.factored);
+        let llt = LltRef::new(&self.symbolic, &self.factor);
+        let n = rhs.len();
+        let scratch = llt.solve_in_place_scratch::<f64>(1, Par::Seq);
+        let mut buffer = MemBuffer::new(scratch);
+        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut buffer));
+    }
+}
+
+/// The pattern's CSC view (checked by faer).
+fn pattern_view<'a>(col_ptr: &'a [u32], row_idx: &'a [u32]) -> SymbolicSparseColMatRef<'a, u32> {
+    let n = col_ptr.len() - 1;
+    SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx)
+}
+
+/// Calls `f((local row, local column), row, column)` for every entry of an element's block
+/// over the particles `nodes` that lands in the upper triangle of the free degrees of freedom.
+/// Every symmetric pair of the global matrix is met once (a tied group's entries sum), so
+/// adding the element's entries where `f` is called assembles Pᵀ·H·P.
+fn for_entries(dofs: &Dofs, nodes: &[u32], mut f: impl FnMut((usize, usize), u32, u32)) {
+    for (a, &pa) in nodes.iter().enumerate() {
+        let na = dofs.node[pa as usize];
+        for (b, &pb) in nodes.iter().enumerate() {
+            let nb = dofs.node[pb as usize];
+            if na == NONE || nb == NONE {
+                continue;
+            }
+            for r in 0..3 {
+                for c in 0..3 {
+                    let (row, col) = (3 * na + r as u32, 3 * nb + c as u32);
+                    if row <= col {
+                        f((3 * a + r, 3 * b + c), row, col);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A crease spring's Hessian k·ℓ·(∇θ·∇θᵀ + (θ − θN)·∇²θ) over (i, j, k, l), N/m; `offset` is
+/// θ − θN (rad). Projected: its positive semi-definite part.
+fn crease_hessian(
+    model: &Model,
+    c: usize,
+    nodes: &[u32; 4],
+    x: &[Vector3<f64>],
+    offset: f64,
+    definite: Definite,
+) -> Matrix12 {
+    let p = nodes.map(|n| x[n as usize]);
+    let (g, h) = dihedral_hessian(&p[0], &p[1], &p[2], &p[3]);
+    let mut grad = nalgebra::SVector::<f64, 12>::zeros();
+    for (a, ga) in g.iter().enumerate() {
+        grad.fixed_rows_mut::<3>(3 * a).copy_from(ga);
+    }
+    let kl = model.crease_stiffness[c] * model.crease_length[c];
+    let full = (grad * grad.transpose() + h * offset) * kl;
+    match definite {
+        Definite::Exact => full,
+        Definite::Projected => {
+            let mut eig = full.symmetric_eigen();
+            eig.eigenvalues.iter_mut().for_each(|v| *v = v.max(0.0));
+            eig.recompose()
+        }
+    }
+}
