@@ -1,6 +1,6 @@
 """origami_fpm: free, energy-driven unfolding of origami tessellations (bar-and-particle finite
 particle method), driven from Python. The solver is the Rust core; this package adds scenes,
-runs, sweeps (on this machine or a Dask cluster) and plots.
+runs, sweeps (on this machine or a Dask cluster), plots and an interactive 3D view (``view``).
 
 >>> import origami_fpm as of
 >>> result = of.run(of.Scene.resch(loops=1, **{"solver.dt": 1e-3, "solver.mass_scaling": 4e4}))
@@ -18,6 +18,7 @@ from .mcap_io import McapResult, load_mcap
 from .runner import Result, run
 from .scene import Scene
 from .sweep import expand, figures, sweep
+from .view import View, view
 
 __version__: str = _core.__version__
 
@@ -28,11 +29,13 @@ __all__ = [
     "Scene",
     "SceneError",
     "UnstableError",
+    "View",
     "McapResult",
     "expand",
     "load_mcap",
     "figures",
     "run",
     "sweep",
+    "view",
     "__version__",
 ]

@@ -1,11 +1,14 @@
-"""``python -m origami_fpm run|check|pattern``: the CLI's commands, from Python.
+"""``python -m origami_fpm run|check|pattern|view``: the CLI's commands, from Python, and the view.
 
-* ``run SCENE.toml [--summary OUT.json] [--state OUT.json] ...``: runs a scene; the output files
-  are written by the core, as the CLI writes them.
+* ``run SCENE.toml [--summary OUT.json] [--state OUT.json] ... [--html OUT.html]``: runs a scene;
+  the output files are written by the core, as the CLI writes them; ``--html`` also writes the
+  run's interactive 3D view.
 * ``check SCENE.toml [--json]``: validates a scene and prints its model sizes, time step and
   critical step, as ``origami-fpm check`` prints them.
 * ``pattern resch --loops N [--side M] [--svg OUT.svg] [--fold OUT.fold]``: writes a Resch
   crease pattern.
+* ``view RUN.mcap -o OUT.html [--scene SCENE.toml] [--color-by MODE] [--max-frames N]``: the
+  interactive 3D view of a run's MCAP log (``[output] mcap`` of the scene; the ``mcap`` extra).
 
 An error exits with status 1 and one line on stderr.
 """
@@ -19,8 +22,10 @@ from typing import List, Optional
 
 from . import _core
 from .errors import OrigamiError, UnstableError
+from .mcap_io import load_mcap
 from .runner import Result, run
 from .scene import Scene
+from .view import COLOUR_MODES, MAX_FRAMES, view
 
 
 def _report(result: Result, written: List[str]) -> None:
@@ -38,7 +43,7 @@ def _run(args: argparse.Namespace) -> int:
     scene = Scene.load(args.scene)
     if args.threads is not None:
         scene = scene.with_(**{"solver.threads": args.threads})
-    outputs = [args.summary, args.state, args.fold, args.obj, args.vtk, scene.tables["output"]["mcap"]]
+    outputs = [args.summary, args.state, args.fold, args.obj, args.vtk, scene.tables["output"]["mcap"], args.html]
     written = [str(path) for path in outputs if path is not None]
     try:
         result: Result = run(
@@ -52,8 +57,13 @@ def _run(args: argparse.Namespace) -> int:
         )
     except UnstableError as err:
         if err.result is not None:
+            # The view of the run up to its last good sample, like the other files.
+            if args.html is not None and err.result.frames > 0:
+                view(err.result).write_html(args.html)
             _report(err.result, written)
         raise
+    if args.html is not None:
+        view(result).write_html(args.html)
     _report(result, written)
     return 130 if result.stop_reason == "interrupted" else 0
 
@@ -82,6 +92,15 @@ def _pattern(args: argparse.Namespace) -> int:
     return 0
 
 
+def _view(args: argparse.Namespace) -> int:
+    log = load_mcap(args.log)
+    scene = Scene.load(args.scene) if args.scene is not None else None
+    v = view(log, color_by=args.color_by, max_frames=args.max_frames, scene=scene)
+    v.write_html(args.out)
+    print(f"wrote {args.out} ({len(v.frames)} of {log.frames} frames, {v.size_bytes / 1e6:.1f} MB)")
+    return 0
+
+
 def _count(text: str) -> int:
     """A whole number >= 0 (argparse type)."""
     try:
@@ -106,6 +125,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--fold", help="write the pattern with its start and final states here (FOLD 1.2)")
     p.add_argument("--obj", help="write the final shape here (Wavefront OBJ)")
     p.add_argument("--vtk", help="write the final shape here (legacy VTK, panel kinds and curvature)")
+    p.add_argument("--html", help="write the run's interactive 3D view here (HTML)")
     p.add_argument("--threads", type=_count, help="worker threads (0 = all cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(action=_run)
@@ -123,6 +143,14 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--svg", help="write the crease pattern as SVG here")
     r.add_argument("--fold", help="write the crease pattern and its fully folded state as FOLD 1.2 here")
     r.set_defaults(action=_pattern)
+
+    v = sub.add_parser("view", help="write the interactive 3D view of a run's MCAP log (HTML)")
+    v.add_argument("log", help="the run's MCAP log ([output] mcap of its scene)")
+    v.add_argument("-o", "--out", required=True, help="write the HTML page here")
+    v.add_argument("--scene", help="the run's scene file, for the caption's parameters")
+    v.add_argument("--color-by", choices=COLOUR_MODES, default="kind", help="the colouring the page opens with")
+    v.add_argument("--max-frames", type=_count, default=MAX_FRAMES, help=f"most frames kept (default {MAX_FRAMES})")
+    v.set_defaults(action=_view)
     return parser
 
 
@@ -135,7 +163,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         return 130
-    except (OrigamiError, OSError) as err:
+    except (OrigamiError, OSError, ValueError) as err:
         print(f"error: {err}".replace("\n", " "), file=sys.stderr)
         return 1
     return code
