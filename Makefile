@@ -15,10 +15,11 @@ ifeq ($(CI),true)
 export CARGO_INCREMENTAL := 0
 endif
 
-.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff paper-figures docs
+.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff paper-figures docs view-check
 
 # Set everything up (optimized build, the Python module in .venv) and run an example
-# unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python.
+# unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python (pictures and the
+# interactive view out/resch-3-view.html).
 demo:
 	$(CARGO) build --release --workspace
 	$(PYTHON) -m venv $(VENV)
@@ -69,7 +70,9 @@ portable-parity:
 
 # Every test: formatting, lints as errors, docs as errors, the Rust suites (optimized), then, in
 # a fresh virtual environment, the Python type checks (mypy --strict on the package; stubtest:
-# the extension's stub against the compiled module) and the Python suite, then the wheel test.
+# the extension's stub against the compiled module) and the Python suite (its browser test drives
+# the Debian chromium, which tools/install-chromium.sh installs when it is missing), then the
+# wheel test.
 test:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
@@ -79,6 +82,7 @@ test:
 	$(MAKE) --no-print-directory python-env
 	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy
 	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy.stubtest --mypy-config-file pyproject.toml origami_fpm._core
+	./tools/install-chromium.sh
 	set -o pipefail; $(VENV)-test/bin/python -m pytest -q -p no:cacheprovider python/tests 2>&1 | tee -a .test.log
 	$(MAKE) --no-print-directory wheel-test
 	@awk '/^test result:/ {p += $$4; f += $$6} \
@@ -115,6 +119,16 @@ memory-check:
 	  echo "Scene validation refuses a Resch scene whose estimate (\`pattern::resch::estimated_bytes\`) exceeds the memory available. Each figure below is the peak resident memory of a child process of its own: \`check\` (load and compile) and a run's setup plus five steps, with contact \`auto\` and \`off\`."; \
 	  echo; echo '```'; ./target/release/memory-check 50 100 300; echo '```'; } > docs/results/.memory.md.tmp
 	mv docs/results/.memory.md.tmp docs/results/memory.md
+
+# The HTML view in headless Chromium: the README's screenshot of the 3-loop run's view
+# (docs/figures/resch-3-view.png), and the size and open time of the view of an 8-loop
+# paper-regime run to rest against their targets (10 MB, 3 s): docs/results/view.md, the pages
+# in out/view-check/. About 2 min; fails if a target is missed.
+view-check:
+	./tools/install-chromium.sh
+	$(PYTHON) -m venv $(VENV)
+	$(call PIP_INSTALL,$(VENV)) ".[browser]"
+	$(VENV)/bin/python tools/view_check.py --figure docs/figures/resch-3-view.png --out docs/results/view.md
 
 # The speed-accuracy study: docs/results/tradeoff.{md,csv,svg}.
 tradeoff:

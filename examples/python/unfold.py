@@ -3,8 +3,9 @@
     python examples/python/unfold.py OUT_DIR
 
 writes OUT_DIR/resch-3-shape.png (the unfolded shape, panels coloured by tuck),
-OUT_DIR/resch-3-energy.png (Fig. 4-style energy histories) and OUT_DIR/resch-3-dihedrals.png
-(Y-crease dihedrals by ring). The README's pictures in docs/figures/ come from this script.
+OUT_DIR/resch-3-energy.png (Fig. 4-style energy histories), OUT_DIR/resch-3-dihedrals.png
+(Y-crease dihedrals by ring) and OUT_DIR/resch-3-view.html (the unfolding in 3D, to open in a
+browser). The README's pictures in docs/figures/ come from this script.
 """
 
 import pathlib
@@ -23,3 +24,5 @@ plot.shape(result, color_by="tuck", title="3-loop Resch, paper's regime, final s
 plot.energy(result).savefig(out / "resch-3-energy.png", dpi=110)
 plot.dihedrals(result, kind="y").savefig(out / "resch-3-dihedrals.png", dpi=110)
 print(f"wrote {out}/resch-3-{{shape,energy,dihedrals}}.png")
+of.view(result).write_html(out / "resch-3-view.html")
+print(f"wrote {out}/resch-3-view.html (open it in a browser: play, scrub, orbit)")
