@@ -1,0 +1,142 @@
+"""`make view-check`: the HTML view (origami_fpm.view) against its targets, in headless Chromium.
+
+    python tools/view_check.py --figure docs/figures/resch-3-view.png --out docs/results/view.md
+
+* the README's screenshot: the paper's 3-loop run (examples/resch-3-paper.toml), its view at
+  the last frame;
+* the 8-loop paper-regime run to rest (the same scene with `loops = 8`, `t_end` = 400 s): the
+  size of its page (target: at most 10 MB) and the time it takes to open (target: under 3 s),
+  each open in a fresh browser (started, and its WebGL set up, before the clock starts).
+
+Prints every figure and writes them to --out, with the command, date, commit and machine in its
+first line. Exits 1 if a target is missed. The pages are left in out/view-check/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import pathlib
+import statistics
+import sys
+import time
+
+import origami_fpm as of
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tools"))
+import headless  # noqa: E402
+import provenance  # noqa: E402
+
+MAX_BYTES = 10_000_000
+MAX_OPEN_S = 3.0
+COLD_OPENS = 5
+
+
+def cold_opens(page: pathlib.Path, n: int) -> list:
+    """Open times (s) of `page`, each in a browser of its own."""
+    times = []
+    for _ in range(n):
+        browser = headless.Browser()
+        try:
+            times.append(browser.open(page))
+            errors = browser.errors()
+            if errors:
+                raise SystemExit(f"view-check: {page} logged JavaScript errors: {errors}")
+        finally:
+            browser.close()
+    return times
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--figure", required=True, help="write the 3-loop view's screenshot here (PNG)")
+    parser.add_argument("--out", required=True, help="write the results page here (Markdown)")
+    args = parser.parse_args()
+    if headless.chromium_paths() is None:
+        raise SystemExit("view-check: chromium and chromedriver are not installed: run tools/install-chromium.sh")
+    work = ROOT / "out" / "view-check"
+    work.mkdir(parents=True, exist_ok=True)
+    started = datetime.datetime.now(datetime.timezone.utc)
+    commit = provenance.commit()
+
+    # The README's screenshot: the 3-loop run at its last frame.
+    scene3 = of.Scene.load(ROOT / "examples" / "resch-3-paper.toml")
+    run3 = of.run(scene3, progress=False)
+    view3 = of.view(run3)
+    page3 = work / "resch-3-view.html"
+    view3.write_html(page3)
+    browser = headless.Browser()
+    try:
+        open3 = browser.open(page3)
+        browser.show(len(view3.frames) - 1)
+        height = int(browser.script("return Math.ceil(document.querySelector('main').getBoundingClientRect().bottom) + 8"))
+        browser.page_screenshot(work / "window.png")
+        errors = browser.errors()
+    finally:
+        browser.close()
+    if errors:
+        raise SystemExit(f"view-check: {page3} logged JavaScript errors: {errors}")
+    from PIL import Image
+
+    with Image.open(work / "window.png") as shot:
+        shot.crop((0, 0, shot.width, min(height, shot.height))).save(args.figure, optimize=True)
+    print(f"view-check: 3 loops: {view3.size_bytes / 1e6:.2f} MB, {len(view3.frames)} frames, opened in {open3:.2f} s; wrote {args.figure}")
+
+    # The 8-loop paper-regime run to rest.
+    scene8 = scene3.with_(**{"pattern.loops": 8, "solver.t_end": 400.0})
+    t = time.monotonic()
+    run8 = of.run(scene8, progress=False)
+    run_s = time.monotonic() - t
+    s = run8.summary["solver"]
+    print(f"view-check: 8 loops: {s['stop_reason']} at {s['sim_time']:.1f} s simulated, {s['steps']} steps, {run_s:.0f} s of wall time")
+    view8 = of.view(run8)
+    page8 = work / "resch-8-view.html"
+    view8.write_html(page8)
+    size = page8.stat().st_size
+    cold = cold_opens(page8, COLD_OPENS)
+    median = statistics.median(cold)
+    print(f"view-check: 8 loops: {size / 1e6:.2f} MB, {len(view8.frames)} of {run8.frames} frames, "
+          f"{run8.positions.shape[1]} particles, {len(run8.panels)} panels")
+    print(f"view-check: 8 loops: opened in {', '.join(f'{x:.2f}' for x in cold)} s in fresh browsers "
+          f"(median {median:.2f} s)")
+    size_ok, open_ok = size <= MAX_BYTES, median < MAX_OPEN_S
+    print(f"view-check: size {'within' if size_ok else 'OVER'} {MAX_BYTES / 1e6:.0f} MB; "
+          f"open time {'within' if open_ok else 'OVER'} {MAX_OPEN_S:.0f} s")
+
+    rows = [
+        ("3-loop paper run (`examples/resch-3-paper.toml`, 60 s)", f"{view3.size_bytes / 1e6:.2f} MB", f"{len(view3.frames)}", f"{open3:.2f} s"),
+        (f"8-loop paper run to rest ({s['sim_time']:.1f} s)", f"{size / 1e6:.2f} MB", f"{len(view8.frames)}",
+         f"{median:.2f} s (median of {', '.join(f'{x:.2f}' for x in cold)})"),
+    ]
+    lines = [
+        f"Regenerated by `make view-check` (`tools/view_check.py`) on {started:%Y-%m-%d} at commit {commit}, on {provenance.machine()}.",
+        "",
+        "# The HTML view: size and open time",
+        "",
+        "Each page is what `origami_fpm.view(result)` writes for the run (at most 300 frames, evenly spaced in time). "
+        "*Open* is the time from the start of navigation to the end of the page's first draw "
+        "(`origamiView.readyMs`), in headless Chromium with software WebGL "
+        f"(`{' '.join(headless.CHROMIUM_FLAGS[:3])}`), each open in a fresh browser, started and its WebGL set up "
+        f"before the clock starts ({COLD_OPENS} opens of the 8-loop page, 1 of the 3-loop one). "
+        f"Targets for the 8-loop run: at most {MAX_BYTES / 1e6:.0f} MB, open in under {MAX_OPEN_S:.0f} s.",
+        "",
+        "| run | page | frames | open |",
+        "|---|---|---|---|",
+        *[f"| {' | '.join(r)} |" for r in rows],
+        "",
+        f"The 8-loop model: {run8.positions.shape[1]} particles, {len(run8.panels)} panels; the run: {s['stop_reason']} "
+        f"after {s['steps']} steps. Size: {'within' if size_ok else 'over'} the target; open time: "
+        f"{'within' if open_ok else 'over'} the target.",
+        "",
+    ]
+    out = pathlib.Path(args.out)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text("\n".join(lines), encoding="utf-8")
+    tmp.replace(out)
+    print(f"view-check: wrote {out}")
+    return 0 if size_ok and open_ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
