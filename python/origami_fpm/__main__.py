@@ -1,6 +1,6 @@
 """``python -m origami_fpm run|check|pattern|view``: the CLI's commands, from Python, and the view.
 
-* ``run SCENE.toml [--summary OUT.json] [--state OUT.json] ... [--html OUT.html]``: runs a scene;
+* ``run SCENE.toml [--summary OUT.json] [--state OUT.json] ... [--mcap LOG] [--html OUT.html]``: runs a scene;
   the output files are written by the core, as the CLI writes them; ``--html`` also writes the
   run's interactive 3D view.
 * ``check SCENE.toml [--json]``: validates a scene and prints its model sizes, time step and
@@ -43,6 +43,8 @@ def _run(args: argparse.Namespace) -> int:
     scene = Scene.load(args.scene)
     if args.threads is not None:
         scene = scene.with_(**{"solver.threads": args.threads})
+    if args.mcap is not None:
+        scene = scene.with_(**{"output.mcap": args.mcap})
     outputs = [args.summary, args.state, args.fold, args.obj, args.vtk, scene.tables["output"]["mcap"], args.html]
     written = [str(path) for path in outputs if path is not None]
     try:
@@ -125,6 +127,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--fold", help="write the pattern with its start and final states here (FOLD 1.2)")
     p.add_argument("--obj", help="write the final shape here (Wavefront OBJ)")
     p.add_argument("--vtk", help="write the final shape here (legacy VTK, panel kinds and curvature)")
+    p.add_argument("--mcap", help="log the run's frames as MCAP here (instead of the scene's output.mcap)")
     p.add_argument("--html", help="write the run's interactive 3D view here (HTML)")
     p.add_argument("--threads", type=_count, help="worker threads (0 = all cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

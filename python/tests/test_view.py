@@ -233,6 +233,26 @@ def test_python_m_origami_fpm_view_and_run_html(tmp_path):
     assert (done.returncode, done.stderr) == (1, "error: max_frames must be at least 2 (the first and the last frame), not 1\n")
 
 
+def test_the_view_of_a_log_the_cli_wrote(tmp_path, cli):
+    _, path = _scene_file(tmp_path, t_end=1.0)
+    done = subprocess.run([str(cli), "run", "--quiet", "--mcap", "cli.mcap", str(path)], capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "wrote cli.mcap" in done.stdout.splitlines() and not (tmp_path / "run.mcap").exists()
+    done = subprocess.run(
+        [sys.executable, "-m", "origami_fpm", "view", "cli.mcap", "-o", "cli.html"], capture_output=True, text=True, cwd=tmp_path
+    )
+    assert done.returncode == 0, done.stderr
+    d = page_data((tmp_path / "cli.html").read_text(encoding="utf-8"))
+    assert len(d["time"]) == 21 and d["time"][-1] == pytest.approx(1.0)
+    # python -m origami_fpm run takes the same flag.
+    done = subprocess.run(
+        [sys.executable, "-m", "origami_fpm", "run", "--quiet", "--mcap", "py.mcap", str(path)], capture_output=True, text=True, cwd=tmp_path
+    )
+    assert done.returncode == 0, done.stderr
+    assert "wrote py.mcap" in done.stdout.splitlines() and not (tmp_path / "run.mcap").exists()
+    assert of.load_mcap(tmp_path / "py.mcap").frames == 21
+
+
 # -- in a browser ------------------------------------------------------------------------------
 
 

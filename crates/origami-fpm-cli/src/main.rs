@@ -59,6 +59,10 @@ enum Command {
         /// Write the final shape as a legacy VTK mesh (panel kinds, curvature) here.
         #[arg(long)]
         vtk: Option<PathBuf>,
+        /// Log the run's frames as MCAP here (instead of the scene's output.mcap): for Foxglove,
+        /// and for `python -m origami_fpm view` to make the run's interactive view.
+        #[arg(long)]
+        mcap: Option<PathBuf>,
         /// Worker threads (overrides solver.threads; 0 = all cores). More than the cores
         /// available warns: the threads take turns on them (results are the same).
         #[arg(long, value_parser = whole::<usize>, allow_negative_numbers = true)]
@@ -160,6 +164,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             fold,
             obj,
             vtk,
+            mcap,
             threads,
             quiet,
         } => {
@@ -170,7 +175,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                 obj,
                 vtk,
             };
-            run_scene(&scene, outputs, threads, quiet)
+            run_scene(&scene, outputs, mcap.as_deref(), threads, quiet)
         }
         Command::Check { scene, json } => check_scene(&scene, json),
         Command::Tradeoff { loops, out, quiet } => {
@@ -221,9 +226,19 @@ fn threads_warning(asked: &str, threads: usize, cores: usize) -> Option<String> 
 }
 
 /// `origami-fpm run`: the scene through the one run path, a progress bar, Ctrl-C as a clean
-/// stop (exit 130), the short summary on stdout.
-fn run_scene(path: &Path, outputs: Outputs, threads: Option<usize>, quiet: bool) -> Result<ExitCode, String> {
-    let (scene, model) = load(path, threads)?;
+/// stop (exit 130), the short summary on stdout. `mcap` (relative to the working directory,
+/// as the other flags) replaces the scene's `output.mcap`.
+fn run_scene(
+    path: &Path,
+    outputs: Outputs,
+    mcap: Option<&Path>,
+    threads: Option<usize>,
+    quiet: bool,
+) -> Result<ExitCode, String> {
+    let (mut scene, model) = load(path, threads)?;
+    if let Some(log) = mcap {
+        scene.output.mcap = Some(log.to_string_lossy().into_owned());
+    }
     let written: Vec<PathBuf> = [
         &outputs.summary,
         &outputs.state,

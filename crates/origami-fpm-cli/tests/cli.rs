@@ -615,6 +615,31 @@ fn a_run_names_every_file_it_wrote() {
     assert!(!work.join("s.mcap").exists());
 }
 
+/// `--mcap` logs the run where it says (relative to the working directory), instead of the
+/// scene's `[output] mcap`.
+#[test]
+fn the_mcap_flag_replaces_the_scenes_log() {
+    let root = tmp("mcap-flag");
+    let (scenes, work) = (root.join("scenes"), root.join("work"));
+    std::fs::create_dir_all(&scenes).unwrap();
+    std::fs::create_dir_all(&work).unwrap();
+    let scene = scenes.join("s.toml");
+    std::fs::write(&scene, short_simple_fold("[output]\nmcap = \"s.mcap\"\n")).unwrap();
+    let _ = std::fs::remove_file(scenes.join("s.mcap"));
+    let out = bin()
+        .current_dir(&work)
+        .args(["run", "--quiet", "--mcap", "run.mcap"])
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let wrote: Vec<&str> = stdout.lines().filter(|l| l.starts_with("wrote ")).collect();
+    assert_eq!(wrote, ["wrote run.mcap"]);
+    assert!(std::fs::read(work.join("run.mcap")).unwrap().starts_with(b"\x89MCAP"));
+    assert!(!scenes.join("s.mcap").exists());
+}
+
 /// The study refuses an output folder it cannot make before its first run.
 #[test]
 fn tradeoff_refuses_an_unusable_folder_at_once() {
