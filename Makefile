@@ -68,12 +68,14 @@ portable-parity:
 	  echo "portable-parity: $$run: $$a"; \
 	done
 
-# Every test: formatting, lints as errors, docs as errors, the Rust suites (optimized), then, in
-# a fresh virtual environment, the Python type checks (mypy --strict on the package; stubtest:
-# the extension's stub against the compiled module) and the Python suite (its browser test drives
-# the Debian chromium, which tools/install-chromium.sh installs when it is missing), then the
-# wheel test.
+# Every test: first the Debian chromium the Python suite's browser test drives
+# (tools/install-chromium.sh installs it when it is missing; an apt failure shows before the long
+# Rust suites, not after), then formatting, lints as errors, docs as errors, the Rust suites
+# (optimized), then, in a fresh virtual environment, the Python type checks (mypy --strict on
+# the package; stubtest: the extension's stub against the compiled module) and the Python suite,
+# then the wheel test.
 test:
+	./tools/install-chromium.sh
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
@@ -82,7 +84,6 @@ test:
 	$(MAKE) --no-print-directory python-env
 	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy
 	MYPY_CACHE_DIR=$(VENV)-test/.mypy_cache $(VENV)-test/bin/python -m mypy.stubtest --mypy-config-file pyproject.toml origami_fpm._core
-	./tools/install-chromium.sh
 	set -o pipefail; $(VENV)-test/bin/python -m pytest -q -p no:cacheprovider python/tests 2>&1 | tee -a .test.log
 	$(MAKE) --no-print-directory wheel-test
 	@awk '/^test result:/ {p += $$4; f += $$6} \
