@@ -3,12 +3,14 @@
 Drives the Debian `chromium` through its `chromedriver` (both from tools/install-chromium.sh)
 with Selenium, offline: the driver path is given, so Selenium downloads nothing. WebGL is drawn
 in software (SwiftShader through ANGLE). A page of origami_fpm.view sets
-`window.origamiView.ready` after its first draw and `origamiView.frame` after each.
+`window.origamiView.ready` after its first draw, `origamiView.frame` and `.time` after each and
+`origamiView.mode` once a colouring is drawn.
 """
 
 from __future__ import annotations
 
 import io
+import json
 import os
 import shutil
 import time
@@ -37,9 +39,16 @@ def chromium_paths() -> Optional[Dict[str, str]]:
     return {"chromium": browser, "chromedriver": driver}
 
 
+# Console text that flags a WebGL problem at any level: Chromium logs a GL error of the page's
+# draw calls ("[.WebGL-...]GL_INVALID_OPERATION: ...") or a lost context as a warning, not as
+# SEVERE, and the picture may still look right.
+GL_TROUBLE = ("webgl", "gl_invalid")
+
+
 class Browser:
     """One headless Chromium; :meth:`open` loads a page, :meth:`errors` returns what its
-    console logged at level SEVERE (uncaught exceptions, console.error)."""
+    console logged at level SEVERE (uncaught exceptions, console.error) and any message about
+    WebGL or a GL_INVALID call."""
 
     def __init__(self) -> None:
         from selenium import webdriver
@@ -83,7 +92,19 @@ class Browser:
         """Shows ``frame`` (as the scrub bar does) and waits until it is drawn."""
         self.driver.execute_script("window.origamiView.show(arguments[0])", frame)
         self.wait(f"return window.origamiView.frame === {int(frame)}", timeout)
-        # plotly.js hands the WebGL draw to the next animation frame.
+        self._composited()
+
+    def colour_by(self, mode: str, timeout: float = 60.0) -> None:
+        """Picks the colouring ``mode`` (one of the page's menu, as a user does) and waits until
+        it is drawn."""
+        self.driver.execute_script(
+            "const s = document.getElementById('colour'); s.value = arguments[0]; s.dispatchEvent(new Event('change'))", mode
+        )
+        self.wait(f"return window.origamiView.mode === {json.dumps(mode)}", timeout)
+        self._composited()
+
+    def _composited(self) -> None:
+        # Two animation frames: the page's WebGL draw is composited before a screenshot.
         self.driver.execute_async_script("requestAnimationFrame(() => requestAnimationFrame(arguments[0]))")
 
     def screenshot(self, element_id: str) -> Any:
@@ -102,8 +123,14 @@ class Browser:
         return self.driver.execute_script(code, *args)
 
     def errors(self) -> List[str]:
-        """The console messages of level SEVERE since the page was opened (or last asked)."""
-        return [e["message"] for e in self.driver.get_log("browser") if e.get("level") == "SEVERE"]
+        """The console messages since the page was opened (or last asked) of level SEVERE or,
+        at any level, whose text mentions WebGL or GL_INVALID (case aside), each as
+        ``"LEVEL: message"``."""
+        return [
+            f"{e.get('level')}: {e['message']}"
+            for e in self.driver.get_log("browser")
+            if e.get("level") == "SEVERE" or any(word in e["message"].lower() for word in GL_TROUBLE)
+        ]
 
     def close(self) -> None:
         """Ends the browser and its driver."""

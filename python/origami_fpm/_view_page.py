@@ -56,9 +56,10 @@ PAGE = """<!DOCTYPE html>
 <script>
 "use strict";
 (async function () {
-  // What a test or the console can read: the frame shown, whether the first draw is done and
-  // when (ms since navigation started), and the time of each stage of the start.
-  const view = (window.origamiView = { ready: false, frame: -1, readyMs: null, frames: 0, marks: {} });
+  // What a test or the console can read: the frame shown, its simulated time (s), the colouring
+  // drawn, whether the first draw is done and when (ms since navigation started), and the time
+  // of each stage of the start.
+  const view = (window.origamiView = { ready: false, frame: -1, time: null, mode: null, readyMs: null, frames: 0, marks: {} });
   const mark = (name) => { view.marks[name] = performance.now(); };
   mark("start");
   const D = JSON.parse(document.getElementById("view-data").textContent);
@@ -391,6 +392,8 @@ PAGE = """<!DOCTYPE html>
     scrub.value = String(f);
     clock.textContent = "t = " + D.time[f].toPrecision(4) + " s  (frame " + (f + 1) + "/" + F + ")";
     view.frame = f;
+    view.time = D.time[f];
+    view.mode = mode;
     document.body.dataset.frame = String(f);
   }
   view.show = show;
@@ -418,7 +421,7 @@ PAGE = """<!DOCTYPE html>
   play.addEventListener("click", () => setPlaying(!playing));
   scrub.addEventListener("input", () => { setPlaying(false); show(Number(scrub.value)); });
   document.getElementById("speed").addEventListener("change", (e) => { speed = Number(e.target.value); });
-  document.getElementById("colour").addEventListener("change", (e) => { mode = e.target.value; legend(mode); colour(Math.max(view.frame, 0)); render(); });
+  document.getElementById("colour").addEventListener("change", (e) => { mode = e.target.value; legend(mode); colour(Math.max(view.frame, 0)); render(); view.mode = mode; });
   chart.addEventListener("click", (e) => {
     const r = chart.getBoundingClientRect(), t = t0 + ((e.clientX - r.left - M.l) / (r.width - M.l - M.r)) * tspan;
     setPlaying(false);

@@ -258,7 +258,9 @@ def _gaussian_field(
 
 
 def _energy(run: Run) -> Dict[str, Any]:
-    """The energy history (J) the page plots, at most MAX_ENERGY_POINTS samples."""
+    """The energy history (J) the page plots, at most MAX_ENERGY_POINTS samples: time (samples,)
+    s and the series, each (samples,) J; contact work, ramp work and numerical dissipation only
+    where the run has them."""
     e = run.energy
     n = len(e["time"])
     pick = np.unique(np.linspace(0, n - 1, min(n, MAX_ENERGY_POINTS)).round().astype(np.int64)) if n else np.arange(0)
@@ -277,6 +279,10 @@ def _energy(run: Run) -> Dict[str, Any]:
         series.append({"name": "contact work", "values": col(e["contact"])})
     if n and np.any(e["actuation"] != 0):
         series.append({"name": "ramp work W_act", "values": col(e["actuation"])})
+    # The implicit method's numerical dissipation, a term of the balance like damping work (0
+    # for the explicit method, so not drawn there).
+    if n and np.any(e["numerical"] != 0):
+        series.append({"name": "numerical dissipation", "values": col(e["numerical"])})
     return {"time": col(e["time"]), "series": series}
 
 
@@ -285,8 +291,9 @@ def _g(x: float) -> str:
 
 
 def caption(run: Run, scene: Optional[Scene], frames_kept: int) -> List[str]:
-    """The caption's lines: the scene's key parameters (when the scene is known) and the run's
-    outcome."""
+    """The caption's lines: the scene's key parameters (when the scene is known; among them
+    ``solver.method`` and, for the implicit method, the ``solver.dt_max`` its step adapts up
+    to) and the run's outcome (for an implicit run, with its numerical dissipation)."""
     lines: List[str] = []
     if scene is not None:
         t = scene.tables
@@ -304,14 +311,19 @@ def caption(run: Run, scene: Optional[Scene], frames_kept: int) -> List[str]:
         )
         dt = sol["dt"]
         ms = sol["mass_scaling"]
+        method = sol["method"]
         if isinstance(run, Result):
-            dt, ms = run.summary["solver"]["dt"], run.summary["solver"]["mass_scaling"]
+            solved = run.summary["solver"]
+            dt, ms, method = solved["dt"], solved["mass_scaling"], solved["method"]
         masses = "masses auto" if ms == "auto" else f"masses ×{float(ms):g}"
         step = "Δt auto" if dt == "auto" else f"Δt {_g(float(dt) * 1e3)} ms"
+        if method == "implicit":
+            # The implicit method's step starts at Δt and adapts, growing up to solver.dt_max.
+            step += f" adapting up to dt_max {_g(float(sol['dt_max']))} s"
         lines.append(
             f"E {_g(mat['youngs_modulus'] / 1e9)} GPa, thickness {_g(mat['thickness'] * 1e3)} mm, "
             f"crease stiffness {_g(mat['crease_stiffness'])} N·m/m/rad; damping {_g(sol['damping'])} 1/s, "
-            f"{masses}, {step}, contact {t['contact']['mode']}, bars {sol['bars']}"
+            f"{masses}, {method} method, {step}, contact {t['contact']['mode']}, bars {sol['bars']}"
         )
     total = run.frames
     shown = f"{frames_kept} of {total} frames" if frames_kept < total else f"{total} frames"
@@ -321,6 +333,8 @@ def caption(run: Run, scene: Optional[Scene], frames_kept: int) -> List[str]:
             f"stop: {s['solver']['stop_reason']} at {_g(s['solver']['sim_time'])} s after {s['solver']['steps']} steps; "
             f"energy balance error {s['energy']['balance_error']:.2g}"
         )
+        if s["energy"]["numerical"] != 0:
+            outcome += f" (numerical dissipation {s['energy']['numerical']:.3g} J of {s['energy']['released']:.3g} J released)"
         if s["curvature"] is not None:
             outcome += f"; final surface: {s['curvature']['class']}"
         lines.append(f"{outcome}; {shown}")
@@ -345,7 +359,9 @@ class View:
 
     Attributes:
         html: the whole page, one self-contained HTML document.
-        frames: the frames the page holds (``frame_indices`` of the run's).
+        frames: (frames kept,) int64 indices into the run's frames (``run.time``,
+            ``run.positions``) of the frames the page holds, increasing, the first and the
+            last always among them (:func:`frame_indices`; no unit: indices, not times).
         color_by: the colouring the page opens with (the page's menu switches it).
         modes: the colourings this run offers (``"y_dihedral"`` needs Y creases,
             ``"gaussian"`` a top surface).

@@ -4,7 +4,6 @@ the topology it colours by, its front ends, and the page itself in headless Chro
 from __future__ import annotations
 
 import html
-import importlib
 import json
 import os
 import re
@@ -16,13 +15,19 @@ import pytest
 
 import origami_fpm as of
 from conftest import ROOT, paper_unit
-from origami_fpm.view import decode_f32, encode_f32, frame_indices, panel_tucks, top_mesh
+from origami_fpm.view import (
+    COLOUR_MODES,
+    MAX_ENERGY_POINTS,
+    _crease_table,
+    decode_f32,
+    encode_f32,
+    frame_indices,
+    panel_tucks,
+    top_mesh,
+)
 
 sys.path.insert(0, str(ROOT / "tools"))
 import headless  # noqa: E402
-
-# The module (``of.view`` is the function).
-view_module = importlib.import_module("origami_fpm.view")
 
 DATA = re.compile(r'<script type="application/json" id="view-data">(.*?)</script>', re.S)
 
@@ -95,12 +100,12 @@ def test_still_frames_store_in_almost_nothing():
 
 
 def test_panel_tucks_from_the_crease_table_match_the_core(run2):
-    kinds, tucks, nodes = view_module._crease_table(run2)
+    kinds, tucks, nodes = _crease_table(run2)
     assert panel_tucks(run2.panels, kinds, tucks, nodes).tolist() == run2.panel_tuck.tolist()
 
 
 def test_the_top_mesh_from_the_crease_table_matches_the_core(run2):
-    kinds, tucks, nodes = view_module._crease_table(run2)
+    kinds, tucks, nodes = _crease_table(run2)
     vertex_particles, faces, face_panel, vertex_tuck = top_mesh(run2.panels, kinds, tucks, nodes)
     assert vertex_particles == run2.top_vertex_particles.tolist()
     assert sorted(map(sorted, faces.tolist())) == sorted(map(sorted, run2.top_faces.tolist()))
@@ -134,8 +139,8 @@ def test_the_page_holds_the_run_in_float32(run2):
     assert caption(v.html).splitlines() == [
         "2-loop Resch pattern, unfolding",
         f"triangular Resch pattern, 2 loops, top triangles 30 mm; Y creases' neutral angle {angle:.6g}°",
-        "E 1.3 GPa, thickness 0.9 mm, crease stiffness 0.102 N·m/m/rad; damping 1.6 1/s, masses ×40000, Δt 1 ms, "
-        "contact auto, bars elastic",
+        "E 1.3 GPa, thickness 0.9 mm, crease stiffness 0.102 N·m/m/rad; damping 1.6 1/s, masses ×40000, "
+        "explicit method, Δt 1 ms, contact auto, bars elastic",
         f"stop: rest at {s['sim_time']:.4g} s after {s['steps']} steps; energy balance error "
         f"{run2.balance_error:.2g}; final surface: {run2.summary['curvature']['class']}; 50 of {run2.frames} frames",
     ]
@@ -144,11 +149,44 @@ def test_the_page_holds_the_run_in_float32(run2):
 def test_the_energy_history_is_capped(run2):
     d = page_data(of.view(run2).html)
     n = len(run2.energy["time"])
-    assert n > view_module.MAX_ENERGY_POINTS
-    assert len(d["energy"]["time"]) == view_module.MAX_ENERGY_POINTS
+    assert n > MAX_ENERGY_POINTS
+    assert len(d["energy"]["time"]) == MAX_ENERGY_POINTS
     assert d["energy"]["time"][-1] == pytest.approx(run2.energy["time"][-1], rel=1e-6)
     names = [s["name"] for s in d["energy"]["series"]]
     assert names[:5] == ["released W_rel", "remaining", "kinetic", "damping work", "strain gained"]
+    # The explicit method dissipates nothing numerically: no such curve.
+    assert not np.any(run2.energy["numerical"]) and "numerical dissipation" not in names
+
+
+def test_an_implicit_run_shows_its_numerical_dissipation_and_its_adaptive_step():
+    # The paper's 1-loop unit to rest by backward Euler (no contact: the implicit method has
+    # none); its step starts at 1 ms and grows up to dt_max = 5 s.
+    scene = paper_unit(
+        loops=1, **{"solver.method": "implicit", "solver.dt_max": 5.0, "contact.mode": "off", "solver.t_end": 100.0}
+    )
+    result = of.run(scene, progress=False)
+    e, s = result.energy, result.summary
+    assert s["solver"]["method"] == "implicit" and s["energy"]["numerical"] > 0
+    v = of.view(result)
+    d = page_data(v.html)
+    series = {x["name"]: x["values"] for x in d["energy"]["series"]}
+    assert list(series)[-1] == "numerical dissipation"
+    # Every sample (fewer than the cap), to the page's 6 significant digits (half a unit of
+    # the 6th: 5e-6 relative).
+    assert len(d["energy"]["time"]) == len(e["time"]) < MAX_ENERGY_POINTS
+    assert np.allclose(series["numerical dissipation"], e["numerical"], rtol=5e-6, atol=0)
+    # With it, the page's terms close the balance: released = kinetic + damping + numerical
+    # + strain gained (+ ramp work, none here), to the run's balance error of the released.
+    closed = np.array(series["kinetic"]) + series["damping work"] + np.array(series["numerical dissipation"]) + series["strain gained"]
+    released = np.array(series["released W_rel"])
+    assert np.max(np.abs(closed - released)) <= (s["energy"]["balance_error"] + 1e-5) * released.max()
+    lines = caption(v.html).splitlines()
+    assert "masses ×40000, implicit method, Δt 1 ms adapting up to dt_max 5 s, contact off, bars elastic" in lines[2]
+    assert lines[3].startswith(f"stop: {s['solver']['stop_reason']} at {s['solver']['sim_time']:.4g} s after {s['solver']['steps']} steps")
+    assert (
+        f"energy balance error {s['energy']['balance_error']:.2g} (numerical dissipation {s['energy']['numerical']:.3g} J "
+        f"of {s['energy']['released']:.3g} J released)"
+    ) in lines[3]
 
 
 def test_a_reference_shape_is_drawn_beside_the_run(run2):
@@ -284,9 +322,32 @@ def test_the_page_draws_the_mesh_and_plays_it_in_chromium(browser, run2, tmp_pat
     assert headless.coloured_fraction(first) > 0.02
     assert headless.coloured_fraction(last) > 0.05
     assert headless.changed_fraction(first, last) > 0.02
-    assert browser.script("return document.getElementById('clock').textContent").startswith(f"t = {run2.time[-1]:.4g} s")
-    # Every colouring draws, the curvature one too.
-    browser.script("const s = document.getElementById('colour'); s.value = 'gaussian'; s.dispatchEvent(new Event('change'))")
-    browser.wait("return document.getElementById('legend').textContent.includes('Gaussian curvature')")
+    # The page's clock shows the last frame's time: the frame and time the page holds, and the
+    # clock's text (4 significant digits) read back as a number.
+    assert browser.script("return window.origamiView.frame") == last_frame
+    assert browser.script("return window.origamiView.time") == run2.time[v.frames[-1]]
+    clock = re.fullmatch(r"t = (\S+) s  \(frame (\d+)/(\d+)\)", browser.script("return document.getElementById('clock').textContent"))
+    assert clock is not None
+    assert float(clock[1]) == pytest.approx(run2.time[-1], rel=5e-4)  # half a unit of the 4th digit
+    assert (int(clock[2]), int(clock[3])) == (len(v.frames), len(v.frames))
     assert browser.errors() == []
+    # Every colouring draws at the last frame, each repainting the panels of "kind" (the one the
+    # page opened with). The least panel colour each leaves in the view: "kind" colours every
+    # panel; "tuck" and "y_dihedral" the tuck panels, the top triangles grey; "gaussian" the
+    # tuck panels and inner top triangles on a diverging scale, pale where the open sheet is
+    # nearly flat, the boundary's tucks grey.
+    least = {"kind": 0.10, "tuck": 0.04, "y_dihedral": 0.04, "gaussian": 0.02}
+    assert v.modes == list(COLOUR_MODES) == list(least)
+    shots = {}
+    for mode in v.modes:
+        browser.colour_by(mode)
+        shots[mode] = browser.screenshot("sheet")
+        assert browser.errors() == [], mode
+        print(f"\n{mode}: coloured {headless.coloured_fraction(shots[mode]):.3f}, "
+              f"changed from kind {headless.changed_fraction(shots['kind'], shots[mode]):.3f}")
+    for mode, shot in shots.items():
+        assert headless.coloured_fraction(shot) > least[mode], mode
+        if mode != "kind":
+            assert headless.changed_fraction(shots["kind"], shot) > 0.05, mode
+    assert "Gaussian curvature" in browser.script("return document.getElementById('legend').textContent")
     print(f"\nview page opened in {seconds:.2f} s ({v.size_bytes / 1e6:.1f} MB)")
