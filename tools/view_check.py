@@ -105,7 +105,8 @@ def main() -> int:
           f"open time {'within' if open_ok else 'OVER'} {MAX_OPEN_S:.0f} s")
 
     rows = [
-        ("3-loop paper run (`examples/resch-3-paper.toml`, 60 s)", f"{view3.size_bytes / 1e6:.2f} MB", f"{len(view3.frames)}", f"{open3:.2f} s"),
+        (f"3-loop paper run (`examples/resch-3-paper.toml`, {run3.summary['solver']['sim_time']:.4g} s)",
+         f"{view3.size_bytes / 1e6:.2f} MB", f"{len(view3.frames)}", f"{open3:.2f} s"),
         (f"8-loop paper run to rest ({s['sim_time']:.1f} s)", f"{size / 1e6:.2f} MB", f"{len(view8.frames)}",
          f"{median:.2f} s (median of {', '.join(f'{x:.2f}' for x in cold)})"),
     ]

@@ -5,7 +5,9 @@
 writes OUT_DIR/resch-3-shape.png (the unfolded shape, panels coloured by tuck),
 OUT_DIR/resch-3-energy.png (Fig. 4-style energy histories), OUT_DIR/resch-3-dihedrals.png
 (Y-crease dihedrals by ring) and OUT_DIR/resch-3-view.html (the unfolding in 3D, to open in a
-browser). The README's pictures in docs/figures/ come from this script.
+browser). docs/figures/resch-3-{shape,energy,dihedrals}.png are this script's pictures; the
+README's screenshot of the view, docs/figures/resch-3-view.png, is taken by `make view-check`
+(tools/view_check.py) in headless Chromium.
 """
 
 import pathlib
