@@ -103,7 +103,8 @@ def load_mcap(path: "os.PathLike[str] | str") -> McapResult:
                 e = json.loads(message.data)
                 energy["time"].append(t)
                 for k in ENERGY_KEYS:
-                    energy[k].append(e[k])
+                    # "numerical" is optional in a log: absent, it is 0 (an explicit run).
+                    energy[k].append(e.get(k, 0.0) if k == "numerical" else e[k])
     columns = {k: np.array(v, dtype=np.float64) for k, v in energy.items()}
     return McapResult(
         time=np.array(times, dtype=np.float64),

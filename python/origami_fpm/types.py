@@ -173,14 +173,26 @@ class SymmetrySummary(TypedDict):
 
 
 @final
+class RestCheck(TypedDict):
+    """``rest``: whether the rest state a run stopped at is a minimum of the energy."""
+
+    #: The smallest eigenvalue of the tangent stiffness, the rigid-body modes removed, N/m.
+    min_eigenvalue: float
+    #: Pushes along an unstable mode before this rest (``solver.settle = "stable"``).
+    perturbations: int
+    stable: bool
+
+
 class Summary(TypedDict):
-    """The summary of a finished run (for an unstable run: of its last good sample)."""
+    """The summary of a finished run (for an unstable run: of its last good sample); ``rest``
+    is ``None`` unless the run stopped at rest."""
 
     contact: ContactSummary
     creases: List[CreaseSummary]
     curvature: Optional[CurvatureSummary]
     energy: EnergySummary
     model: ModelSizes
+    rest: Optional[RestCheck]
     solver: SolverSummary
     symmetry: Optional[SymmetrySummary]
     warnings: List[str]
@@ -260,6 +272,7 @@ class SolverTable(TypedDict):
     dt_max: float
     newton_tolerance: float
     newton_max_iterations: int
+    settle: Literal["off", "stable"]
     bar_stiffness_scale: float
     rigid_tolerance: float
     rigid_max_iterations: int

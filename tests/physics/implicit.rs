@@ -174,3 +174,23 @@ fn implicit_refuses_contact_and_rigid_bars_by_field() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn implicit_runs_are_bitwise_the_same_on_one_and_two_threads() {
+    let mut scene = implicit(resch_paper(4));
+    scene.solver.t_end = 20.0;
+    let positions = |threads: usize| {
+        let mut s = scene.clone();
+        s.solver.threads = threads;
+        let model = origami_fpm::compile(&s).unwrap();
+        let mut state = State::new(&model);
+        run(&model, &mut state, &mut NoObserver).unwrap();
+        state.position
+    };
+    let (one, two) = (positions(1), positions(2));
+    let same = one
+        .iter()
+        .zip(&two)
+        .all(|(a, b)| (0..3).all(|k| a[k].to_bits() == b[k].to_bits()));
+    assert!(same, "positions differ between 1 and 2 threads");
+}

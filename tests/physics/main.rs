@@ -14,6 +14,7 @@ mod pattern_geometry;
 // Dynamics without contact.
 mod energy_balance;
 mod implicit;
+mod rest_stability;
 mod simple_fold_analytic;
 mod thread_parity;
 

@@ -689,7 +689,7 @@ fn flag_values_of_the_wrong_kind_say_what_is_expected() {
 
 /// Without `--out` the study writes into the first free `out/tradeoff-N` (never over an
 /// earlier result), and its table starts with the line that says how it was made. One loop
-/// runs the 17 cases in about a second.
+/// runs the 20 cases in about a second.
 #[test]
 fn tradeoff_writes_a_fresh_folder_with_its_provenance() {
     let work = tmp("tradeoff-work");
@@ -706,7 +706,7 @@ fn tradeoff_writes_a_fresh_folder_with_its_provenance() {
         assert_eq!(
             String::from_utf8_lossy(&out.stdout),
             format!(
-                "wrote {dir}/tradeoff.md (the table of 17 runs)\nwrote {dir}/tradeoff.csv\nwrote {dir}/tradeoff.svg\n"
+                "wrote {dir}/tradeoff.md (the table of 20 runs)\nwrote {dir}/tradeoff.csv\nwrote {dir}/tradeoff.svg\n"
             )
         );
         let md = std::fs::read_to_string(work.join(&dir).join("tradeoff.md")).unwrap();
@@ -722,6 +722,6 @@ fn tradeoff_writes_a_fresh_folder_with_its_provenance() {
                 && (rest.ends_with(" cores).") || rest.ends_with(" core).")),
             "{first}"
         );
-        assert_eq!(md.lines().filter(|l| l.starts_with("| 1 |")).count(), 17);
+        assert_eq!(md.lines().filter(|l| l.starts_with("| 1 |")).count(), 20);
     }
 }

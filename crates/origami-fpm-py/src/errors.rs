@@ -33,7 +33,7 @@ pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
             }
             None => PyOSError::new_err(e.to_string()),
         },
-        Error::ThreadPool(_) => OrigamiError::new_err(e.to_string()),
+        Error::ThreadPool(_) | Error::Stiffness(_) => OrigamiError::new_err(e.to_string()),
     }
 }
 

@@ -39,6 +39,9 @@ pub enum Error {
     /// The run was stopped before its numbers went non-finite or unphysical.
     #[error("{0}")]
     Unstable(Instability),
+    /// The tangent stiffness of a state could not be built or used (the message says why).
+    #[error("tangent stiffness: {0}")]
+    Stiffness(String),
     /// The solver's thread pool could not be built.
     #[error("solver.threads: could not start a thread pool: {0}")]
     ThreadPool(String),

@@ -2,6 +2,7 @@
 
 pub mod curvature;
 pub mod energy;
+pub mod stiffness;
 pub mod symmetry;
 
 use crate::geometry::{dihedral, unwrap_near};

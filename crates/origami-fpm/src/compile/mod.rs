@@ -131,6 +131,7 @@ fn options(s: &Solver, mass_scaling: f64) -> Options {
         dt_max: s.dt_max,
         newton_tolerance: s.newton_tolerance,
         newton_max_iterations: s.newton_max_iterations,
+        settle: s.settle,
         rigid_tolerance: s.rigid_tolerance,
         rigid_max_iterations: s.rigid_max_iterations,
         max_step_rotation: s.max_step_rotation_deg.to_radians(),

@@ -9,7 +9,7 @@ mod constraints;
 pub mod critical_dt;
 mod envelope;
 mod rigid_bars;
-mod sparse_system;
+pub(crate) mod sparse_system;
 mod workspace;
 
 pub use backward_euler::ImplicitStats;

@@ -161,6 +161,14 @@ impl SparseSystem {
         })
     }
 
+    /// The largest diagonal entry of the assembled matrix, N/m.
+    pub(crate) fn diagonal_max(&self) -> f64 {
+        self.diagonal
+            .iter()
+            .map(|&d| self.values[d as usize])
+            .fold(0.0, f64::max)
+    }
+
     /// Stored entries of the upper triangle.
     pub(crate) fn entries(&self) -> usize {
         self.values.len()
@@ -172,10 +180,23 @@ impl SparseSystem {
     pub(crate) fn assemble_and_factor(
         &mut self,
         model: &Model,
-        (x, theta, neutral): (&[Vector3<f64>], &[f64], &[f64]),
+        at: (&[Vector3<f64>], &[f64], &[f64]),
         mass_factor: f64,
         definite: Definite,
     ) -> bool {
+        self.assemble(model, at, mass_factor, definite);
+        self.factor()
+    }
+
+    /// Assembles `mass_factor`·M + ∇²U (see [`SparseSystem::assemble_and_factor`]) without
+    /// factoring it.
+    pub(crate) fn assemble(
+        &mut self,
+        model: &Model,
+        (x, theta, neutral): (&[Vector3<f64>], &[f64], &[f64]),
+        mass_factor: f64,
+        definite: Definite,
+    ) {
         self.values.fill(0.0);
         for (node, &m) in self.dofs.mass.iter().enumerate() {
             for a in 0..3 {
@@ -212,6 +233,44 @@ impl SparseSystem {
                 }
             }
         }
+    }
+
+    /// The product A·v of the symmetric matrix whose upper triangle `values` holds (in this
+    /// pattern) with `v` (3·nodes).
+    pub(crate) fn multiply(&self, values: &[f64], v: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; v.len()];
+        for col in 0..v.len() {
+            let (a, b) = (self.col_ptr[col] as usize, self.col_ptr[col + 1] as usize);
+            for e in a..b {
+                let row = self.row_idx[e] as usize;
+                y[row] += values[e] * v[col];
+                if row != col {
+                    y[col] += values[e] * v[row];
+                }
+            }
+        }
+        y
+    }
+
+    /// (stored entries) the assembled matrix's values, N/m.
+    pub(crate) fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Sets the matrix to `values` (a copy of [`SparseSystem::values`]) plus `shift` on every
+    /// diagonal entry and `pin` on the diagonal entries of the unknowns `pinned`.
+    pub(crate) fn set_shifted(&mut self, values: &[f64], shift: f64, (pinned, pin): (&[u32], f64)) {
+        self.values.copy_from_slice(values);
+        for &d in &self.diagonal {
+            self.values[d as usize] += shift;
+        }
+        for &u in pinned {
+            self.values[self.diagonal[u as usize] as usize] += pin;
+        }
+    }
+
+    /// Factors the assembled matrix; false if it is not positive definite.
+    pub(crate) fn factor(&mut self) -> bool {
         let pattern = pattern_view(&self.col_ptr, &self.row_idx);
         let matrix = SparseColMatRef::new(pattern, &self.values);
         let scratch = self

@@ -75,6 +75,24 @@ pub fn run_lines(s: &Summary, report: &RunReport) -> Vec<String> {
             c.max_penetration
         ),
     ];
+    if let Some(r) = &s.rest {
+        let pushes = match r.perturbations {
+            0 => String::new(),
+            n => format!(", after {} along an unstable mode", count(n.into(), "push", "pushes")),
+        };
+        lines.push(if r.stable {
+            format!(
+                "rest: a minimum of the energy (lowest stiffness eigenvalue {:.3e} N/m){pushes}",
+                r.min_eigenvalue
+            )
+        } else {
+            format!(
+                "rest: not a minimum (lowest stiffness eigenvalue {:.3e} N/m: a saddle the run stopped on{pushes}; \
+                 solver.settle = \"stable\" runs on past it)",
+                r.min_eigenvalue
+            )
+        });
+    }
     if let Some(sym) = &s.symmetry {
         lines.push(format!(
             "symmetry: final crease angles within {:.2e} rad of the 120° rotation, {:.2e} rad of the mirror",

@@ -8,7 +8,7 @@ use crate::error::Instability;
 use crate::integrator::critical_dt;
 use crate::integrator::{ImplicitStats, RigidStats};
 use crate::model::{ContactMode, Model};
-use crate::run::RunReport;
+use crate::run::{RestCheck, RunReport};
 use crate::state::State;
 use serde::Serialize;
 
@@ -26,6 +26,8 @@ pub struct Summary {
     pub energy: EnergySummary,
     /// Model sizes.
     pub model: ModelSizes,
+    /// At rest: whether the rest state is a minimum of the energy; `None` for any other end.
+    pub rest: Option<RestCheck>,
     /// How the solver ran.
     pub solver: SolverSummary,
     /// The final crease angles' deviation from the pattern's symmetries; `None` where the
@@ -266,6 +268,7 @@ pub fn summary(model: &Model, state: &State, report: &RunReport) -> Summary {
             strain: e.strain,
         },
         model: model_sizes(model),
+        rest: report.rest,
         solver: SolverSummary {
             bar_stiffness_scale: model.opt.bar_stiffness_scale,
             bars: model.opt.bars.name(),

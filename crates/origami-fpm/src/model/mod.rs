@@ -10,7 +10,7 @@ mod options;
 pub use constraints::Constraints;
 pub(crate) use constraints::Groups;
 pub use contact::ContactModel;
-pub use options::{BarMode, ContactMode, Method, Options};
+pub use options::{BarMode, ContactMode, Method, Options, Settle};
 
 use crate::pattern::{Assignment, CreaseKind};
 use nalgebra::Vector3;

@@ -24,6 +24,8 @@ pub struct Options {
     pub newton_tolerance: f64,
     /// Implicit: most Newton iterations of one step before it is retried with a smaller step.
     pub newton_max_iterations: u32,
+    /// What a run does at a rest state that is not a minimum.
+    pub settle: Settle,
     /// Rigid bars: relative length tolerance of the projection.
     pub rigid_tolerance: f64,
     /// Rigid bars: most projection sweeps per step.
@@ -71,6 +73,18 @@ impl Method {
             Method::Implicit => "implicit",
         }
     }
+}
+
+/// What a run does on coming to rest (`solver.settle`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Settle {
+    /// Stop at the first rest; the summary's `rest` says whether it is a minimum.
+    #[default]
+    Off,
+    /// At a rest state that is not a minimum (a saddle, which a symmetric run can stop on), push
+    /// the sheet along its unstable mode and run on, until the rest state is a minimum.
+    Stable,
 }
 
 /// How bars resist stretching.

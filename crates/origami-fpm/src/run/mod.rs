@@ -6,7 +6,7 @@ mod report;
 mod stability;
 
 pub use observer::{Flow, FrameClock, NoObserver, Observer};
-pub use report::{RunReport, StopReason};
+pub use report::{RestCheck, RunReport, StopReason};
 
 use crate::analysis::{
     self,
@@ -15,7 +15,7 @@ use crate::analysis::{
 use crate::error::{Error, Result};
 use crate::forces::{self, crease::Tracked};
 use crate::integrator::{step, Workspace};
-use crate::model::Model;
+use crate::model::{Model, Settle};
 use crate::state::State;
 use stability::{sample_failure, step_failure};
 use std::time::Instant;
@@ -77,6 +77,7 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
     let mut good = state.clone();
     let mut peak_strain: f64 = 0.0;
     let mut instability = None;
+    let (mut rest, mut perturbations, mut pushed) = (None, 0, false);
     let stop_reason = loop {
         step(model, state, &mut ws);
         if let Some(i) = step_failure(model, state, &ws) {
@@ -106,9 +107,32 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
             quiet_since = None;
         }
         peak_kinetic = peak_kinetic.max(sample.kinetic);
-        if peak_kinetic > 0.0 && sample.kinetic <= opt.rest_tolerance * peak_kinetic && sample.time > last_event {
+        // After a push off a saddle the sheet starts from rest: no rest is declared until it
+        // has moved faster than the rest threshold again.
+        pushed &= sample.kinetic <= opt.rest_tolerance * peak_kinetic;
+        if peak_kinetic > 0.0
+            && sample.kinetic <= opt.rest_tolerance * peak_kinetic
+            && sample.time > last_event
+            && !pushed
+        {
             let since = *quiet_since.get_or_insert(sample.time);
             if sample.time - since >= opt.rest_window {
+                let check = crate::analysis::stiffness::stability(model, state).ok();
+                match check {
+                    Some(s) if !s.stable && opt.settle == Settle::Stable && perturbations < MAX_PERTURBATIONS => {
+                        push_along(model, state, &s.mode);
+                        perturbations += 1;
+                        pushed = true;
+                        quiet_since = None;
+                        continue;
+                    }
+                    _ => {}
+                }
+                rest = check.map(|s| RestCheck {
+                    min_eigenvalue: s.min_eigenvalue,
+                    perturbations,
+                    stable: s.stable,
+                });
                 break StopReason::Rest;
             }
         } else {
@@ -135,5 +159,30 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
         rigid: ws.rigid.as_ref().map(|r| r.stats),
         implicit: ws.implicit_stats(),
         instability,
+        rest,
     })
+}
+
+/// Most pushes along an unstable mode in one run (`solver.settle = "stable"`).
+const MAX_PERTURBATIONS: u32 = 8;
+
+/// The largest particle displacement of a push along an unstable mode, as a fraction of the
+/// shortest bar: far above rounding, far below any feature of the pattern.
+const PUSH: f64 = 1e-3;
+
+/// Moves the state along `mode` (particles) so that its largest particle displacement is
+/// [`PUSH`] of the shortest bar, at rest: the previous positions move with it, so no velocity
+/// is added. The sign is fixed (the mode as the Lanczos iteration returns it), so a run is
+/// repeatable.
+fn push_along(model: &Model, state: &mut State, mode: &[nalgebra::Vector3<f64>]) {
+    let largest = mode.iter().map(|m| m.norm()).fold(0.0, f64::max);
+    if largest == 0.0 {
+        return;
+    }
+    let shortest = model.bar_rest_length.iter().copied().fold(f64::INFINITY, f64::min);
+    let scale = PUSH * shortest / largest;
+    for (p, m) in mode.iter().enumerate() {
+        state.position[p] += m * scale;
+        state.prev_position[p] += m * scale;
+    }
 }

@@ -32,6 +32,18 @@ impl StopReason {
     }
 }
 
+/// The summary's `rest`: whether the rest state a run stopped at is a minimum of the energy
+/// (the tangent stiffness's lowest eigenvalue, [`crate::analysis::stiffness`]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct RestCheck {
+    /// The smallest eigenvalue of ∇²U at rest, the rigid-body modes removed, N/m.
+    pub min_eigenvalue: f64,
+    /// Pushes along an unstable mode before this rest (`solver.settle = "stable"`).
+    pub perturbations: u32,
+    /// Whether the rest state is a minimum (`min_eigenvalue` ≥ 0 up to rounding).
+    pub stable: bool,
+}
+
 /// The outcome of a run.
 #[derive(Clone, Debug)]
 pub struct RunReport {
@@ -55,6 +67,9 @@ pub struct RunReport {
     pub peak_bar_strain: f64,
     /// Why the run was stopped as unstable, if it was.
     pub instability: Option<Instability>,
+    /// At rest: whether the state is a minimum; `None` for any other end, or where the
+    /// stiffness does not apply (rigid bars).
+    pub rest: Option<RestCheck>,
 }
 
 impl RunReport {

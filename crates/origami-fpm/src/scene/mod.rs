@@ -8,7 +8,7 @@ mod or_auto;
 mod parse;
 mod validate;
 
-pub use crate::model::{BarMode, ContactMode, Method};
+pub use crate::model::{BarMode, ContactMode, Method, Settle};
 pub use crate::pattern::selection::{OneOrMany, TuckSelection};
 pub use or_auto::OrAuto;
 use serde::{Deserialize, Serialize};
@@ -262,6 +262,9 @@ pub struct Solver {
     pub newton_tolerance: f64,
     /// Implicit: most Newton iterations of one step before it is retried with a smaller step.
     pub newton_max_iterations: u32,
+    /// `"off"` (default: stop at the first rest) or `"stable"` (at a rest that is not a minimum
+    /// of the energy, push along the unstable mode and run on).
+    pub settle: Settle,
     /// Factor on every bar's E·A (elastic bars): below 1 raises the critical step as
     /// 1/√factor at the price of larger in-plane strain.
     pub bar_stiffness_scale: f64,
@@ -307,6 +310,7 @@ impl Default for Solver {
             dt_max: 10.0,
             newton_tolerance: 1e-6,
             newton_max_iterations: 30,
+            settle: Settle::Off,
             bar_stiffness_scale: 1.0,
             rigid_tolerance: 1e-10,
             rigid_max_iterations: 1000,
