@@ -119,3 +119,46 @@ fn ring_graded_saddle_is_reported_and_settle_runs_on_to_a_minimum() {
     assert!(after.remaining < before.remaining);
     assert!(report.energy.balance_error() < 1e-2);
 }
+
+#[test]
+fn neutral_angle_sensitivity_matches_central_differences_of_rest_solves() {
+    // J = the distance between the two particles farthest apart in the 2-loop rest shape (a
+    // rigid-motion-invariant measure of how far the sheet opens); the parameter is every Y
+    // crease's neutral angle at once.
+    let rest_of = |neutral_deg: f64| {
+        let mut scene = resch_paper(2);
+        scene.creases.neutral_angle_deg = neutral_deg;
+        scene.solver.method = Method::Implicit;
+        scene.solver.t_end = 2000.0;
+        scene.solver.rest_tolerance = 1e-16;
+        scene.solver.newton_tolerance = 1e-10;
+        let model = origami_fpm::compile(&scene).unwrap();
+        let mut state = State::new(&model);
+        let report = run(&model, &mut state, &mut NoObserver).unwrap();
+        assert_eq!(report.stop_reason, StopReason::Rest);
+        (model, state)
+    };
+    let (model, state) = rest_of(104.05);
+    let x = &state.position;
+    let (a, b) = (0..x.len())
+        .flat_map(|a| (0..x.len()).map(move |b| (a, b)))
+        .max_by(|&(a, b), &(c, d)| (x[a] - x[b]).norm().total_cmp(&(x[c] - x[d]).norm()))
+        .unwrap();
+    let distance = |x: &[Vector3<f64>]| (x[a] - x[b]).norm();
+    let mut dj_dx = vec![Vector3::zeros(); x.len()];
+    let u = (x[a] - x[b]) / distance(x);
+    dj_dx[a] = u;
+    dj_dx[b] = -u;
+    let k = TangentStiffness::at(&model, &state).unwrap();
+    assert!(k.definite());
+    let per_crease = k.neutral_angle_sensitivity(&model, &state, &dj_dx).unwrap();
+    let adjoint: f64 = crate::support::y_creases(&model).map(|c| per_crease[c]).sum();
+    let step_deg = 0.05;
+    let (plus, minus) = (rest_of(104.05 + step_deg), rest_of(104.05 - step_deg));
+    let central = (distance(&plus.1.position) - distance(&minus.1.position)) / (2.0 * step_deg.to_radians());
+    eprintln!("d(span)/d(Y neutral angle): adjoint {adjoint:.6e} m/rad, central differences {central:.6e} m/rad");
+    assert!(
+        (adjoint - central).abs() < 1e-3 * central.abs(),
+        "{adjoint} vs {central}"
+    );
+}

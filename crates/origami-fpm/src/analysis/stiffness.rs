@@ -138,6 +138,25 @@ impl TangentStiffness {
         Ok(spread(dofs, &rhs))
     }
 
+    /// The sensitivity of an objective J of the rest shape to every crease's neutral angle,
+    /// dJ/dθN (creases; units of J per rad), by one adjoint solve: at rest ∇U = 0, so
+    /// H·dx*/dθN_c = k_c·ℓ_c·∇θ_c and dJ/dθN_c = k_c·ℓ_c·∇θ_c·λ with H·λ = ∂J/∂x.
+    /// `dj_dx` (particles) is ∂J/∂x at `state`; J must not change under rigid motions (measure
+    /// shapes after alignment, or by distances), which makes the pinned coordinates irrelevant:
+    /// ∇θ is orthogonal to the rigid-body modes. Only at a strict minimum.
+    pub fn neutral_angle_sensitivity(&self, model: &Model, state: &State, dj_dx: &[Vector3<f64>]) -> Result<Vec<f64>> {
+        let lambda = self.solve(dj_dx)?;
+        let x = &state.position;
+        Ok((model.crease_nodes.iter().enumerate())
+            .map(|(c, n)| {
+                let p = n.map(|i| x[i as usize]);
+                let (_, grad) = crate::geometry::dihedral_and_gradient(&p[0], &p[1], &p[2], &p[3]);
+                let kl = model.crease_stiffness[c] * model.crease_length[c];
+                kl * (0..4).map(|a| grad[a].dot(&lambda[n[a] as usize])).sum::<f64>()
+            })
+            .collect())
+    }
+
     /// The smallest eigenvalue of H orthogonal to the rigid-body modes and its mode: Lanczos
     /// with full reorthogonalisation on the inverse of the factored matrix, restricted to the
     /// motions orthogonal to the rigid ones; the eigenvalue is the Rayleigh quotient vᵀHv/vᵀv of
