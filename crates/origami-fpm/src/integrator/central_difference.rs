@@ -33,7 +33,7 @@ const CONTACT_ROUNDS: u32 = 16;
 /// the mean of the two steps (see `advance`), so splitting keeps the scheme second order.
 ///
 /// With `solver.method = "implicit"` the step is one of backward Euler instead
-/// ([`super::backward_euler`]), of the adaptive length it chooses.
+/// (docs/design/implicit.md), of the adaptive length it chooses.
 pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     if let Some(imp) = ws.implicit.as_mut() {
         super::backward_euler::step(model, state, imp, &mut ws.forces);
