@@ -4,6 +4,7 @@
 //! step, and the stepper's workspace.
 
 mod backward_euler;
+mod bar_factor;
 mod central_difference;
 mod constraints;
 pub mod critical_dt;

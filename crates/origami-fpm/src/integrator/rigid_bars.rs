@@ -7,15 +7,16 @@
 //! (momentum is kept; directions from x⁰ make the scheme symplectic, so energy does not
 //! drift), with λ (bars) solving C(x) = 0. The multipliers are found by Newton iterations
 //! λ ← λ − B⁻¹·C(x) with the bar–bar coupling matrix B = ∇C(x)·M⁻¹·Gᵀ, factorised
-//! (`envelope.rs`: RCM ordering and skyline LU) and kept over iterations and steps as long as it still contracts the
-//! error fast (quasi-Newton), refreshed when it does not. Gauss–Seidel sweeps, the usual alternative,
-//! need hundreds of sweeps per step here: the folded Resch state has coincident vertices
-//! (nearly dependent bars) and the sheet's long-wavelength errors decay slowly.
+//! (`bar_factor.rs`: an LU, as B is not symmetric; the envelope LU on small patterns, faer's
+//! sparse LU on large ones) and kept over iterations and steps as long as it still contracts
+//! the error fast (quasi-Newton), refreshed when it does not. Gauss–Seidel sweeps, the usual
+//! alternative, need hundreds of sweeps per step here: the folded Resch state has coincident
+//! vertices (nearly dependent bars) and the sheet's long-wavelength errors decay slowly.
 //!
 //! The iteration starts from the previous step's λ (kept in the state): in the mass-scaled
 //! regime the constraint forces change little per step and one or two solves suffice.
 
-use super::envelope::Envelope;
+use super::bar_factor::BarFactor;
 use crate::model::{Groups, Model};
 use nalgebra::Vector3;
 
@@ -37,7 +38,8 @@ pub struct RigidStats {
     /// Steps that ended on contact with bars strained (rigid bars and contact could not both
     /// hold within the rounds of a step).
     pub contact_strained_steps: u64,
-    /// Stored entries of the factor.
+    /// Stored entries of the projection's LU factor: L below the diagonal, and U (faer's: the
+    /// nonzeros of its first factor).
     pub factor_size: usize,
     /// Factorisations of the bar coupling matrix.
     pub factorisations: u64,
@@ -73,15 +75,15 @@ pub(crate) struct RigidBars {
     particle_start: Vec<u32>,
     /// Bars at each particle with the sign of ∂C_b/∂x_p (+1 for node 0, −1 for node 1).
     particle_bars: Vec<(u32, f64)>,
-    /// Ordering and factor of A.
-    envelope: Envelope,
+    /// Pattern, ordering and factor of B.
+    factor: BarFactor,
     /// Factor of the symmetric B = ∇C·M⁻¹·∇Cᵀ (+ a small ridge) at the last projection's
     /// result, for the contact mobility ([`BarMobility`]); built on first use after each
     /// projection.
-    mobility: Envelope,
+    mobility: BarFactor,
     /// Whether `mobility` holds the factor for the current projection.
     mobility_fresh: bool,
-    /// Whether `envelope` holds a factor.
+    /// Whether `factor` holds a factor.
     factored: bool,
     /// Iterations the last step needed: many mean the factor is stale.
     last_iterations: u32,
@@ -93,7 +95,7 @@ pub(crate) struct RigidBars {
     rhs: Vec<f64>,
     /// (bars) the Newton step δ being applied.
     delta: Vec<f64>,
-    /// (bars) working buffer of the solve, overwritten by each solve.
+    /// (bars) working buffer of the envelope's solve, overwritten by each solve.
     work: Vec<f64>,
     /// (bars × 2) bar ends, each tied particle replaced by its group's first particle.
     node: Vec<[u32; 2]>,
@@ -151,11 +153,11 @@ impl RigidBars {
             flat.extend_from_slice(&list);
             adj_start.push(flat.len() as u32);
         }
-        let mut rigid = RigidBars {
+        RigidBars {
             particle_start,
             particle_bars,
-            envelope: Envelope::new(&adj_start, &flat),
-            mobility: Envelope::new(&adj_start, &flat),
+            factor: BarFactor::new(&adj_start, &flat, false),
+            mobility: BarFactor::new(&adj_start, &flat, true),
             mobility_fresh: false,
             factored: false,
             last_iterations: 0,
@@ -171,9 +173,7 @@ impl RigidBars {
             released,
             stats: RigidStats::default(),
             contact_strained_run: (0, 0.0, 0),
-        };
-        rigid.stats.factor_size = rigid.envelope.envelope_size() + rigid.envelope.len();
-        rigid
+        }
     }
 
     /// Tie groups already released when this solver was built (a release rebuilds it).
@@ -183,17 +183,19 @@ impl RigidBars {
 
     /// Assembles B = ∇C(x)·M⁻¹·Gᵀ from `grad` and `grad0` and factorises it.
     fn refactor(&mut self) {
-        let env = &mut self.envelope;
+        let env = &mut self.factor;
+        env.clear();
         assemble(
-            env,
+            |i, j, v| env.add(i, j, v),
             (&self.particle_start, &self.particle_bars),
             &self.inv_mass,
             &self.grad,
             &self.grad0,
         );
-        env.factor(1e-12);
+        env.factor();
         self.factored = true;
         self.stats.factorisations += 1;
+        self.stats.factor_size = env.factor_size();
     }
 
     /// Projects `x1` (the prediction at step n+1) onto the bar lengths: SHAKE, and where SHAKE
@@ -356,7 +358,7 @@ impl RigidBars {
     /// halving s until the error drops (far from the solution a full step can overshoot).
     /// Updates `out`'s worst bar and returns s.
     fn newton_step(&mut self, model: &Model, x1: &mut [Vector3<f64>], out: &mut Projection) -> f64 {
-        self.envelope.solve(&mut self.rhs, &mut self.work);
+        self.factor.solve(&mut self.rhs, &mut self.work);
         std::mem::swap(&mut self.rhs, &mut self.delta);
         let mut scale = 1.0;
         for attempt in 0..=MAX_HALVINGS {
@@ -407,29 +409,28 @@ impl RigidBars {
     }
 }
 
-/// Clears `env` and assembles A = L·M⁻¹·Rᵀ into it, where bar b's rows of L and R hold
+/// Assembles A = L·M⁻¹·Rᵀ by calls `add(i, j, value)` (1/kg), where bar b's rows of L and R hold
 /// ±`left[b]` and ±`right[b]` at its two ends (CSR `bars` of each particle's bars with the
 /// sign of ∂C_b/∂x_p, inverse masses `inv_mass`); returns the largest diagonal entry.
 fn assemble(
-    env: &mut Envelope,
+    mut add: impl FnMut(u32, u32, f64),
     (start, bars_of): (&[u32], &[(u32, f64)]),
     inv_mass: &[f64],
     left: &[Vector3<f64>],
     right: &[Vector3<f64>],
 ) -> f64 {
-    env.clear();
     let mut largest: f64 = 0.0;
     for (p, &w) in inv_mass.iter().enumerate() {
         let bars = &bars_of[start[p] as usize..start[p + 1] as usize];
         for (a, &(b, sb)) in bars.iter().enumerate() {
             let (lb, rb) = (left[b as usize], right[b as usize]);
             let d = w * lb.dot(&rb);
-            env.add(b, b, d);
+            add(b, b, d);
             largest = largest.max(d);
             for &(c, sc) in &bars[a + 1..] {
                 let s = w * sb * sc;
-                env.add(b, c, s * lb.dot(&right[c as usize]));
-                env.add(c, b, s * left[c as usize].dot(&rb));
+                add(b, c, s * lb.dot(&right[c as usize]));
+                add(c, b, s * left[c as usize].dot(&rb));
             }
         }
     }
@@ -459,11 +460,12 @@ impl RigidBars {
     fn refactor_mobility(&mut self, model: &Model) {
         let env = &mut self.mobility;
         let bars = (&self.particle_start[..], &self.particle_bars[..]);
-        let largest = assemble(env, bars, &self.inv_mass, &self.grad, &self.grad);
+        env.clear();
+        let largest = assemble(|i, j, v| env.add(i, j, v), bars, &self.inv_mass, &self.grad, &self.grad);
         for b in 0..model.bars() as u32 {
             env.add(b, b, MOBILITY_RIDGE * largest);
         }
-        env.factor(1e-12);
+        env.factor();
         self.mobility_fresh = true;
         self.stats.factorisations += 1;
     }
