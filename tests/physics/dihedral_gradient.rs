@@ -2,26 +2,15 @@
 
 use nalgebra::Vector3;
 use origami_fpm::geometry::{dihedral, dihedral_and_gradient};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 #[test]
 fn gradient_matches_central_differences() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(7);
     let mut checked = 0;
     while checked < 2000 {
-        let p: [Vector3<f64>; 4] = std::array::from_fn(|_| {
-            Vector3::new(
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
-            )
-        });
-        // Keep configurations non-degenerate: panels with a decent area, θ away from the
-        // 0/2π cut of the atan2 branch.
-        let area = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| (b - a).cross(&(c - a)).norm();
-        if area(p[0], p[1], p[2]) < 0.1 || area(p[3], p[2], p[1]) < 0.1 {
-            continue;
-        }
+        // Non-degenerate panels, and θ away from the 0/2π cut of the atan2 branch.
+        let p = crate::support::random_crease(&mut rng);
         let (theta, grad) = dihedral_and_gradient(&p[0], &p[1], &p[2], &p[3]);
         if !(0.05..=std::f64::consts::TAU - 0.05).contains(&theta) {
             continue;

@@ -5,7 +5,7 @@
 use nalgebra::Vector3;
 use origami_fpm::forces::hessian::{bar_stiffness, dihedral_hessian};
 use origami_fpm::geometry::dihedral_and_gradient;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 /// Largest |analytic − central difference| of ∂²θ/∂x² over the 144 entries, relative to the
 /// largest analytic entry.
@@ -42,22 +42,9 @@ fn dihedral_hessian_error(p: [Vector3<f64>; 4]) -> f64 {
 #[test]
 fn dihedral_hessian_matches_central_differences_on_random_creases() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-    let mut checked = 0;
-    while checked < 500 {
-        let p: [Vector3<f64>; 4] = std::array::from_fn(|_| {
-            Vector3::new(
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
-            )
-        });
-        let area = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| (b - a).cross(&(c - a)).norm();
-        if area(p[0], p[1], p[2]) < 0.1 || area(p[3], p[2], p[1]) < 0.1 {
-            continue;
-        }
-        let err = dihedral_hessian_error(p);
+    for checked in 0..500 {
+        let err = dihedral_hessian_error(crate::support::random_crease(&mut rng));
         assert!(err < 1e-6, "crease {checked}: relative error {err:e}");
-        checked += 1;
     }
 }
 

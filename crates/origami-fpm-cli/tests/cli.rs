@@ -563,17 +563,24 @@ fn counts_of_one_are_singular() {
     );
 }
 
-/// Every file a run writes is named on stdout, one line each; a relative `[output] mcap` is
-/// written next to the scene file, flag paths relative to the working directory.
-#[test]
-fn a_run_names_every_file_it_wrote() {
-    let root = tmp("wrote");
+/// A folder `name` with `scenes/s.toml` (a short simple fold whose `[output] mcap` is `s.mcap`,
+/// next to it; no old log there) and an empty `work/`: (scenes, work, scene file).
+fn scene_logging_next_to_itself(name: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let root = tmp(name);
     let (scenes, work) = (root.join("scenes"), root.join("work"));
     std::fs::create_dir_all(&scenes).unwrap();
     std::fs::create_dir_all(&work).unwrap();
     let scene = scenes.join("s.toml");
     std::fs::write(&scene, short_simple_fold("[output]\nmcap = \"s.mcap\"\n")).unwrap();
     let _ = std::fs::remove_file(scenes.join("s.mcap"));
+    (scenes, work, scene)
+}
+
+/// Every file a run writes is named on stdout, one line each; a relative `[output] mcap` is
+/// written next to the scene file, flag paths relative to the working directory.
+#[test]
+fn a_run_names_every_file_it_wrote() {
+    let (scenes, work, scene) = scene_logging_next_to_itself("wrote");
     let out = bin()
         .current_dir(&work)
         .args([
@@ -619,13 +626,7 @@ fn a_run_names_every_file_it_wrote() {
 /// scene's `[output] mcap`.
 #[test]
 fn the_mcap_flag_replaces_the_scenes_log() {
-    let root = tmp("mcap-flag");
-    let (scenes, work) = (root.join("scenes"), root.join("work"));
-    std::fs::create_dir_all(&scenes).unwrap();
-    std::fs::create_dir_all(&work).unwrap();
-    let scene = scenes.join("s.toml");
-    std::fs::write(&scene, short_simple_fold("[output]\nmcap = \"s.mcap\"\n")).unwrap();
-    let _ = std::fs::remove_file(scenes.join("s.mcap"));
+    let (scenes, work, scene) = scene_logging_next_to_itself("mcap-flag");
     let out = bin()
         .current_dir(&work)
         .args(["run", "--quiet", "--mcap", "run.mcap"])

@@ -21,6 +21,24 @@ pub fn momentum(model: &Model, state: &State) -> Vector3<f64> {
         .sum()
 }
 
+/// A random crease (i, j, k, l) in the unit cube whose two panels have an area of at least 0.1
+/// (twice the triangle's), m: a non-degenerate input for the dihedral's derivatives.
+pub fn random_crease(rng: &mut impl rand::Rng) -> [Vector3<f64>; 4] {
+    let area = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| (b - a).cross(&(c - a)).norm();
+    loop {
+        let p: [Vector3<f64>; 4] = std::array::from_fn(|_| {
+            Vector3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+            )
+        });
+        if area(p[0], p[1], p[2]) >= 0.1 && area(p[3], p[2], p[1]) >= 0.1 {
+            return p;
+        }
+    }
+}
+
 /// The creases of kind Y (the tucks' opening creases), in crease order.
 pub fn y_creases(model: &Model) -> impl Iterator<Item = usize> + '_ {
     (0..model.creases()).filter(|&c| model.crease_kind[c] == CreaseKind::Y)

@@ -267,21 +267,11 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
             }
             alpha *= 0.5;
         }
-        if !accepted {
-            // At rounding level the line search cannot tell E apart: a direction already
-            // that short has converged.
-            if largest <= tolerance {
-                incremental_potential(
-                    model,
-                    state,
-                    (x, x_hat),
-                    (neutral, theta, dir),
-                    trial_forces,
-                    mass_factor,
-                );
-                accept(model, state, (x, trial_forces, forces), (theta, dir), h, neutral);
-                return Ok(iteration);
-            }
+        // At rounding level the line search cannot tell E apart: a direction already that short
+        // has converged, and its last trial (closer to x than 1e-9 of the tolerance) ends the
+        // step with the forces the line search took there.
+        let converged_in_rounding = !accepted && largest <= tolerance;
+        if !accepted && !converged_in_rounding {
             return Err(format!(
                 "the line search of Newton iteration {iteration} found no lower incremental potential \
                  (step h = {h:.3e} s)"
@@ -291,7 +281,7 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         refactor = alpha < 1.0 || largest > REFACTOR_RATIO * last_correction;
         last_correction = largest;
         stats.newton_iterations += 1;
-        if alpha * largest <= tolerance {
+        if converged_in_rounding || alpha * largest <= tolerance {
             // Converged: E and the forces were taken at x by the line search.
             accept(model, state, (x, trial_forces, forces), (theta, dir), h, neutral);
             return Ok(iteration);
