@@ -183,6 +183,7 @@ class RestCheck(TypedDict):
     stable: bool
 
 
+@final
 class Summary(TypedDict):
     """The summary of a finished run (for an unstable run: of its last good sample); ``rest``
     is ``None`` unless the run stopped at rest."""
