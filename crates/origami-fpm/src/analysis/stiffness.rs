@@ -11,7 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::{dihedral, unwrap_near};
-use crate::integrator::sparse_system::{Definite, Dofs, SparseSystem, NONE};
+use crate::integrator::sparse_system::{Definite, Dofs, SparseSystem};
 use crate::model::Model;
 use crate::state::State;
 use nalgebra::{DMatrix, Vector3};
@@ -124,18 +124,13 @@ impl TangentStiffness {
         let dofs = &self.system.dofs;
         let mut rhs = vec![0.0; 3 * dofs.nodes()];
         for (p, fp) in f.iter().enumerate() {
-            let n = dofs.node[p];
-            if n != NONE {
-                for a in 0..3 {
-                    rhs[3 * n as usize + a] += fp[a];
-                }
-            }
+            dofs.add_to_node(p, fp, &mut rhs);
         }
         for &u in &self.pinned {
             rhs[u as usize] = 0.0;
         }
         self.system.solve(&mut rhs);
-        Ok(spread(dofs, &rhs))
+        Ok(dofs.on_particles(&rhs))
     }
 
     /// The sensitivity of an objective J of the rest shape to every crease's neutral angle,
@@ -194,7 +189,7 @@ impl TangentStiffness {
         Stability {
             min_eigenvalue: rho,
             stable: self.definite() && rho >= -STABLE_BELOW * self.scale,
-            mode: spread(&self.system.dofs, &mode),
+            mode: self.system.dofs.on_particles(&mode),
         }
     }
 
@@ -267,16 +262,6 @@ impl TangentStiffness {
 pub fn stability(model: &Model, state: &State) -> Result<Stability> {
     let mut k = TangentStiffness::at(model, state)?;
     Ok(k.stability())
-}
-
-/// Node values (3·nodes) onto the particles: a tie group's to each member, 0 for held ones.
-fn spread(dofs: &Dofs, u: &[f64]) -> Vec<Vector3<f64>> {
-    (dofs.node.iter())
-        .map(|&n| match n {
-            NONE => Vector3::zeros(),
-            n => Vector3::new(u[3 * n as usize], u[3 * n as usize + 1], u[3 * n as usize + 2]),
-        })
-        .collect()
 }
 
 /// Six unknowns that fix the rigid-body modes: all of a node a, two of a node b far from it,

@@ -45,7 +45,7 @@ pub(super) fn contact_model(
     if !hinge && !vertex_panel {
         return Ok(None);
     }
-    let shortest = model.bar_rest_length.iter().cloned().fold(f64::INFINITY, f64::min);
+    let shortest = model.shortest_bar();
     let longest = model.bar_rest_length.iter().cloned().fold(0.0, f64::max);
     let margin = cfg.margin.unwrap_or(0.1 * shortest);
     let thickness = cfg.thickness.unwrap_or(1e-6 * shortest);

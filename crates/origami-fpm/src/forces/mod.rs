@@ -122,6 +122,21 @@ fn exact_mut<T, const N: usize>(s: &mut [T]) -> &mut [T; N] {
     s.try_into().expect("N items")
 }
 
+/// The force on particle `p`: the sum of its slots in `slot_force` ([`gather`]), N.
+#[inline]
+pub fn particle_force(model: &Model, slot_force: &[Slot], p: usize) -> Vector3<f64> {
+    let (a, b) = (
+        model.particle_slot_start[p] as usize,
+        model.particle_slot_start[p + 1] as usize,
+    );
+    gather(&model.particle_slots[a..b], slot_force)
+}
+
+/// Σ ½·(EA/ℓ0)·(ℓ − ℓ0)² + Σ ½·k·ℓ·(θ − θN)² of the last evaluation: the potential U, J.
+pub fn potential(f: &Forces) -> f64 {
+    f.bar_energy.iter().sum::<f64>() + f.crease_energy.iter().sum::<f64>()
+}
+
 /// The sum of the force slots `slots` of `slot_force`, N: the even-numbered and the
 /// odd-numbered ones in two running sums (two independent add chains), then the two added.
 #[inline]

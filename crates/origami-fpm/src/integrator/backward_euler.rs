@@ -57,6 +57,10 @@ pub(crate) struct Implicit {
     theta: Vec<f64>,
     dir: Vec<[f64; 2]>,
     neutral: Vec<f64>,
+    /// (ramps) neutral angles before the last accepted step's ramp move, rad.
+    ramp_old: Vec<f64>,
+    /// Whether element loops run on the rayon pool (decided once from the model's size).
+    parallel: bool,
     /// Forces and energies at the trial point.
     trial_forces: Forces,
 }
@@ -98,6 +102,8 @@ impl Implicit {
             theta: vec![0.0; nc],
             dir: vec![[1.0, 0.0]; nc],
             neutral: model.crease_neutral.clone(),
+            ramp_old: Vec::with_capacity(model.crease_ramps.len()),
+            parallel: crate::parallel::worth_it(model.bars() + model.creases()),
             trial_forces: Forces::new(model),
         }
     }
@@ -110,19 +116,14 @@ impl Implicit {
 pub(crate) fn step(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces) {
     if state.step == 0 {
         // The energies at the start, which the first step's ledger entries start from.
-        imp.theta.copy_from_slice(&state.crease_theta);
-        imp.dir.copy_from_slice(&state.crease_dir);
-        let tracked = Tracked {
-            theta: &mut imp.theta,
-            dir: &mut imp.dir,
-        };
-        let parallel = crate::parallel::worth_it(model.bars() + model.creases());
-        forces::evaluate(
+        let tracked = (&mut imp.theta[..], &mut imp.dir[..]);
+        evaluate(
             model,
+            state,
             (&state.position, state.neutral(model)),
             tracked,
             forces,
-            parallel,
+            imp.parallel,
         );
     }
     let planned = imp.h;
@@ -131,7 +132,7 @@ pub(crate) fn step(model: &Model, state: &mut State, imp: &mut Implicit, forces:
     loop {
         let before = imp.stats.factorisations;
         match attempt(model, state, imp, forces, h) {
-            Ok(_) => {
+            Ok(()) => {
                 let factorisations = imp.stats.factorisations - before;
                 imp.stats.max_step = imp.stats.max_step.max(h);
                 // A step cut short to land on a scheduled change says nothing against the
@@ -159,23 +160,22 @@ pub(crate) fn step(model: &Model, state: &mut State, imp: &mut Implicit, forces:
     }
 }
 
-/// The time from `t` to the next lock release, ramp start or end, or `t_end`, s: steps end on
-/// them, so that a step's neutral angles and ties are those of its end throughout.
+/// The time from `t` to the next scheduled change (lock release, ramp end), ramp start or
+/// `t_end`, s: steps end on them, so that a step's neutral angles and ties are those of its end
+/// throughout.
 fn until_next_change(model: &Model, t: f64) -> f64 {
-    let ramps = model.crease_ramps.iter().flat_map(|r| [r.t0, r.t1]);
-    let releases = model.constraints.iter().flat_map(|c| c.tie_release.iter().copied());
-    let next = ramps
-        .chain(releases)
+    let starts = model.crease_ramps.iter().map(|r| r.t0);
+    let next = (model.scheduled_events().into_iter())
+        .chain(starts)
         .chain([model.opt.t_end])
         .filter(|&s| s.is_finite() && s > t * (1.0 + 1e-12) + 1e-300)
         .fold(f64::INFINITY, f64::min);
     next - t
 }
 
-/// One step of length `h`: Newton on E from x̂. Returns the Newton iterations on success
-/// (then `state` and `forces` are at the step's end), why it failed otherwise (`state`
-/// untouched).
-fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces, h: f64) -> Result<u32, String> {
+/// One step of length `h`: Newton on E from x₀ + h·v₀. On success `state` and `forces` are at
+/// the step's end; on failure, why (`state` untouched).
+fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces, h: f64) -> Result<(), String> {
     let t1 = state.time + h;
     let opt = &model.opt;
     let released = model.constraints.as_ref().map_or(0, |c| c.released_by(t1));
@@ -198,8 +198,11 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         neutral,
         trial_forces,
         stats,
+        ramp_old,
+        parallel,
         ..
     } = imp;
+    let parallel = *parallel;
     let system = system.as_mut().expect("built above");
     // The neutral angles at the step's end.
     neutral.clear();
@@ -221,14 +224,14 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         x[p] = state.position[p] + state.velocity[p] * h;
     }
     hold(model, &system.dofs, x);
-    let tolerance = opt.newton_tolerance * model.bar_rest_length.iter().copied().fold(f64::INFINITY, f64::min);
+    let tolerance = opt.newton_tolerance * model.shortest_bar();
     let mut e = incremental_potential(
         model,
         state,
         (x, x_hat),
         (neutral, theta, dir),
         trial_forces,
-        mass_factor,
+        (mass_factor, parallel),
     );
     // The factor is taken anew at a step's first iteration and whenever the corrections stop
     // shrinking fast; in between, iterations reuse it (each then costs a solve, not a
@@ -242,14 +245,14 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         let dofs = &system.dofs;
         // rhs now holds the direction p; slope = ∇E·p < 0.
         let largest = (0..dofs.nodes())
-            .map(|n| Vector3::new(rhs[3 * n], rhs[3 * n + 1], rhs[3 * n + 2]).norm())
+            .map(|n| Dofs::node_vector(rhs, n).norm())
             .fold(0.0, f64::max);
         let mut alpha = 1.0;
         let mut accepted = false;
         for _ in 0..=LINE_SEARCH_HALVINGS {
             trial.copy_from_slice(x);
             for (n, &p) in dofs.particle.iter().enumerate() {
-                trial[p as usize] += Vector3::new(rhs[3 * n], rhs[3 * n + 1], rhs[3 * n + 2]) * alpha;
+                trial[p as usize] += Dofs::node_vector(rhs, n) * alpha;
             }
             spread(dofs, trial);
             let e_trial = incremental_potential(
@@ -258,7 +261,7 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
                 (trial, x_hat),
                 (neutral, theta, dir),
                 trial_forces,
-                mass_factor,
+                (mass_factor, parallel),
             );
             if e_trial.is_finite() && e_trial <= e + ARMIJO * alpha * slope {
                 e = e_trial;
@@ -283,8 +286,8 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         stats.newton_iterations += 1;
         if converged_in_rounding || alpha * largest <= tolerance {
             // Converged: E and the forces were taken at x by the line search.
-            accept(model, state, (x, trial_forces, forces), (theta, dir), h, neutral);
-            return Ok(iteration);
+            accept(model, state, (x, trial_forces, forces), (theta, dir), h, ramp_old);
+            return Ok(());
         }
     }
     Err(format!(
@@ -306,11 +309,16 @@ fn newton_direction(
     stats: &mut ImplicitStats,
 ) -> Result<f64, String> {
     let grad = rhs.to_vec();
-    if !refactor && system.factored() {
+    // −H⁻¹·∇E with the factor at hand into `rhs`, and its slope if it descends.
+    let descent = |system: &SparseSystem, rhs: &mut [f64]| {
+        rhs.copy_from_slice(&grad);
         system.solve(rhs);
         rhs.iter_mut().for_each(|v| *v = -*v);
         let slope: f64 = grad.iter().zip(rhs.iter()).map(|(g, p)| g * p).sum();
-        if slope < 0.0 && slope.is_finite() {
+        (slope < 0.0 && slope.is_finite()).then_some(slope)
+    };
+    if !refactor && system.factored() {
+        if let Some(slope) = descent(system, rhs) {
             return Ok(slope);
         }
     }
@@ -322,32 +330,39 @@ fn newton_direction(
         if !system.assemble_and_factor(model, at, mass_factor, definite) {
             continue;
         }
-        rhs.copy_from_slice(&grad);
-        system.solve(rhs);
-        rhs.iter_mut().for_each(|v| *v = -*v);
-        let slope: f64 = grad.iter().zip(rhs.iter()).map(|(g, p)| g * p).sum();
-        if slope < 0.0 && slope.is_finite() {
+        if let Some(slope) = descent(system, rhs) {
             return Ok(slope);
         }
     }
     Err("the Newton matrix is not positive definite even with every element's Hessian projected".into())
 }
 
-/// E at `x` (J), with the forces and energies there into `out`; the crease angles are tracked
-/// from the start of the step (`state`) into `theta`/`dir`.
+/// The elements at `x` with the neutral angles `neutral` into `out`, the crease angles tracked
+/// from the start of the step (`state`) into `theta`/`dir`; returns U there, J.
+fn evaluate(
+    model: &Model,
+    state: &State,
+    (x, neutral): (&[Vector3<f64>], &[f64]),
+    (theta, dir): (&mut [f64], &mut [[f64; 2]]),
+    out: &mut Forces,
+    parallel: bool,
+) -> f64 {
+    theta.copy_from_slice(&state.crease_theta);
+    dir.copy_from_slice(&state.crease_dir);
+    forces::evaluate(model, (x, neutral), Tracked { theta, dir }, out, parallel);
+    forces::potential(out)
+}
+
+/// E at `x` (J), with the forces and energies there into `out` (see [`evaluate`]).
 fn incremental_potential(
     model: &Model,
     state: &State,
     (x, x_hat): (&[Vector3<f64>], &[Vector3<f64>]),
     (neutral, theta, dir): (&[f64], &mut [f64], &mut [[f64; 2]]),
     out: &mut Forces,
-    mass_factor: f64,
+    (mass_factor, parallel): (f64, bool),
 ) -> f64 {
-    theta.copy_from_slice(&state.crease_theta);
-    dir.copy_from_slice(&state.crease_dir);
-    let parallel = crate::parallel::worth_it(model.bars() + model.creases());
-    forces::evaluate(model, (x, neutral), Tracked { theta, dir }, out, parallel);
-    let potential: f64 = out.bar_energy.iter().sum::<f64>() + out.crease_energy.iter().sum::<f64>();
+    let potential = evaluate(model, state, (x, neutral), (theta, dir), out, parallel);
     let inertia: f64 = (x.iter().zip(x_hat))
         .zip(&model.particle_mass)
         .map(|((x, xh), m)| m * (x - xh).norm_squared())
@@ -366,20 +381,10 @@ fn gradient(
     out: &mut [f64],
 ) {
     out.fill(0.0);
-    for p in 0..model.particles() {
-        let n = dofs.node[p];
-        if n == NONE {
-            continue;
-        }
-        let (a, b) = (
-            model.particle_slot_start[p] as usize,
-            model.particle_slot_start[p + 1] as usize,
-        );
-        let force = forces::gather(&model.particle_slots[a..b], &f.slot_force);
+    for p in (0..model.particles()).filter(|&p| dofs.node[p] != NONE) {
+        let force = forces::particle_force(model, &f.slot_force, p);
         let g = (x[p] - x_hat[p]) * (mass_factor * model.particle_mass[p]) - force;
-        for k in 0..3 {
-            out[3 * n as usize + k] += g[k];
-        }
+        dofs.add_to_node(p, &g, out);
     }
 }
 
@@ -415,28 +420,25 @@ fn spread(dofs: &Dofs, x: &mut [Vector3<f64>]) {
 /// Ends the step at `x1` (its forces in `trial`, its tracked crease angles in `theta`/`dir`):
 /// books the damping, numerical and ramp work, and moves the state to t + h. `forces` holds
 /// the evaluation at the step's start (the neutral angles of its start), and that at `x1` on
-/// return.
+/// return; `ramp_old` is a buffer for the ramps' previous neutral angles.
 fn accept(
     model: &Model,
     state: &mut State,
     (x1, trial, forces): (&[Vector3<f64>], &Forces, &mut Forces),
     (theta, dir): (&[f64], &[[f64; 2]]),
     h: f64,
-    neutral: &[f64],
+    ramp_old: &mut Vec<f64>,
 ) {
     let mu = model.opt.damping;
-    let potential = |f: &Forces| f.bar_energy.iter().sum::<f64>() + f.crease_energy.iter().sum::<f64>();
-    // U at the step's start with the end's neutral angles: the ramps' work is the change at x₀.
-    let mut actuation = 0.0;
-    for r in &model.crease_ramps {
-        let c = r.crease as usize;
-        let kl = model.crease_stiffness[c] * model.crease_length[c];
-        let th = state.crease_theta[c];
-        let (was, now) = (state.neutral(model)[c], neutral[c]);
-        actuation += 0.5 * kl * ((th - now).powi(2) - (th - was).powi(2));
+    // The ramps move to the step's end at the start configuration (state.crease_theta is still
+    // θ₀): their work is U(x₀) with the end's neutral angles less U(x₀) with the start's.
+    let actuation_before = state.actuation_work;
+    if !model.crease_ramps.is_empty() {
+        state.ramp_neutral(model, state.time + h, ramp_old);
+        state.book_ramp_work(model, ramp_old);
     }
-    let u0 = potential(forces) + actuation;
-    let u1 = potential(trial);
+    let u0 = forces::potential(forces) + (state.actuation_work - actuation_before);
+    let u1 = forces::potential(trial);
     let (mut damping, mut kick, mut work) = (0.0, 0.0, 0.0);
     for p in 0..model.particles() {
         let m = model.particle_mass[p];
@@ -444,24 +446,16 @@ fn accept(
         let v1 = dx / h;
         damping += mu * h * m * v1.norm_squared();
         kick += 0.5 * m * (v1 - state.velocity[p]).norm_squared();
-        let (a, b) = (
-            model.particle_slot_start[p] as usize,
-            model.particle_slot_start[p + 1] as usize,
-        );
-        work -= dx.dot(&forces::gather(&model.particle_slots[a..b], &trial.slot_force));
+        work -= dx.dot(&forces::particle_force(model, &trial.slot_force, p));
         state.velocity[p] = v1;
     }
     state.damping_work += damping;
     state.numerical_dissipation += kick + work - (u1 - u0);
-    state.actuation_work += actuation;
     state.damping_power = damping / h;
     std::mem::swap(&mut state.prev_position, &mut state.position);
     state.position.copy_from_slice(x1);
     state.crease_theta.copy_from_slice(theta);
     state.crease_dir.copy_from_slice(dir);
-    if !state.crease_neutral.is_empty() {
-        state.crease_neutral.copy_from_slice(neutral);
-    }
     forces.clone_from(trial);
     state.prev_dt = h;
     state.step += 1;

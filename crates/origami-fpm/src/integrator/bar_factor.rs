@@ -9,17 +9,14 @@
 //! pattern. Every loop runs in a fixed order: results do not depend on threads.
 
 use super::envelope::Envelope;
+use super::sparse_cholesky::{csc_view, SparseCholesky};
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
-};
 use faer::sparse::linalg::lu::simplicial::{
     factorize_simplicial_numeric_lu, factorize_simplicial_numeric_lu_scratch, SimplicialLu,
 };
 use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+use faer::{Conj, MatMut, Par};
 use std::sync::Arc;
 
 /// A bar–bar matrix in a fixed CSC pattern: bar i couples with bar j where they share a
@@ -90,8 +87,7 @@ impl Pattern {
 
     /// The pattern's CSC view (checked by faer).
     fn symbolic(&self) -> SymbolicSparseColMatRef<'_, u32> {
-        let n = self.len();
-        SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx)
+        csc_view(&self.col_ptr, &self.row_idx)
     }
 }
 
@@ -211,34 +207,18 @@ impl BarLu {
 pub(crate) struct BarLlt {
     /// The matrix's upper triangle.
     matrix: Pattern,
-    /// The symbolic factorisation of the pattern (AMD order, elimination tree).
-    symbolic: Arc<SymbolicCholesky<u32>>,
-    /// (factor entries) the last numeric factor L.
-    factor: Vec<f64>,
-    /// Whether `factor` holds the factor of the last assembled matrix.
-    factored: bool,
+    /// The pattern's Cholesky analysis and last factor; `None` if the analysis ran out of
+    /// memory (solves then return NaN).
+    cholesky: Option<SparseCholesky>,
 }
 
 impl BarLlt {
     /// The upper triangle of the pattern of `adj` (CSR: `adj_start`, `adj`) and its symbolic
-    /// factorisation (which fails only when memory runs out; solves then return NaN).
+    /// factorisation.
     pub(crate) fn new(adj_start: &[u32], adj: &[u32]) -> BarLlt {
         let matrix = Pattern::new(adj_start, adj, true);
-        let params = CholeskySymbolicParams::default();
-        let symbolic = factorize_symbolic_cholesky(matrix.symbolic(), Side::Upper, SymmetricOrdering::Amd, params);
-        // On failure, the analysis of an empty matrix: its size differs, so nothing factors.
-        let symbolic = symbolic.unwrap_or_else(|_| {
-            let empty = SymbolicSparseColMatRef::new_checked(0, 0, &[0u32], None, &[]);
-            factorize_symbolic_cholesky(empty, Side::Upper, SymmetricOrdering::Identity, params)
-                .expect("the analysis of an empty matrix allocates nothing")
-        });
-        let factor = vec![0.0; symbolic.len_val()];
-        BarLlt {
-            matrix,
-            symbolic: Arc::new(symbolic),
-            factor,
-            factored: false,
-        }
+        let cholesky = SparseCholesky::analyse(&matrix.col_ptr, &matrix.row_idx).ok();
+        BarLlt { matrix, cholesky }
     }
 
     /// Zeroes the matrix before [`BarLlt::add`] calls.
@@ -258,49 +238,18 @@ impl BarLlt {
     /// a nearly singular matrix) is replaced by that value, so the factor stays usable.
     pub(crate) fn factor(&mut self) {
         self.matrix.unit_empty_rows();
-        if self.symbolic.nrows() != self.matrix.len() {
-            return;
-        }
-        let largest = self
-            .matrix
-            .diagonal
-            .iter()
-            .map(|&d| self.matrix.values[d as usize])
-            .fold(0.0, f64::max);
-        let floor = 1e-12 * largest;
-        let regularization = LltRegularization {
-            dynamic_regularization_delta: floor,
-            dynamic_regularization_epsilon: floor,
-        };
-        let a = SparseColMatRef::new(self.matrix.symbolic(), &self.matrix.values);
-        let scratch = self
-            .symbolic
-            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
-        self.factored = self
-            .symbolic
-            .factorize_numeric_llt(
-                &mut self.factor,
-                a,
-                Side::Upper,
-                regularization,
-                Par::Seq,
-                MemStack::new(&mut MemBuffer::new(scratch)),
-                Default::default(),
-            )
-            .is_ok();
+        let Some(cholesky) = self.cholesky.as_mut() else { return };
+        let m = &self.matrix;
+        let largest = m.diagonal.iter().map(|&d| m.values[d as usize]).fold(0.0, f64::max);
+        cholesky.factor((&m.col_ptr, &m.row_idx), &m.values, 1e-12 * largest);
     }
 
     /// Solves A·x = b with the last factor, in place.
     pub(crate) fn solve(&self, b: &mut [f64]) {
-        if !self.factored {
-            b.fill(f64::NAN);
-            return;
+        match &self.cholesky {
+            Some(c) if c.factored() => c.solve(b),
+            _ => b.fill(f64::NAN),
         }
-        let llt = LltRef::new(&self.symbolic, &self.factor);
-        let n = b.len();
-        let mut buffer = MemBuffer::new(llt.solve_in_place_scratch::<f64>(1, Par::Seq));
-        let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
-        llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut buffer));
     }
 }
 
@@ -345,7 +294,7 @@ impl BarFactor {
         match self {
             BarFactor::Envelope(e) => 2 * e.envelope_size() + e.len(),
             BarFactor::Lu(f) => f.factor_size(),
-            BarFactor::Llt(f) => 2 * f.factor.len(),
+            BarFactor::Llt(f) => 2 * f.cholesky.as_ref().map_or(0, SparseCholesky::entries),
         }
     }
 

@@ -225,11 +225,7 @@ fn predict_chunk(i: &PredictInputs, first: usize, next: &mut [Vector3<f64>], vel
     let mut p_sum = 0.0;
     for (o, (xn, v)) in next.iter_mut().zip(vel.iter_mut()).enumerate() {
         let p = first + o;
-        let (a, b) = (
-            model.particle_slot_start[p] as usize,
-            model.particle_slot_start[p + 1] as usize,
-        );
-        let f = forces::gather(&model.particle_slots[a..b], i.slot_force);
+        let f = forces::particle_force(model, i.slot_force, p);
         let m = model.particle_mass[p];
         *xn = f * (c1 / m) + i.x[p] * c2 - i.x_prev[p] * c3;
         if i.final_prediction {

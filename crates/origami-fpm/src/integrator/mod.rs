@@ -10,6 +10,7 @@ mod constraints;
 pub mod critical_dt;
 mod envelope;
 mod rigid_bars;
+mod sparse_cholesky;
 pub(crate) mod sparse_system;
 mod workspace;
 

@@ -1,22 +1,15 @@
 //! The implicit solver's linear system: the Newton matrix of the incremental potential on the
 //! free degrees of freedom, in a sparsity pattern fixed by the elements, and its sparse
-//! Cholesky factor (`faer`), whose symbolic analysis (fill-reducing ordering, elimination
-//! tree, column counts) is done once per pattern and reused by every factorisation.
+//! Cholesky factor ([`super::sparse_cholesky`]: analysed once per pattern, reused by every
+//! factorisation).
 
 // Per-particle loops index several per-particle arrays by the particle id.
 #![allow(clippy::needless_range_loop)]
 
+use super::sparse_cholesky::SparseCholesky;
 use crate::forces::hessian::{bar_stiffness, dihedral_hessian, Matrix12};
 use crate::model::{Groups, Model};
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
-};
-use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
 use nalgebra::Vector3;
-use std::sync::Arc;
 
 /// No degree of freedom: a held particle, or a skipped matrix entry.
 pub(crate) const NONE: u32 = u32::MAX;
@@ -56,6 +49,33 @@ impl Dofs {
     pub(crate) fn nodes(&self) -> usize {
         self.particle.len()
     }
+
+    /// Node `n`'s three entries of `u` (3·nodes).
+    pub(crate) fn node_vector(u: &[f64], n: usize) -> Vector3<f64> {
+        Vector3::new(u[3 * n], u[3 * n + 1], u[3 * n + 2])
+    }
+
+    /// Adds particle `p`'s vector `v` to its node's entries of `out` (3·nodes): a tie group's
+    /// vectors sum; a held particle's is dropped.
+    pub(crate) fn add_to_node(&self, p: usize, v: &Vector3<f64>, out: &mut [f64]) {
+        let n = self.node[p];
+        if n != NONE {
+            for k in 0..3 {
+                out[3 * n as usize + k] += v[k];
+            }
+        }
+    }
+
+    /// The node values `u` (3·nodes) on the particles: a tie group's to each member, 0 for
+    /// held particles.
+    pub(crate) fn on_particles(&self, u: &[f64]) -> Vec<Vector3<f64>> {
+        (self.node.iter())
+            .map(|&n| match n {
+                NONE => Vector3::zeros(),
+                n => Dofs::node_vector(u, n as usize),
+            })
+            .collect()
+    }
 }
 
 /// The matrix, its pattern and its factor.
@@ -76,12 +96,8 @@ pub(crate) struct SparseSystem {
     bar_entry: Vec<u32>,
     /// (creases × 144) the same for each crease's 12×12 block over (i, j, k, l).
     crease_entry: Vec<u32>,
-    /// The symbolic factorisation of the pattern (shared by clones of the workspace).
-    symbolic: Arc<SymbolicCholesky<u32>>,
-    /// (factor entries) the last numeric factor L.
-    factor: Vec<f64>,
-    /// Whether `factor` holds the factor of the last assembled matrix.
-    factored: bool,
+    /// The pattern's Cholesky analysis and the last factor.
+    cholesky: SparseCholesky,
 }
 
 /// Whether the element Hessians are made positive semi-definite before assembly.
@@ -133,20 +149,9 @@ impl SparseSystem {
         let bar_entry = model.bar_nodes.iter().flat_map(|b| entries(b)).collect();
         let crease_entry = model.crease_nodes.iter().flat_map(|c| entries(c)).collect();
         let values = vec![0.0; row_idx.len()];
-        // faer picks supernodal or simplicial by the flop ratio: supernodal on these patterns
-        // (an 8-loop run to rest takes a third of the time the simplicial factor needs).
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::AUTO,
-            ..Default::default()
-        };
-        let symbolic = factorize_symbolic_cholesky(
-            pattern_view(&col_ptr, &row_idx),
-            Side::Upper,
-            SymmetricOrdering::Amd,
-            params,
-        )
-        .map_err(|e| format!("the sparse analysis of the Newton matrix ({n} unknowns) failed: {e:?}"))?;
-        let factor = vec![0.0; symbolic.len_val()];
+        // faer's supernodal factor on these patterns (an 8-loop run to rest takes a third of
+        // the time the simplicial one needs).
+        let cholesky = SparseCholesky::analyse(&col_ptr, &row_idx)?;
         Ok(SparseSystem {
             dofs,
             col_ptr,
@@ -155,9 +160,7 @@ impl SparseSystem {
             diagonal,
             bar_entry,
             crease_entry,
-            symbolic: Arc::new(symbolic),
-            factor,
-            factored: false,
+            cholesky,
         })
     }
 
@@ -271,45 +274,18 @@ impl SparseSystem {
 
     /// Factors the assembled matrix; false if it is not positive definite.
     pub(crate) fn factor(&mut self) -> bool {
-        let pattern = pattern_view(&self.col_ptr, &self.row_idx);
-        let matrix = SparseColMatRef::new(pattern, &self.values);
-        let scratch = self
-            .symbolic
-            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
-        let result = self.symbolic.factorize_numeric_llt(
-            &mut self.factor,
-            matrix,
-            Side::Upper,
-            Default::default(),
-            Par::Seq,
-            MemStack::new(&mut MemBuffer::new(scratch)),
-            Default::default(),
-        );
-        self.factored = result.is_ok();
-        self.factored
+        self.cholesky.factor((&self.col_ptr, &self.row_idx), &self.values, 0.0)
     }
 
     /// Whether a factor is at hand (the last assembly was positive definite).
     pub(crate) fn factored(&self) -> bool {
-        self.factored
+        self.cholesky.factored()
     }
 
     /// Solves the last factored matrix against `rhs` (3·nodes), in place.
     pub(crate) fn solve(&self, rhs: &mut [f64]) {
-        debug_assert!(self.factored);
-        let llt = LltRef::new(&self.symbolic, &self.factor);
-        let n = rhs.len();
-        let scratch = llt.solve_in_place_scratch::<f64>(1, Par::Seq);
-        let mut buffer = MemBuffer::new(scratch);
-        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
-        llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut buffer));
+        self.cholesky.solve(rhs);
     }
-}
-
-/// The pattern's CSC view (checked by faer).
-fn pattern_view<'a>(col_ptr: &'a [u32], row_idx: &'a [u32]) -> SymbolicSparseColMatRef<'a, u32> {
-    let n = col_ptr.len() - 1;
-    SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx)
 }
 
 /// Calls `f((local row, local column), row, column)` for every entry of an element's block

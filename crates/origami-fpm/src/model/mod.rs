@@ -157,6 +157,10 @@ impl Model {
     pub fn slots(&self) -> usize {
         2 * self.bars() + 4 * self.creases()
     }
+    /// The shortest bar's rest length, m: the length scale of tolerances and contact.
+    pub fn shortest_bar(&self) -> f64 {
+        self.bar_rest_length.iter().copied().fold(f64::INFINITY, f64::min)
+    }
     /// Bar strain energy at the start positions, Σ ½·(EA/ℓ0)·(ℓ − ℓ0)², J.
     pub fn initial_strain_energy(&self) -> f64 {
         self.bar_nodes

@@ -119,7 +119,10 @@ fn run_in_pool(model: &Model, state: &mut State, observer: &mut dyn Observer, th
             if sample.time - since >= opt.rest_window {
                 let check = crate::analysis::stiffness::stability(model, state).ok();
                 match check {
-                    Some(s) if !s.stable && opt.settle == Settle::Stable && perturbations < MAX_PERTURBATIONS => {
+                    // (Not at t_end: the run ends there, at rest or not.)
+                    Some(s)
+                        if !s.stable && opt.settle == Settle::Stable && perturbations < MAX_PERTURBATIONS && !last =>
+                    {
                         push_along(model, state, &s.mode);
                         perturbations += 1;
                         pushed = true;
@@ -179,8 +182,7 @@ fn push_along(model: &Model, state: &mut State, mode: &[nalgebra::Vector3<f64>])
     if largest == 0.0 {
         return;
     }
-    let shortest = model.bar_rest_length.iter().copied().fold(f64::INFINITY, f64::min);
-    let scale = PUSH * shortest / largest;
+    let scale = PUSH * model.shortest_bar() / largest;
     for (p, m) in mode.iter().enumerate() {
         state.position[p] += m * scale;
         state.prev_position[p] += m * scale;
