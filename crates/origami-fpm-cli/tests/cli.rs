@@ -563,6 +563,17 @@ fn counts_of_one_are_singular() {
     );
 }
 
+/// The `wrote …` lines of a run that succeeded (the test fails with its stderr otherwise).
+fn wrote_lines(out: &Output) -> Vec<String> {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    stdout
+        .lines()
+        .filter(|l| l.starts_with("wrote "))
+        .map(str::to_string)
+        .collect()
+}
+
 /// A folder `name` with `scenes/s.toml` (a short simple fold whose `[output] mcap` is `s.mcap`,
 /// next to it; no old log there) and an empty `work/`: (scenes, work, scene file).
 fn scene_logging_next_to_itself(name: &str) -> (PathBuf, PathBuf, PathBuf) {
@@ -600,9 +611,7 @@ fn a_run_names_every_file_it_wrote() {
         .arg(&scene)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let wrote: Vec<&str> = stdout.lines().filter(|l| l.starts_with("wrote ")).collect();
+    let wrote = wrote_lines(&out);
     let mcap = scenes.join("s.mcap");
     assert_eq!(
         wrote,
@@ -633,10 +642,8 @@ fn the_mcap_flag_replaces_the_scenes_log() {
         .arg(&scene)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let wrote: Vec<&str> = stdout.lines().filter(|l| l.starts_with("wrote ")).collect();
-    assert_eq!(wrote, ["wrote run.mcap"]);
+    let wrote = wrote_lines(&out);
+    assert_eq!(wrote, ["wrote run.mcap".to_string()]);
     assert!(std::fs::read(work.join("run.mcap")).unwrap().starts_with(b"\x89MCAP"));
     assert!(!scenes.join("s.mcap").exists());
 }
