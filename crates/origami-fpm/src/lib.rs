@@ -9,7 +9,7 @@
 //! Modules are layered: each imports only the modules listed before it (`tests/layers.rs`
 //! checks this): [`error`], `parallel`, [`geometry`], [`pattern`], [`model`], [`scene`],
 //! [`state`], [`forces`], [`contact`], [`integrator`], [`compile`](mod@compile),
-//! [`analysis`], [`run`](mod@run), [`io`], [`session`].
+//! [`analysis`], [`run`](mod@run), [`io`], [`session`], [`design`].
 //!
 //! Angles: the scene and the summaries use the paper's unsigned dihedral in degrees
 //! (0 = pressed together, 180 = flat); the model and state hold the internal θ in radians,
@@ -46,6 +46,8 @@ pub mod run;
 pub mod io;
 
 pub mod session;
+
+pub mod design;
 
 pub use compile::compile;
 pub use error::{Error, Instability, Result};
