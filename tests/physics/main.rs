@@ -38,3 +38,6 @@ mod scene_validation;
 mod curvature;
 mod d3_symmetry;
 mod paper_fig5;
+
+// Inverse design: target surfaces and the rigid alignment.
+mod design_targets;
