@@ -73,7 +73,7 @@ fn lowest_eigenvalue_matches_the_energys_second_difference_along_its_mode() {
         "{second} vs {}",
         s.min_eigenvalue
     );
-    // The factor is shifted: no rest response to solve for.
+    // H is not definite: no Cholesky factor.
     let k = TangentStiffness::at(&model, &state).unwrap();
     assert!(!k.definite());
 }

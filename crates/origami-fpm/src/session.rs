@@ -8,7 +8,7 @@ use crate::analysis::energy::EnergySample;
 use crate::error::{Error, Result};
 use crate::io::mcap_log::McapLog;
 use crate::io::summary::{self, Summary};
-use crate::io::{fold, mesh, write_atomic};
+use crate::io::{check_writable, fold, mesh, write_atomic};
 use crate::model::Model;
 use crate::run::{run, Flow, FrameClock, Observer, RunReport};
 use crate::scene::Scene;
@@ -44,37 +44,7 @@ impl Outputs {
     /// exists and takes a new file (a probe file is created and removed), so a typo in a path
     /// does not lose a long run.
     pub fn check(&self) -> Result<()> {
-        for path in self.paths() {
-            if path.is_dir() {
-                return Err(Error::Io {
-                    path: path.clone(),
-                    source: std::io::Error::other("is a folder: give a file name"),
-                });
-            }
-            let name = path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let dir = match path.parent() {
-                Some(d) if !d.as_os_str().is_empty() => d,
-                _ => std::path::Path::new("."),
-            };
-            let probe = dir.join(format!(".{name}.probe{}", std::process::id()));
-            let made = std::fs::OpenOptions::new().write(true).create_new(true).open(&probe);
-            match made {
-                Ok(_) => {
-                    let _ = std::fs::remove_file(&probe);
-                }
-                Err(e) => {
-                    let reason = format!("cannot be written, folder `{}`: {e}", dir.display());
-                    return Err(Error::Io {
-                        path: path.clone(),
-                        source: std::io::Error::new(e.kind(), reason),
-                    });
-                }
-            }
-        }
-        Ok(())
+        self.paths().try_for_each(|p| check_writable(p))
     }
 }
 

@@ -11,6 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::{dihedral, unwrap_near};
+use crate::integrator::sparse_lu::SparseLu;
 use crate::integrator::sparse_system::{Definite, Dofs, SparseSystem};
 use crate::model::Model;
 use crate::state::State;
@@ -26,7 +27,8 @@ const PIN: f64 = 1e12;
 /// entry (rounding of the eigenvalue is about 1e-16 of it).
 const STABLE_BELOW: f64 = 1e-12;
 
-/// H at one state, factored (shifted by σ ≥ 0 where H itself is not positive semi-definite).
+/// H at one state, factored: by Cholesky where it is definite (shifted by σ > 0 once
+/// [`TangentStiffness::stability`] has looked for the lowest eigenvalue of one that is not).
 #[derive(Clone, Debug)]
 pub struct TangentStiffness {
     system: SparseSystem,
@@ -37,10 +39,13 @@ pub struct TangentStiffness {
     /// (6, unknowns) orthonormal basis of the rigid-body motions of the free nodes; empty with
     /// supports.
     rigid: Vec<Vec<f64>>,
-    /// The diagonal shift of the factor, N/m: 0 when the pinned H is positive definite.
+    /// The diagonal shift of the factor, N/m: 0 when the pinned H is positive definite, NaN
+    /// while no factor exists.
     shift: f64,
     /// H's largest diagonal entry, N/m.
     scale: f64,
+    /// The LU factor of the pinned H where it is not definite (the pattern analysed once).
+    saddle: Option<SparseLu>,
 }
 
 /// The lowest eigenvalue of a state's tangent stiffness and its mode.
@@ -56,13 +61,31 @@ pub struct Stability {
 
 impl TangentStiffness {
     /// H of `model` at `state`'s positions, with the neutral angles, ties and supports in force
-    /// at its time.
+    /// at its time, factored by Cholesky if it is definite.
     pub fn at(model: &Model, state: &State) -> Result<TangentStiffness> {
         if !model.elastic_bars() {
             return Err(Error::Stiffness(
                 "rigid bars have no stiffness: use solver.bars = \"elastic\"".into(),
             ));
         }
+        let dofs = Dofs::of(model, state.time);
+        let system = SparseSystem::new(model, dofs).map_err(Error::Stiffness)?;
+        let mut k = TangentStiffness {
+            system,
+            values: Vec::new(),
+            pinned: Vec::new(),
+            rigid: Vec::new(),
+            shift: 0.0,
+            scale: 0.0,
+            saddle: None,
+        };
+        k.update(model, state)?;
+        Ok(k)
+    }
+
+    /// H at another state of the same model with the same ties and supports (a Newton
+    /// iteration's next iterate): the pattern, its ordering and analyses are reused.
+    pub fn update(&mut self, model: &Model, state: &State) -> Result<()> {
         let x = &state.position;
         let theta: Vec<f64> = (model.crease_nodes.iter().zip(&state.crease_theta))
             .map(|(n, &was)| {
@@ -70,33 +93,54 @@ impl TangentStiffness {
                 unwrap_near(dihedral(&p[0], &p[1], &p[2], &p[3]), was)
             })
             .collect();
-        let dofs = Dofs::of(model, state.time);
-        let mut system = SparseSystem::new(model, dofs).map_err(Error::Stiffness)?;
+        let system = &mut self.system;
         system.assemble(model, (x, &theta, state.neutral(model)), 0.0, Definite::Exact);
-        let values = system.values().to_vec();
-        let scale = system.diagonal_max();
-        let (pinned, rigid) = if model.constraints.as_ref().is_some_and(|c| !c.fixed.is_empty()) {
+        self.values = system.values().to_vec();
+        self.scale = system.diagonal_max();
+        (self.pinned, self.rigid) = if model.constraints.as_ref().is_some_and(|c| !c.fixed.is_empty()) {
             (Vec::new(), Vec::new())
         } else {
             (pin_rigid_modes(&system.dofs, x)?, rigid_basis(&system.dofs, x))
         };
-        let mut k = TangentStiffness {
-            system,
-            values,
-            pinned,
-            rigid,
-            shift: 0.0,
-            scale,
-        };
-        // The smallest shift, in decades from 1e-12 of the scale, that makes the factor exist.
-        let mut shift = 0.0;
+        self.shift = 0.0;
+        self.system
+            .set_shifted(&self.values, 0.0, (&self.pinned, PIN * self.scale));
+        if self.system.factor() {
+            return Ok(());
+        }
+        // Not a minimum: solves use an LU factor of the pinned H, stability() looks for a shift.
+        self.shift = f64::NAN;
+        let (col_ptr, row_idx) = self.system.pattern();
+        if self.saddle.is_none() {
+            self.saddle = Some(SparseLu::analyse(col_ptr, row_idx).map_err(Error::Stiffness)?);
+        }
+        let mut pinned_values = self.values.clone();
+        for &u in &self.pinned {
+            // The diagonal is the last stored entry of its column (rows ascend).
+            pinned_values[col_ptr[u as usize + 1] as usize - 1] += PIN * self.scale;
+        }
+        if let Some(lu) = self.saddle.as_mut() {
+            // A singular H leaves no factor; solve() then says so.
+            let _ = lu.factor(&pinned_values);
+        }
+        Ok(())
+    }
+
+    /// Factors H + σ·I with the smallest σ, in decades from 1e-12 of the scale, that makes the
+    /// factor exist (nothing to do if H itself factored).
+    fn shift_to_definite(&mut self) -> Result<()> {
+        if !self.shift.is_nan() {
+            return Ok(());
+        }
+        let mut shift = 1e-12 * self.scale;
         for _ in 0..30 {
-            k.system.set_shifted(&k.values, shift, (&k.pinned, PIN * scale));
-            if k.system.factor() {
-                k.shift = shift;
-                return Ok(k);
+            self.system
+                .set_shifted(&self.values, shift, (&self.pinned, PIN * self.scale));
+            if self.system.factor() {
+                self.shift = shift;
+                return Ok(());
             }
-            shift = if shift == 0.0 { 1e-12 * scale } else { 10.0 * shift };
+            shift *= 10.0;
         }
         Err(Error::Stiffness(
             "no shift up to 1e18 of the largest stiffness makes it definite".into(),
@@ -104,23 +148,18 @@ impl TangentStiffness {
     }
 
     /// Whether H (pinned against the rigid-body modes) is positive definite: the state is a
-    /// strict minimum, and [`TangentStiffness::solve`] applies.
+    /// strict minimum.
     pub fn definite(&self) -> bool {
         self.shift == 0.0
     }
 
     /// Solves H·u = f for a load `f` (particles, N; held particles' entries are ignored, a tie
     /// group's summed), with the pinned coordinates held: `u` (particles, m) is the response up
-    /// to a rigid-body motion, which shape comparisons remove by alignment. Only at a strict
-    /// minimum (an error names the state otherwise).
+    /// to a rigid-body motion, which shape comparisons remove by alignment. At a strict minimum
+    /// by the Cholesky factor; at a saddle (H regular but not definite: a symmetric rest state
+    /// that is not a minimum) by a sparse LU factor of H, which gives the stationary point's
+    /// response; an error says when H is singular (a zero-stiffness mechanism).
     pub fn solve(&self, f: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>> {
-        if !self.definite() {
-            return Err(Error::Stiffness(
-                "the state is not a minimum of the energy (its stiffness has a negative eigenvalue): \
-                 it has no rest response to solve for"
-                    .into(),
-            ));
-        }
         let dofs = &self.system.dofs;
         let mut rhs = vec![0.0; 3 * dofs.nodes()];
         for (p, fp) in f.iter().enumerate() {
@@ -129,7 +168,11 @@ impl TangentStiffness {
         for &u in &self.pinned {
             rhs[u as usize] = 0.0;
         }
-        self.system.solve(&mut rhs);
+        if self.definite() {
+            self.system.solve(&mut rhs);
+        } else if !self.saddle.as_ref().is_some_and(|lu| lu.solve(&mut rhs)) {
+            return Err(singular());
+        }
         Ok(dofs.on_particles(&rhs))
     }
 
@@ -138,7 +181,8 @@ impl TangentStiffness {
     /// H·dx*/dθN_c = k_c·ℓ_c·∇θ_c and dJ/dθN_c = k_c·ℓ_c·∇θ_c·λ with H·λ = ∂J/∂x.
     /// `dj_dx` (particles) is ∂J/∂x at `state`; J must not change under rigid motions (measure
     /// shapes after alignment, or by distances), which makes the pinned coordinates irrelevant:
-    /// ∇θ is orthogonal to the rigid-body modes. Only at a strict minimum.
+    /// ∇θ is orthogonal to the rigid-body modes. At a minimum or a regular saddle
+    /// ([`TangentStiffness::solve`]).
     pub fn neutral_angle_sensitivity(&self, model: &Model, state: &State, dj_dx: &[Vector3<f64>]) -> Result<Vec<f64>> {
         let lambda = self.solve(dj_dx)?;
         let x = &state.position;
@@ -158,7 +202,8 @@ impl TangentStiffness {
     /// the Ritz vector v (an upper bound on H's lowest eigenvalue there, so a negative one
     /// proves a saddle). Where the factor had to be shifted, the shift is moved next to that
     /// estimate and the iteration repeated, which converges on the eigenvalue.
-    pub fn stability(&mut self) -> Stability {
+    pub fn stability(&mut self) -> Result<Stability> {
+        self.shift_to_definite()?;
         let (mut mode, mut rho) = self.lanczos();
         for _ in 0..REFINEMENTS {
             if self.definite() {
@@ -186,11 +231,11 @@ impl TangentStiffness {
                 (mode, rho) = (m, r);
             }
         }
-        Stability {
+        Ok(Stability {
             min_eigenvalue: rho,
             stable: self.definite() && rho >= -STABLE_BELOW * self.scale,
             mode: self.system.dofs.on_particles(&mode),
-        }
+        })
     }
 
     /// One Lanczos run on the current factor: the Ritz vector of the largest eigenvalue of its
@@ -258,10 +303,18 @@ impl TangentStiffness {
     }
 }
 
+/// The error of a solve with a singular H.
+fn singular() -> Error {
+    Error::Stiffness(
+        "the stiffness is singular at this state: it has a zero-stiffness motion besides the rigid-body \
+         ones, so its response to a load is not defined"
+            .into(),
+    )
+}
+
 /// The tangent stiffness of `state` and its lowest mode.
 pub fn stability(model: &Model, state: &State) -> Result<Stability> {
-    let mut k = TangentStiffness::at(model, state)?;
-    Ok(k.stability())
+    TangentStiffness::at(model, state)?.stability()
 }
 
 /// Six unknowns that fix the rigid-body modes: all of a node a, two of a node b far from it,

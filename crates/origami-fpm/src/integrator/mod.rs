@@ -11,6 +11,7 @@ pub mod critical_dt;
 mod envelope;
 mod rigid_bars;
 mod sparse_cholesky;
+pub(crate) mod sparse_lu;
 pub(crate) mod sparse_system;
 mod workspace;
 

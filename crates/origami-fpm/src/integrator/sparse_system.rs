@@ -260,6 +260,11 @@ impl SparseSystem {
         &self.values
     }
 
+    /// The upper triangle's CSC pattern: (3·nodes + 1) column starts and (entries) rows.
+    pub(crate) fn pattern(&self) -> (&[u32], &[u32]) {
+        (&self.col_ptr, &self.row_idx)
+    }
+
     /// Sets the matrix to `values` (a copy of [`SparseSystem::values`]) plus `shift` on every
     /// diagonal entry and `pin` on the diagonal entries of the unknowns `pinned`.
     pub(crate) fn set_shifted(&mut self, values: &[f64], shift: f64, (pinned, pin): (&[u32], f64)) {
