@@ -237,8 +237,8 @@ fn saddle_distance_is_the_exact_closest_point() {
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
         let (x, y) = (rng.gen_range(-0.15..0.15), rng.gen_range(-0.15..0.15));
-        let p = Vector3::new(x, y, 0.5 * (k1 * x * x + k2 * y * y));
-        let n = Vector3::new(-k1 * x, -k2 * y, 1.0).normalize();
+        let p = Vector3::new(x, y, -0.5 * (k1 * x * x + k2 * y * y));
+        let n = Vector3::new(k1 * x, k2 * y, 1.0).normalize();
         let delta = rng.gen_range(-0.05..0.05);
         let q = p + n * delta;
         let (d, g) = t.distance(&q);
@@ -521,32 +521,32 @@ fn target_tables_name_their_bad_fields() {
         (
             "kind = \"sphere\"\nradius = 0.0",
             "target.radius",
-            "scene field `target.radius` = 0: must be non-zero and finite (m; > 0 bulges towards +z, < 0 away from it)",
+            "design field `target.radius` = 0: must be non-zero and finite (m; > 0 bulges towards +z, < 0 away from it)",
         ),
         (
             "kind = \"cylinder\"\nradius = 0.1\naxis_deg = nan",
             "target.axis_deg",
-            "scene field `target.axis_deg` = NaN: must be a finite angle (degrees from +x in the xy plane)",
+            "design field `target.axis_deg` = NaN: must be a finite angle (degrees from +x in the xy plane)",
         ),
         (
             "kind = \"saddle\"\nk1 = inf\nk2 = 1.0",
             "target.k1",
-            "scene field `target.k1` = inf: must be a finite curvature (1/m)",
+            "design field `target.k1` = inf: must be a finite curvature (1/m)",
         ),
         (
             "kind = \"height_field\"\nx = [0.0, 1.0]\ny = [0.0, 1.0]",
             "target.file",
-            "scene field `target.file` = none: a height field takes either `file` (a CSV grid) or all three of `x`, `y` and `z`",
+            "design field `target.file` = none: a height field takes either `file` (a CSV grid) or all three of `x`, `y` and `z`",
         ),
         (
             "kind = \"height_field\"\nx = [0.0, 1.0]\ny = [0.0, 0.0]\nz = [[0.0, 0.0], [0.0, 0.0]]",
             "target.y[1]",
-            "scene field `target.y[1]` = 0: grid values must be strictly ascending (the one before is 0)",
+            "design field `target.y[1]` = 0: grid values must be strictly ascending (the one before is 0)",
         ),
         (
             "kind = \"height_field\"\nx = [0.0, 1.0]\ny = [0.0, 1.0]\nz = [[0.0, 0.0], [0.0]]",
             "target.z[1]",
-            "scene field `target.z[1]` = 1 values: needs one height per x value (2)",
+            "design field `target.z[1]` = 1 values: needs one height per x value (2)",
         ),
     ] {
         let e = load(text).unwrap().unwrap_err();

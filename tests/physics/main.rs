@@ -34,6 +34,9 @@ mod locks_and_groups;
 mod memory_estimate;
 mod scene_validation;
 
+// Inverse design: adjoint gradients and planted targets.
+mod design;
+
 // The paper's results: shapes, symmetry, curvature, Fig. 5.
 mod curvature;
 mod d3_symmetry;

@@ -11,6 +11,7 @@ macro_rules! say {
     }};
 }
 
+mod design;
 mod plot;
 mod progress;
 mod tradeoff;
@@ -93,6 +94,33 @@ enum Command {
         /// No progress lines.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Design the crease program whose unfolding fits a target surface: writes the base
+    /// scene plus one crease group per programmed tuck group, verified by a full unfolding.
+    Design {
+        /// Design file (TOML: `scene`, `[target]`, `[design]`).
+        design: PathBuf,
+        /// Write the designed, runnable scene here.
+        #[arg(long)]
+        out: PathBuf,
+        /// Write the design report as JSON here.
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// No progress lines.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Map what a pattern can reach: the rest shapes' curvature for uniform programs and for
+    /// programs graded linearly by ring, over a range of neutral angles.
+    Reach {
+        /// Base scene file (TOML).
+        scene: PathBuf,
+        /// Neutral angles to combine, degrees, e.g. `--angles 80,100,120,140,160`.
+        #[arg(long, value_delimiter = ',', default_values_t = [80.0, 100.0, 120.0, 140.0, 160.0], value_parser = number, allow_negative_numbers = true)]
+        angles: Vec<f64>,
+        /// Write the map as JSON here.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Generate a crease pattern.
     Pattern {
@@ -182,6 +210,13 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             tradeoff::study(&loops, out.as_deref(), quiet)?;
             Ok(ExitCode::SUCCESS)
         }
+        Command::Design {
+            design: file,
+            out,
+            report,
+            quiet,
+        } => design::run(&file, &out, report.as_deref(), quiet),
+        Command::Reach { scene, angles, out } => design::reach(&scene, &angles, out.as_deref()),
         Command::Pattern {
             kind: PatternCommand::Resch { loops, side, svg, fold },
         } => resch_pattern(loops, side, svg.as_deref(), fold.as_deref()),

@@ -33,7 +33,9 @@ pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
             }
             None => PyOSError::new_err(e.to_string()),
         },
-        Error::ThreadPool(_) | Error::Stiffness(_) => OrigamiError::new_err(e.to_string()),
+        Error::InvalidDesign { .. } => scene_error(py, e.to_string(), e.field()),
+        Error::Interrupted(_) => pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string()),
+        Error::ThreadPool(_) | Error::Stiffness(_) | Error::Design(_) => OrigamiError::new_err(e.to_string()),
     }
 }
 

@@ -42,6 +42,22 @@ pub enum Error {
     /// The tangent stiffness of a state could not be built or used (the message says why).
     #[error("tangent stiffness: {0}")]
     Stiffness(String),
+    /// A design file's value is out of range or inconsistent (the dotted key is named).
+    #[error("design field `{field}` = {value}: {reason}")]
+    InvalidDesign {
+        /// Dotted name of the key, e.g. `target.radius`.
+        field: String,
+        /// The rejected value as written.
+        value: String,
+        /// Why it is rejected and what would be accepted.
+        reason: String,
+    },
+    /// An inverse design could not be carried out (the message says why).
+    #[error("design: {0}")]
+    Design(String),
+    /// A long computation was stopped by the user (Ctrl-C or a progress callback).
+    #[error("{0}")]
+    Interrupted(String),
     /// The solver's thread pool could not be built.
     #[error("solver.threads: could not start a thread pool: {0}")]
     ThreadPool(String),
@@ -72,9 +88,18 @@ impl Error {
     /// The dotted scene field the error names, if it names one.
     pub fn field(&self) -> Option<&str> {
         match self {
-            Error::InvalidField { field, .. } => Some(field),
+            Error::InvalidField { field, .. } | Error::InvalidDesign { field, .. } => Some(field),
             Error::SceneSyntax { field, .. } => field.as_deref(),
             _ => None,
+        }
+    }
+
+    /// An [`Error::InvalidDesign`] from displayable parts.
+    pub fn invalid_design(field: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+        Error::InvalidDesign {
+            field: field.to_string(),
+            value: value.to_string(),
+            reason: reason.into(),
         }
     }
 

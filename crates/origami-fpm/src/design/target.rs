@@ -37,7 +37,9 @@ pub enum TargetSpec {
         /// Direction a of the axis in the xy plane, degrees from +x (the pattern's frame).
         axis_deg: f64,
     },
-    /// The saddle (or elliptic paraboloid) z = ½(k1·x² + k2·y²).
+    /// The saddle (or elliptic paraboloid) z = −½(k1·x² + k2·y²): principal curvatures k1
+    /// along x and k2 along y at the origin, signed as the curvature analysis signs them (both
+    /// positive: a cap bulging towards +z; opposite signs: a saddle).
     Saddle {
         /// Curvature along x at the origin, 1/m.
         k1: f64,
@@ -81,7 +83,7 @@ impl TargetSpec {
             TargetSpec::Cylinder { radius, axis_deg } => {
                 let radius = radius_of(*radius, "target.radius")?;
                 if !axis_deg.is_finite() {
-                    return Err(Error::invalid(
+                    return Err(Error::invalid_design(
                         "target.axis_deg",
                         axis_deg,
                         "must be a finite angle (degrees from +x in the xy plane)",
@@ -97,7 +99,7 @@ impl TargetSpec {
             TargetSpec::Saddle { k1, k2 } => {
                 for (name, k) in [("target.k1", k1), ("target.k2", k2)] {
                     if !k.is_finite() {
-                        return Err(Error::invalid(name, k, "must be a finite curvature (1/m)"));
+                        return Err(Error::invalid_design(name, k, "must be a finite curvature (1/m)"));
                     }
                 }
                 Surface::Saddle { k1: *k1, k2: *k2 }
@@ -123,7 +125,7 @@ impl TargetSpec {
                     }
                     (None, Some(x), Some(y), Some(z)) => HeightField::new(x.clone(), y.clone(), z.clone(), None)?,
                     _ => {
-                        return Err(Error::invalid(
+                        return Err(Error::invalid_design(
                             "target.file",
                             file.as_ref().map_or("none".into(), |f| format!("{:?}", f.display())),
                             "a height field takes either `file` (a CSV grid) or all three of `x`, `y` and `z`",
@@ -158,7 +160,7 @@ fn radius_of(radius: f64, field: &str) -> Result<f64> {
     if radius.is_finite() && radius != 0.0 {
         Ok(radius)
     } else {
-        Err(Error::invalid(
+        Err(Error::invalid_design(
             field,
             radius,
             "must be non-zero and finite (m; > 0 bulges towards +z, < 0 away from it)",
@@ -292,12 +294,12 @@ impl Target {
             Surface::Saddle { k1, k2 } => {
                 let (k1, k2) = (*k1, *k2);
                 graph_project(q, |u, v| Jet {
-                    f: 0.5 * (k1 * u * u + k2 * v * v),
-                    fu: k1 * u,
-                    fv: k2 * v,
-                    fuu: k1,
+                    f: -0.5 * (k1 * u * u + k2 * v * v),
+                    fu: -k1 * u,
+                    fv: -k2 * v,
+                    fuu: -k1,
                     fuv: 0.0,
-                    fvv: k2,
+                    fvv: -k2,
                 })
             }
             Surface::HeightField(h) => graph_project(q, |u, v| h.jet(u, v)),
@@ -421,21 +423,21 @@ impl HeightField {
     fn new(x: Vec<f64>, y: Vec<f64>, rows: Vec<Vec<f64>>, file: Option<PathBuf>) -> Result<HeightField> {
         for (name, axis) in [("target.x", &x), ("target.y", &y)] {
             if axis.len() < 2 {
-                return Err(Error::invalid(
+                return Err(Error::invalid_design(
                     name,
                     format!("{} values", axis.len()),
                     "a height field needs at least two grid values along each axis",
                 ));
             }
             if let Some(k) = axis.iter().position(|v| !v.is_finite()) {
-                return Err(Error::invalid(
+                return Err(Error::invalid_design(
                     &format!("{name}[{k}]"),
                     axis[k],
                     "grid values must be finite (m)",
                 ));
             }
             if let Some(k) = (1..axis.len()).find(|&k| axis[k] <= axis[k - 1]) {
-                return Err(Error::invalid(
+                return Err(Error::invalid_design(
                     &format!("{name}[{k}]"),
                     axis[k],
                     format!(
@@ -447,7 +449,7 @@ impl HeightField {
         }
         let (nx, ny) = (x.len(), y.len());
         if rows.len() != ny {
-            return Err(Error::invalid(
+            return Err(Error::invalid_design(
                 "target.z",
                 format!("{} rows", rows.len()),
                 format!("needs one row per y value ({ny})"),
@@ -455,14 +457,14 @@ impl HeightField {
         }
         for (j, row) in rows.iter().enumerate() {
             if row.len() != nx {
-                return Err(Error::invalid(
+                return Err(Error::invalid_design(
                     &format!("target.z[{j}]"),
                     format!("{} values", row.len()),
                     format!("needs one height per x value ({nx})"),
                 ));
             }
             if let Some(i) = row.iter().position(|v| !v.is_finite()) {
-                return Err(Error::invalid(
+                return Err(Error::invalid_design(
                     &format!("target.z[{j}][{i}]"),
                     row[i],
                     "heights must be finite (m)",
