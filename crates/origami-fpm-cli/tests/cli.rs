@@ -733,3 +733,104 @@ fn tradeoff_writes_a_fresh_folder_with_its_provenance() {
         assert_eq!(md.lines().filter(|l| l.starts_with("| 1 |")).count(), 20);
     }
 }
+
+/// A 3-loop design file in the paper's regime (its scene inline), a dome of radius 0.2 m.
+fn dome_design(extra: &str) -> String {
+    let scene = std::fs::read_to_string(examples().join("resch-3-paper.toml"))
+        .unwrap()
+        .replace("t_end = 60.0", "t_end = 600.0");
+    format!("{scene}\n[target]\nkind = \"sphere\"\nradius = 0.2\n[design]\nmax_iterations = 8\n{extra}")
+}
+
+#[test]
+fn design_writes_a_scene_that_run_reproduces() {
+    let file = tmp("dome.design.toml");
+    std::fs::write(&file, dome_design("")).unwrap();
+    let (scene, report) = (tmp("dome-designed.toml"), tmp("dome-report.json"));
+    let out = bin()
+        .args(["design", file.to_str().unwrap(), "--quiet", "--out"])
+        .arg(&scene)
+        .arg("--report")
+        .arg(&report)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    for key in [
+        "fit",
+        "verification",
+        "curvature",
+        "neutral_angles_deg",
+        "iterations",
+        "wall_time_s",
+        "reachable",
+    ] {
+        assert!(r.get(key).is_some(), "report key {key}");
+    }
+    let verified = r["verification"]["rms_relative"].as_f64().unwrap();
+    let start = r["start"]["rms_relative"].as_f64().unwrap();
+    assert!(
+        verified < start,
+        "the design improves on the uniform start: {verified} vs {start}"
+    );
+    assert_eq!(r["neutral_angles_deg"].as_array().unwrap().len(), 19);
+
+    // The written scene, run on its own, ends where the verification ended: same fit.
+    let state = tmp("dome-final.json");
+    let run = bin()
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--quiet",
+            "--state",
+            state.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&state).unwrap()).unwrap();
+    let x: Vec<nalgebra::Vector3<f64>> = (s["positions"].as_array().unwrap().iter())
+        .map(|p| nalgebra::Vector3::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap()))
+        .collect();
+    let model = origami_fpm::compile(&origami_fpm::Scene::load(&scene).unwrap()).unwrap();
+    let target = origami_fpm::design::target::TargetSpec::Sphere { radius: 0.2 }
+        .load(Path::new("."))
+        .unwrap();
+    let mut objective = origami_fpm::design::objective::Objective::new(&model, target);
+    let rerun = objective.fit(&x, true).rms_relative;
+    assert!(
+        (rerun - verified).abs() <= 1e-9 * verified,
+        "re-run RMS {rerun} against the report's verified {verified}"
+    );
+}
+
+#[test]
+fn a_bad_design_file_names_the_key() {
+    let cases = [
+        ("bounds_deg = [170.0, 30.0]", "design field `design.bounds_deg`"),
+        ("start_deg = 175.0", "design field `design.start_deg`"),
+        ("variables = \"diagonal\"", "unknown variant `diagonal`"),
+        ("iterations = 3", "unknown field `iterations`"),
+    ];
+    for (i, (extra, expected)) in cases.iter().enumerate() {
+        let file = tmp(&format!("bad{i}.design.toml"));
+        std::fs::write(&file, dome_design(extra)).unwrap();
+        let out = bin()
+            .args(["design", file.to_str().unwrap(), "--out"])
+            .arg(tmp("never.toml"))
+            .output()
+            .unwrap();
+        assert!(!out.status.success());
+        let line = stderr_line(&out);
+        assert!(line.contains(expected), "{extra}: {line}");
+    }
+    // A target value: the key is named too.
+    let file = tmp("bad-target.design.toml");
+    std::fs::write(&file, dome_design("").replace("radius = 0.2", "radius = 0.0")).unwrap();
+    let out = bin()
+        .args(["design", file.to_str().unwrap(), "--out"])
+        .arg(tmp("never.toml"))
+        .output()
+        .unwrap();
+    assert!(stderr_line(&out).contains("design field `target.radius` = 0"));
+}

@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Settings {
-    /// Which tucks share an angle: `"tuck"`, `"ring"` or `"symmetric"` (D3 orbits).
+    /// Which tucks share an angle: `"uniform"` (all), `"ring"`, `"symmetric"` (D3 orbits) or
+    /// `"tuck"` (none).
     pub variables: Tying,
     /// Bounds of every programmed angle, the paper's dihedral, degrees.
     pub bounds_deg: [f64; 2],
@@ -128,17 +129,7 @@ impl DesignFile {
 
     /// Parses design text; `path` labels messages and anchors relative paths.
     pub fn parse(text: &str, path: &Path) -> Result<DesignFile> {
-        let raw: Raw = toml::from_str(text).map_err(|e| Error::SceneSyntax {
-            path: path.to_path_buf(),
-            field: None,
-            message: format!(
-                "{}{}",
-                e.span()
-                    .map(|s| format!("line {}: ", text[..s.start].lines().count().max(1)))
-                    .unwrap_or_default(),
-                e.message().replace('\n', " ")
-            ),
-        })?;
+        let raw: Raw = toml::from_str(text).map_err(|e| crate::scene::parse::syntax_error(text, path, &e))?;
         raw.design.validate()?;
         let folder = path.parent().unwrap_or(Path::new("")).to_path_buf();
         let mut inline = toml::Table::new();

@@ -12,6 +12,8 @@ use std::collections::BTreeSet;
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Tying {
+    /// One angle for every tuck (the best uniform program).
+    Uniform,
     /// One angle per tuck.
     Tuck,
     /// One angle per ring (hex distance from the centre tuck).
@@ -26,6 +28,7 @@ impl Tying {
     /// The name a design file uses.
     pub fn name(self) -> &'static str {
         match self {
+            Tying::Uniform => "uniform",
             Tying::Tuck => "tuck",
             Tying::Ring => "ring",
             Tying::Symmetric => "symmetric",
@@ -59,6 +62,7 @@ impl Variables {
             ));
         }
         let group_of: Vec<usize> = match tying {
+            Tying::Uniform => vec![0; tucks],
             Tying::Tuck => (0..tucks).collect(),
             Tying::Ring => model.tuck_ring.iter().map(|&r| r as usize).collect(),
             Tying::Symmetric => orbits(model),

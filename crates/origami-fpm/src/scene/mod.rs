@@ -5,7 +5,7 @@
 //! 180 = flat sheet). Every other value is SI.
 
 mod or_auto;
-mod parse;
+pub(crate) mod parse;
 mod validate;
 
 pub use crate::model::{BarMode, ContactMode, Method, Settle};

@@ -25,23 +25,27 @@ impl Scene {
 
     /// Parses and validates scene text; `path` only labels messages.
     pub fn parse(text: &str, path: &Path) -> Result<Scene> {
-        let scene: Scene = toml::from_str(text).map_err(|e| {
-            let message = in_user_terms(e.message()).replace('\n', " ");
-            let (prefix, field) = match e.span() {
-                Some(span) => match missing(text, span.clone(), &message) {
-                    Some(f) => (format!("line {}: `{f}`: ", line_of(text, span.start)), Some(f)),
-                    None => locate(text, span.start, &message),
-                },
-                None => (String::new(), None),
-            };
-            Error::SceneSyntax {
-                path: path.to_path_buf(),
-                field,
-                message: format!("{prefix}{message}"),
-            }
-        })?;
+        let scene: Scene = toml::from_str(text).map_err(|e| syntax_error(text, path, &e))?;
         scene.validate()?;
         Ok(scene)
+    }
+}
+
+/// The error of TOML text that does not parse into its type (a scene, a design file): the
+/// message in the user's terms with "line N: `table.key`: " before it, and the key.
+pub(crate) fn syntax_error(text: &str, path: &Path, e: &toml::de::Error) -> Error {
+    let message = in_user_terms(e.message()).replace('\n', " ");
+    let (prefix, field) = match e.span() {
+        Some(span) => match missing(text, span.clone(), &message) {
+            Some(f) => (format!("line {}: `{f}`: ", line_of(text, span.start)), Some(f)),
+            None => locate(text, span.start, &message),
+        },
+        None => (String::new(), None),
+    };
+    Error::SceneSyntax {
+        path: path.to_path_buf(),
+        field,
+        message: format!("{prefix}{message}"),
     }
 }
 
