@@ -27,6 +27,28 @@ pub fn bar_stiffness(xp: &Vector3<f64>, xq: &Vector3<f64>, ea: f64, rest: f64, d
     (nn + (Matrix3::identity() - nn) * transverse) * (ea / rest)
 }
 
+/// The bar's stiffness with its tension `tension` (N) given rather than taken from its length:
+/// K = (EA/ℓ0)·n·nᵀ + (tension/ℓ)·(I − n·nᵀ), N/m. With tension = (EA/ℓ0)·(ℓ − ℓ0) it is
+/// [`bar_stiffness`]; `definite` clamps a compressive tension at 0.
+pub fn bar_stiffness_at_tension(
+    xp: &Vector3<f64>,
+    xq: &Vector3<f64>,
+    ea: f64,
+    rest: f64,
+    tension: f64,
+    definite: bool,
+) -> Matrix3<f64> {
+    let d = xq - xp;
+    let len = d.norm();
+    let n = d / len;
+    let nn = n * n.transpose();
+    let mut transverse = tension / len;
+    if definite {
+        transverse = transverse.max(0.0);
+    }
+    nn * (ea / rest) + (Matrix3::identity() - nn) * transverse
+}
+
 /// The cross-product matrix [v]×, with [v]×·w = v × w.
 fn cross_matrix(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)

@@ -4,10 +4,11 @@
 //! M·(v₁ − v₀)/h + μ·M·v₁ = f(x₁) with v₁ = (x₁ − x₀)/h is the stationarity condition of
 //! E(x) = (1 + μh)/(2h²)·(x − x̂)ᵀ·M·(x − x̂) + U(x), x̂ = x₀ + h·v₀/(1 + μh), whose Hessian is
 //! (1 + μh)/h²·M + ∇²U. Newton's direction comes from the sparse Cholesky factor of that matrix
-//! (the element Hessians exact while it stays definite, projected per element otherwise), and
-//! a backtracking line search on E makes every iteration lower E. A step that does not converge
-//! is taken again at a quarter of its length; one that converges in a few iterations lets the
-//! next one grow, up to `dt_max`.
+//! (the element Hessians exact while it stays definite, made definite otherwise), with each
+//! bar's transverse stiffness taken from a tension the iteration carries (the mixed form of
+//! the bar: see [`attempt`]), and a backtracking line search on E makes every iteration lower
+//! E. A step that does not converge is taken again at a quarter of its length; one that
+//! converges with few factorisations lets the next one grow, up to `dt_max`.
 //!
 //! Energy: backward Euler takes out W_num = ½·Δvᵀ·M·Δv + (x₁ − x₀)·∇U(x₁) − (U(x₁) − U(x₀)) per
 //! step besides the damping work μ·h·v₁ᵀ·M·v₁, so the ledger closes to the Newton tolerance.
@@ -21,8 +22,9 @@ use crate::model::Model;
 use crate::state::State;
 use nalgebra::Vector3;
 
-/// A step that converged with at most this many factorisations lets the next one double.
-const EASY_FACTORISATIONS: u64 = 3;
+/// A step that converged with at most this many factorisations lets the next one double (with
+/// 3 the step outgrows the fast early unfolding, and its path drifts from the explicit one).
+const EASY_FACTORISATIONS: u64 = 2;
 /// A step that needed more than this many factorisations halves the next one.
 const HARD_FACTORISATIONS: u64 = 6;
 /// Most halvings of the line search before the Newton iteration is given up.
@@ -32,6 +34,10 @@ const ARMIJO: f64 = 1e-4;
 /// A Newton iteration reusing the factor whose correction is more than this fraction of the
 /// last one's makes the next iteration factor anew.
 const REFACTOR_RATIO: f64 = 0.25;
+/// The next iteration reuses the factor only after a correction that moved no particle
+/// farther than this fraction of the shortest bar (52 µm on the Resch pattern of 30 mm): beyond
+/// it the bars' turn changes the matrix too much for the old factor to converge.
+const CHORD_RANGE: f64 = 3e-3;
 
 /// What the implicit method keeps between steps.
 #[derive(Clone, Debug)]
@@ -63,6 +69,8 @@ pub(crate) struct Implicit {
     parallel: bool,
     /// Forces and energies at the trial point.
     trial_forces: Forces,
+    /// (bars) each bar's tension as the Newton iteration carries it, N.
+    tension: Vec<f64>,
 }
 
 /// What the implicit steps of a run did (the summary's `solver.implicit`).
@@ -76,8 +84,9 @@ pub struct ImplicitStats {
     pub max_step: f64,
     /// Newton iterations, all steps.
     pub newton_iterations: u64,
-    /// Factorisations with every element's Hessian projected (the exact matrix was not
-    /// positive definite, or gave no descent).
+    /// Factorisations with the element Hessians made positive semi-definite (the exact matrix
+    /// was not positive definite, or gave no descent): the bars' compressive transverse term
+    /// clamped at 0, and where that was not enough every element's Hessian projected.
     pub projected_factorisations: u64,
     /// Steps taken again at a quarter of their length after Newton failed.
     pub rejected_steps: u64,
@@ -105,6 +114,7 @@ impl Implicit {
             ramp_old: Vec::with_capacity(model.crease_ramps.len()),
             parallel: crate::parallel::worth_it(model.bars() + model.creases()),
             trial_forces: Forces::new(model),
+            tension: vec![0.0; model.bars()],
         }
     }
 }
@@ -175,6 +185,16 @@ fn until_next_change(model: &Model, t: f64) -> f64 {
 
 /// One step of length `h`: Newton on E from x₀ + h·v₀. On success `state` and `forces` are at
 /// the step's end; on failure, why (`state` untouched).
+///
+/// The Newton matrix takes each bar's transverse (geometric) stiffness t/ℓ from a tension t
+/// that the iteration carries instead of from the bar's length (the mixed form of the bar
+/// with its tension eliminated, which leaves the right-hand side −∇E as it is): t starts at
+/// the step's start tension and follows the bar's *linearised* length,
+/// t ← t + α·(k·(ℓ − ℓ0 + n·Δd/α) − t). A correction along a soft bending mode turns stiff
+/// bars and stretches them to second order; through ℓ that stretch would stiffen the soft
+/// modes until it is undone, through t it does not. The iteration converges to the same
+/// minimum of E; only its path changes (quadratic from the first iterations instead of
+/// several linear ones, docs/design/decisions.md).
 fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces, h: f64) -> Result<(), String> {
     let t1 = state.time + h;
     let opt = &model.opt;
@@ -200,9 +220,15 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         stats,
         ramp_old,
         parallel,
+        tension,
         ..
     } = imp;
     let parallel = *parallel;
+    for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+        let len = (state.position[q as usize] - state.position[p as usize]).norm();
+        let rest = model.bar_rest_length[b];
+        tension[b] = model.bar_ea[b] / rest * (len - rest);
+    }
     let system = system.as_mut().expect("built above");
     // The neutral angles at the step's end.
     neutral.clear();
@@ -241,7 +267,17 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
     for iteration in 1..=opt.newton_max_iterations {
         // The gradient of E on the nodes: mass_factor·m·(x − x̂) − f.
         gradient(model, &system.dofs, (x, x_hat), trial_forces, mass_factor, rhs);
-        let slope = newton_direction(model, system, (x, theta, neutral), mass_factor, rhs, refactor, stats)?;
+        let factored_before = stats.factorisations;
+        let slope = newton_direction(
+            model,
+            system,
+            ((x, theta, neutral), tension),
+            mass_factor,
+            rhs,
+            refactor,
+            stats,
+        )?;
+        let fresh = stats.factorisations > factored_before;
         let dofs = &system.dofs;
         // rhs now holds the direction p; slope = ∇E·p < 0.
         let largest = (0..dofs.nodes())
@@ -280,8 +316,13 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
                  (step h = {h:.3e} s)"
             ));
         }
+        follow_tension(model, (x, trial), alpha, tension);
         x.copy_from_slice(trial);
-        refactor = alpha < 1.0 || largest > REFACTOR_RATIO * last_correction;
+        // A fresh factor is reused only for corrections short enough that the bars barely
+        // turned; a reused one as long as the corrections shrink fast.
+        refactor = alpha < 1.0
+            || largest > CHORD_RANGE * model.shortest_bar()
+            || (!fresh && largest > REFACTOR_RATIO * last_correction);
         last_correction = largest;
         stats.newton_iterations += 1;
         if converged_in_rounding || alpha * largest <= tolerance {
@@ -296,13 +337,33 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
     ))
 }
 
+/// A configuration the Newton matrix is assembled at: positions (particles, m), tracked crease
+/// angles (creases, rad), neutral angles (creases, rad).
+type Configuration<'a> = (&'a [Vector3<f64>], &'a [f64], &'a [f64]);
+
+/// Moves the carried bar tensions (bars, N) along the line-search step from `x` to `trial`
+/// (particles, m) of length `alpha`: t ← (1 − α)·t + k·(α·(ℓ − ℓ0) + n·Δd), the tension of the
+/// bar's length linearised at `x`.
+fn follow_tension(model: &Model, (x, trial): (&[Vector3<f64>], &[Vector3<f64>]), alpha: f64, tension: &mut [f64]) {
+    for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
+        let (p, q) = (p as usize, q as usize);
+        let d = x[q] - x[p];
+        let len = d.norm();
+        let moved = (trial[q] - x[q]) - (trial[p] - x[p]);
+        let rest = model.bar_rest_length[b];
+        let k = model.bar_ea[b] / rest;
+        tension[b] = (1.0 - alpha) * tension[b] + k * (alpha * (len - rest) + d.dot(&moved) / len);
+    }
+}
+
 /// Newton's direction −H⁻¹·∇E into `rhs` (which holds ∇E), and the slope ∇E·p: with the last
-/// factor unless `refactor` (or it gives no descent), else with the exact Hessian, else with
-/// the projected one where the exact one is not definite or gives no descent.
+/// factor unless `refactor` (or it gives no descent), else with the exact Hessian at the
+/// carried bar tensions, else with the bars' compression clamped, else with every element's
+/// Hessian projected, each where the one before is not definite or gives no descent.
 fn newton_direction(
     model: &Model,
     system: &mut SparseSystem,
-    at: (&[Vector3<f64>], &[f64], &[f64]),
+    (at, tension): (Configuration, &[f64]),
     mass_factor: f64,
     rhs: &mut [f64],
     refactor: bool,
@@ -322,12 +383,12 @@ fn newton_direction(
             return Ok(slope);
         }
     }
-    for definite in [Definite::Exact, Definite::Projected] {
+    for definite in [Definite::Exact, Definite::BarsClamped, Definite::Projected] {
         stats.factorisations += 1;
-        if definite == Definite::Projected {
+        if definite != Definite::Exact {
             stats.projected_factorisations += 1;
         }
-        if !system.assemble_and_factor(model, at, mass_factor, definite) {
+        if !system.assemble_and_factor(model, at, mass_factor, definite, Some(tension)) {
             continue;
         }
         if let Some(slope) = descent(system, rhs) {

@@ -7,7 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::sparse_cholesky::SparseCholesky;
-use crate::forces::hessian::{bar_stiffness, dihedral_hessian, Matrix12};
+use crate::forces::hessian::{bar_stiffness, bar_stiffness_at_tension, dihedral_hessian, Matrix12};
 use crate::model::{Groups, Model};
 use nalgebra::Vector3;
 
@@ -106,6 +106,9 @@ pub(crate) enum Definite {
     /// The exact Hessian (the bars' compressive transverse term and the creases' curvature
     /// term kept): Newton's quadratic convergence, while the sum stays definite.
     Exact,
+    /// The bars' compressive transverse term clamped at 0, the creases exact: definite
+    /// wherever the bars' compression is what made the exact matrix indefinite, at no cost.
+    BarsClamped,
     /// Each element's Hessian projected to its positive semi-definite part (negative
     /// eigenvalues set to 0; projected Newton): always definite with the mass term.
     Projected,
@@ -178,16 +181,18 @@ impl SparseSystem {
     }
 
     /// Assembles `mass_factor`·M + ∇²U at `x` (m) with the neutral angles `neutral` and the
-    /// crease angles `theta` (rad) of that configuration, then factors it. Returns false if
-    /// the matrix is not positive definite.
+    /// crease angles `theta` (rad) of that configuration (the bars' transverse stiffness from
+    /// `tension`, see [`SparseSystem::assemble_at_tension`]), then factors it. Returns false
+    /// if the matrix is not positive definite.
     pub(crate) fn assemble_and_factor(
         &mut self,
         model: &Model,
         at: (&[Vector3<f64>], &[f64], &[f64]),
         mass_factor: f64,
         definite: Definite,
+        tension: Option<&[f64]>,
     ) -> bool {
-        self.assemble(model, at, mass_factor, definite);
+        self.assemble_at_tension(model, at, mass_factor, definite, tension);
         self.factor()
     }
 
@@ -196,9 +201,22 @@ impl SparseSystem {
     pub(crate) fn assemble(
         &mut self,
         model: &Model,
+        at: (&[Vector3<f64>], &[f64], &[f64]),
+        mass_factor: f64,
+        definite: Definite,
+    ) {
+        self.assemble_at_tension(model, at, mass_factor, definite, None);
+    }
+
+    /// [`SparseSystem::assemble`] with each bar's transverse stiffness taken from its tension
+    /// in `tension` (bars, N) where given, from its length otherwise.
+    pub(crate) fn assemble_at_tension(
+        &mut self,
+        model: &Model,
         (x, theta, neutral): (&[Vector3<f64>], &[f64], &[f64]),
         mass_factor: f64,
         definite: Definite,
+        tension: Option<&[f64]>,
     ) {
         self.values.fill(0.0);
         for (node, &m) in self.dofs.mass.iter().enumerate() {
@@ -209,13 +227,12 @@ impl SparseSystem {
         if model.elastic_bars() {
             for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
                 let (xp, xq) = (&x[p as usize], &x[q as usize]);
-                let k = bar_stiffness(
-                    xp,
-                    xq,
-                    model.bar_ea[b],
-                    model.bar_rest_length[b],
-                    definite == Definite::Projected,
-                );
+                let (ea, rest) = (model.bar_ea[b], model.bar_rest_length[b]);
+                let clamp = definite != Definite::Exact;
+                let k = match tension {
+                    Some(t) => bar_stiffness_at_tension(xp, xq, ea, rest, t[b], clamp),
+                    None => bar_stiffness(xp, xq, ea, rest, clamp),
+                };
                 let entry = &self.bar_entry[36 * b..36 * b + 36];
                 for (r, c) in (0..6).flat_map(|r| (0..6).map(move |c| (r, c))) {
                     let e = entry[6 * r + c];
@@ -331,7 +348,7 @@ fn crease_hessian(
     let kl = model.crease_stiffness[c] * model.crease_length[c];
     let full = (grad * grad.transpose() + h * offset) * kl;
     match definite {
-        Definite::Exact => full,
+        Definite::Exact | Definite::BarsClamped => full,
         Definite::Projected => {
             let mut eig = full.symmetric_eigen();
             eig.eigenvalues.iter_mut().for_each(|v| *v = v.max(0.0));
