@@ -351,10 +351,9 @@ fn moved_copies_align_back() {
             .collect();
         let a = best_alignment(&moved, 0, target);
         assert!(a.rms < 1e-9 * size, "{name}: rms after alignment {:e} m", a.rms);
-        assert_eq!(
-            start_poses(&moved, 0, target).len(),
-            if target.absolute() { 1 } else { 2 }
-        );
+        // Two starts each: as given and anchored on the surface (absolute targets), upright
+        // and flipped (canonical ones).
+        assert_eq!(start_poses(&moved, 0, target).len(), 2);
     }
 }
 

@@ -12,8 +12,10 @@ macro_rules! say {
 }
 
 mod design;
+mod design_study;
 mod plot;
 mod progress;
+mod provenance;
 mod tradeoff;
 
 use clap::{Parser, Subcommand};
@@ -122,6 +124,19 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The design study: analytic targets (domes, a cylinder, a saddle, a Gaussian bump)
+    /// designed and compared with the best uniform program; writes design.{md,json}.
+    DesignStudy {
+        /// Pattern sizes (loops).
+        #[arg(long, default_values_t = [4u32, 6], value_parser = whole::<u32>, allow_negative_numbers = true)]
+        loops: Vec<u32>,
+        /// Output folder (created if missing; its design.{md,json} are replaced).
+        #[arg(long)]
+        out: PathBuf,
+        /// No progress lines.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Generate a crease pattern.
     Pattern {
         #[command(subcommand)]
@@ -216,6 +231,10 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             report,
             quiet,
         } => design::run(&file, &out, report.as_deref(), quiet),
+        Command::DesignStudy { loops, out, quiet } => {
+            design_study::study(&loops, &out, quiet)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Reach { scene, angles, out } => design::reach(&scene, &angles, out.as_deref()),
         Command::Pattern {
             kind: PatternCommand::Resch { loops, side, svg, fold },

@@ -180,7 +180,8 @@ fn screw(omega: &Vector3<f64>) -> nalgebra::Matrix3<f64> {
 }
 
 /// Start poses for a first alignment (the caller keeps the best and warm-starts later
-/// alignments from the previous pose). Absolute targets (height field, mesh): the identity.
+/// alignments from the previous pose). Absolute targets (height field, mesh): the identity,
+/// and the translation that puts `points[anchor]` on its closest point of the surface.
 /// Canonical targets (sphere, cylinder, saddle): `points[anchor]` (the centre tuck's axis
 /// point; the centroid if `anchor` is out of range) moved to the origin with the points'
 /// best-fit plane normal (its +z side) turned to +z by the smallest rotation, and that pose
@@ -188,12 +189,21 @@ fn screw(omega: &Vector3<f64>) -> nalgebra::Matrix3<f64> {
 /// in-plane orientation as it is, so a cylinder's `axis_deg` is measured in the pattern's own
 /// frame (mirrored to −axis_deg by the flip).
 pub fn start_poses(points: &[Vector3<f64>], anchor: usize, target: &Target) -> Vec<Isometry3<f64>> {
-    if target.absolute() || points.is_empty() {
+    if points.is_empty() {
         return vec![Isometry3::identity()];
     }
     let n = points.len() as f64;
     let centre = points.iter().sum::<Vector3<f64>>() / n;
     let anchor = points.get(anchor).copied().unwrap_or(centre);
+    if target.absolute() {
+        // As given, and moved so the anchor sits on the surface (a shape found elsewhere in
+        // the simulation's frame than the target expects).
+        let onto = target.closest_point(&anchor) - anchor;
+        return vec![
+            Isometry3::identity(),
+            Isometry3::from_parts(Translation3::from(onto), UnitQuaternion::identity()),
+        ];
+    }
     let normal = plane_normal(points, &centre);
     let upright = UnitQuaternion::rotation_between(&normal, &Vector3::z()).unwrap_or_else(UnitQuaternion::identity);
     let flip = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);

@@ -115,7 +115,7 @@ impl TargetSpec {
                         let (x, y, z) = read_grid_csv(&text, &path)?;
                         // The grid's checks name the file and the value within it.
                         HeightField::new(x, y, z, Some(file.clone())).map_err(|e| match e {
-                            Error::InvalidField { field, value, reason } => Error::SceneSyntax {
+                            Error::InvalidDesign { field, value, reason } => Error::SceneSyntax {
                                 path: path.clone(),
                                 field: Some("target.file".into()),
                                 message: format!("{} = {value}: {reason}", field.trim_start_matches("target.")),
