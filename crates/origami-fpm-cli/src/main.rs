@@ -62,6 +62,10 @@ enum Command {
         /// Write the final shape as a legacy VTK mesh (panel kinds, curvature) here.
         #[arg(long)]
         vtk: Option<PathBuf>,
+        /// Write the tuck axis points over the top triangles as an OBJ mesh here (the
+        /// mid-surface a design measures; a design's mesh target).
+        #[arg(long)]
+        axis_obj: Option<PathBuf>,
         /// Log the run's frames as MCAP here (instead of the scene's output.mcap): for Foxglove,
         /// and for `python -m origami_fpm view` to make the run's interactive view.
         #[arg(long)]
@@ -207,6 +211,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
             fold,
             obj,
             vtk,
+            axis_obj,
             mcap,
             threads,
             quiet,
@@ -217,6 +222,7 @@ fn execute(command: Command) -> Result<ExitCode, String> {
                 fold,
                 obj,
                 vtk,
+                axis_obj,
             };
             run_scene(&scene, outputs, mcap.as_deref(), threads, quiet)
         }
@@ -299,6 +305,7 @@ fn run_scene(
         &outputs.fold,
         &outputs.obj,
         &outputs.vtk,
+        &outputs.axis_obj,
         &scene.output.mcap.as_ref().map(PathBuf::from),
     ]
     .into_iter()

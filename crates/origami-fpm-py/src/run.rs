@@ -81,6 +81,7 @@ pub fn run<'py>(
         fold,
         obj,
         vtk,
+        axis_obj: None,
     };
     let stop = AtomicBool::new(false);
     let now = AtomicU64::new(0f64.to_bits());

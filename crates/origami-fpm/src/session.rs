@@ -30,14 +30,24 @@ pub struct Outputs {
     pub obj: Option<PathBuf>,
     /// The final shape as a legacy VTK mesh (panel kinds, curvature).
     pub vtk: Option<PathBuf>,
+    /// The tuck axis points over the top triangles as a Wavefront OBJ mesh: the mid-surface
+    /// the curvature analysis and the inverse design measure (a design's mesh target).
+    pub axis_obj: Option<PathBuf>,
 }
 
 impl Outputs {
     /// The requested paths, in the order they are written.
     fn paths(&self) -> impl Iterator<Item = &PathBuf> {
-        [&self.summary, &self.state, &self.fold, &self.obj, &self.vtk]
-            .into_iter()
-            .flatten()
+        [
+            &self.summary,
+            &self.state,
+            &self.fold,
+            &self.obj,
+            &self.vtk,
+            &self.axis_obj,
+        ]
+        .into_iter()
+        .flatten()
     }
 
     /// Checks, before a run starts, that every requested file can be written: its folder
@@ -168,6 +178,19 @@ fn write_outputs(model: &Model, state: &State, summary: &Summary, outputs: &Outp
     if let Some(path) = &outputs.vtk {
         let title = format!("origami-fpm final state, t = {} s", state.time);
         write_atomic(path, mesh::vtk(model, &state.position, &title).as_bytes())?;
+    }
+    if let Some(path) = &outputs.axis_obj {
+        let top = crate::analysis::curvature::TopMesh::of(model);
+        if top.faces.is_empty() {
+            return Err(Error::Io {
+                path: path.clone(),
+                source: std::io::Error::other("the pattern has no tucks: it has no axis-point mesh"),
+            });
+        }
+        write_atomic(
+            path,
+            mesh::target_obj(&top.positions(&state.position), &top.faces).as_bytes(),
+        )?;
     }
     Ok(())
 }

@@ -58,7 +58,8 @@ pub struct Forward {
     model: Model,
     /// (creases) the scene's own neutral angles, rad (the variables replace the Y creases').
     base_neutral: Vec<f64>,
-    /// (solves) the programs solved, rad, and their rest states.
+    /// (solves) the neutral angles solved for (creases, rad) and their rest states: by crease,
+    /// so that designs with different tyings of the variables share one branch.
     solved: Vec<(Vec<f64>, State)>,
     /// The solve later ones continue from ([`Forward::continue_from_last`]); the nearest
     /// program solved if none.
@@ -134,25 +135,26 @@ impl Forward {
 
     /// The rest shape of the program `angles` (variables of `vars`, rad).
     pub fn rest(&mut self, vars: &Variables, angles: &[f64]) -> Result<Rest> {
-        self.model.crease_neutral = vars.neutral(&self.base_neutral, angles);
+        let neutral = vars.neutral(&self.base_neutral, angles);
+        self.model.crease_neutral.clone_from(&neutral);
         self.stats.solves += 1;
         let nearest = match self.base {
             Some(b) => self.solved.get(b),
-            None => (self.solved.iter()).min_by(|a, b| distance(&a.0, angles).total_cmp(&distance(&b.0, angles))),
+            None => (self.solved.iter()).min_by(|a, b| distance(&a.0, &neutral).total_cmp(&distance(&b.0, &neutral))),
         }
         .map(|(a, s)| (a.clone(), s.clone()));
         let state = match nearest {
             None => self.unfold(State::new(&self.model))?,
-            Some((from, start)) => match self.continuation(vars, (&from, angles), &start) {
+            Some((from, start)) => match self.continuation((&from, &neutral), &start) {
                 Ok(state) => state,
                 Err(_) => {
-                    self.model.crease_neutral = vars.neutral(&self.base_neutral, angles);
+                    self.model.crease_neutral.clone_from(&neutral);
                     self.unfold(at_rest(&self.model, &start))?
                 }
             },
         };
         let stiffness = self.stiffness_at(&state)?.clone();
-        self.solved.push((angles.to_vec(), state.clone()));
+        self.solved.push((neutral, state.clone()));
         Ok(Rest { state, stiffness })
     }
 
@@ -180,9 +182,20 @@ impl Forward {
             Ok(()) => polished,
             Err(_) => self.unfold(start)?,
         };
-        self.solved.push((angles.to_vec(), rest));
+        self.solved.push((self.model.crease_neutral.clone(), rest));
         self.continue_from_last();
         Ok(())
+    }
+
+    /// The solve later ones continue from (an index of the solves, in order).
+    pub fn base(&self) -> Option<usize> {
+        self.base
+    }
+
+    /// Makes solve `base` (an index from [`Forward::base`], or 0: the first) the one later
+    /// solves continue from; `None`: the nearest solved program.
+    pub fn set_base(&mut self, base: Option<usize>) {
+        self.base = base.filter(|&b| b < self.solved.len());
     }
 
     /// Makes the last solve the one later solves continue from. A program can have several
@@ -192,17 +205,16 @@ impl Forward {
         self.base = self.solved.len().checked_sub(1);
     }
 
-    /// Newton from the rest `start` of the program `from` to the program `to`, in 1, 2, 4 or 8
-    /// equal steps of the angles (the first division whose every step converges).
-    fn continuation(&mut self, vars: &Variables, (from, to): (&[f64], &[f64]), start: &State) -> Result<State> {
+    /// Newton from the rest `start` of the neutral angles `from` to `to` (creases, rad), in 1,
+    /// 2, 4 or 8 equal steps (the first division whose every step converges).
+    fn continuation(&mut self, (from, to): (&[f64], &[f64]), start: &State) -> Result<State> {
         let mut last = None;
         for pieces in [1u32, 2, 4, 8] {
             let mut state = start.clone();
             let mut ok = true;
             for k in 1..=pieces {
                 let t = k as f64 / pieces as f64;
-                let a: Vec<f64> = from.iter().zip(to).map(|(f, g)| f + t * (g - f)).collect();
-                self.model.crease_neutral = vars.neutral(&self.base_neutral, &a);
+                self.model.crease_neutral = from.iter().zip(to).map(|(f, g)| f + t * (g - f)).collect();
                 if let Err(e) = self.newton(&mut state) {
                     last = Some(e);
                     ok = false;
@@ -328,7 +340,7 @@ fn at_rest(model: &Model, state: &State) -> State {
     s
 }
 
-/// Euclidean distance of two programs, rad.
+/// Euclidean distance of two sets of neutral angles, rad.
 fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }

@@ -107,18 +107,55 @@ pub fn design(base: &Scene, target: Target, settings: &Settings, hooks: Hooks) -
     let mut history = Vec::new();
     let mut rounds = Vec::new();
     let mut program = start;
-    // Rounds: optimise by continuation, verify by a full unfolding; where the unfolding
-    // reaches another equilibrium, go on from that one (its branch is the one the design
-    // must live on).
+    // The best uniform program (one angle: a cheap search along the branch the unfolding
+    // from the folded state reached) is the baseline the report gives, and a second start.
+    let mut uniform = None;
+    let mut from_uniform = None;
+    if settings.variables != variables::Tying::Uniform {
+        let all = Variables::new(forward.borrow().model(), variables::Tying::Uniform, (lo, hi))?;
+        let mut best = optimise(
+            &forward,
+            &objective,
+            (&all, "uniform"),
+            (&program[..1], 0.0, settings.max_iterations),
+            &mut *on_evaluation,
+        )?;
+        history.append(&mut best.history);
+        uniform = Some(report::Uniform {
+            neutral_angle_deg: best.angles[0].to_degrees(),
+            rms_relative: best.fit.rms_relative,
+        });
+        from_uniform = Some((forward.borrow().base(), vec![best.angles[0]; vars.len()]));
+        // The design proper starts again from the first rest (the start program's).
+        forward.borrow_mut().set_base(Some(0));
+    }
     for round in 1..=MAX_ROUNDS {
         let mut optimum = optimise(
             &forward,
             &objective,
-            &vars,
+            (&vars, "program"),
             (&program, settings.smoothness, settings.max_iterations),
             &mut *on_evaluation,
         )?;
         history.append(&mut optimum.history);
+        // A design that ends worse than the best uniform program is run again from that one
+        // (the first round only), and the better kept.
+        if let (1, Some((at, start)), Some(u)) = (round, from_uniform.take(), uniform.as_ref()) {
+            if optimum.fit.rms_relative > u.rms_relative {
+                forward.borrow_mut().set_base(at);
+                let mut again = optimise(
+                    &forward,
+                    &objective,
+                    (&vars, "program"),
+                    (&start, settings.smoothness, settings.max_iterations),
+                    &mut *on_evaluation,
+                )?;
+                history.append(&mut again.history);
+                if again.fit.rms_relative < optimum.fit.rms_relative {
+                    optimum = again;
+                }
+            }
+        }
         if !settings.verify {
             rounds.push((optimum, None));
             break;
@@ -196,6 +233,7 @@ pub fn design(base: &Scene, target: Target, settings: &Settings, hooks: Hooks) -
             rms_m: first * radius,
             rms_relative: first,
         },
+        uniform,
         fit: FitError {
             rms_m: optimum.fit.rms_m,
             rms_relative: optimum.fit.rms_relative,

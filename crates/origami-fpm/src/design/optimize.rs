@@ -20,7 +20,10 @@ const MEMORY: usize = 7;
 /// One evaluation of the design: a forward solve with its fit.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Evaluation {
-    /// The programmed angles (variables), the paper's dihedral, degrees.
+    /// The stage: `"uniform"` (one angle for every tuck, the first stage) or `"program"` (the
+    /// design's own variables).
+    pub stage: &'static str,
+    /// The programmed angles (the stage's variables), the paper's dihedral, degrees.
     pub angles_deg: Vec<f64>,
     /// The objective: squared relative RMS plus the smoothness term.
     pub objective: f64,
@@ -76,6 +79,7 @@ struct Problem<'a, 'p> {
     vars: &'a Variables,
     smoothness: f64,
     bound: Bound,
+    stage: &'static str,
     /// The last evaluation.
     last: RefCell<Option<Cached>>,
     history: &'a RefCell<Vec<Evaluation>>,
@@ -96,6 +100,7 @@ impl Problem<'_, '_> {
             .map(|(g, &si)| g * self.bound.dtheta(si))
             .collect();
         let e = Evaluation {
+            stage: self.stage,
             angles_deg: angles.iter().map(|a| a.to_degrees()).collect(),
             objective: value,
             rms_relative: rms,
@@ -155,11 +160,11 @@ pub fn evaluate(
 }
 
 /// Minimises the objective from the program `start` (variables, rad) in at most
-/// `max_iterations` L-BFGS iterations.
+/// `max_iterations` L-BFGS iterations; `stage` labels the evaluations.
 pub fn optimise(
     forward: &RefCell<Forward>,
     objective: &RefCell<Objective>,
-    vars: &Variables,
+    (vars, stage): (&Variables, &'static str),
     (start, smoothness, max_iterations): (&[f64], f64, u64),
     progress: &mut dyn FnMut(&Evaluation) -> bool,
 ) -> Result<Optimum> {
@@ -175,6 +180,7 @@ pub fn optimise(
         vars,
         smoothness,
         bound,
+        stage,
         last: RefCell::new(None),
         history: &history,
         progress: RefCell::new(progress),

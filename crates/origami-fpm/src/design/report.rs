@@ -15,6 +15,15 @@ pub struct FitError {
     pub rms_relative: f64,
 }
 
+/// The best uniform program, the design's first stage.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Uniform {
+    /// Its neutral angle, degrees.
+    pub neutral_angle_deg: f64,
+    /// Its fit (by continuation) over the pattern radius.
+    pub rms_relative: f64,
+}
+
 /// Principal curvatures of a surface (the quadric fit of `analysis::curvature`'s convention:
 /// a dome bulging towards +z has k1, k2 > 0).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -69,6 +78,8 @@ pub struct DesignReport {
     pub pattern_radius_m: f64,
     /// The fit of the start program (uniform `design.start_deg`).
     pub start: FitError,
+    /// The best uniform program (the first stage; none when the variables are uniform).
+    pub uniform: Option<Uniform>,
     /// The fit of the designed program's rest shape reached by continuation.
     pub fit: FitError,
     /// The full unfolding of the designed scene from the folded state.
