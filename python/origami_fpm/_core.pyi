@@ -8,11 +8,11 @@ from typing import Callable, List, Mapping, Optional, Sequence, Union
 import numpy as np
 from numpy.typing import NDArray
 
-from .types import Check, MeshCurvature, PatternCounts, RunOutput, SceneDict, SweepRow
+from .types import Check, DesignOutput, MeshCurvature, PatternCounts, ReachPoint, RunOutput, SceneDict, SweepRow
 
 _Path = Union[str, os.PathLike[str]]
 
-__all__ = ["default_scene", "normalize_scene", "load_scene", "check", "check_text", "run", "sweep", "mesh_curvature", "resch_pattern", "__version__"]
+__all__ = ["default_scene", "normalize_scene", "load_scene", "check", "check_text", "run", "sweep", "design", "reach", "flat_pattern", "mesh_curvature", "resch_pattern", "__version__"]
 
 __version__: str
 
@@ -37,6 +37,15 @@ def sweep(
     threads: int = 0,
     progress: Optional[Callable[[int, int], object]] = None,
 ) -> List[SweepRow]: ...
+def design(
+    scene: Mapping[str, object],
+    target: Mapping[str, object],
+    settings: Mapping[str, object],
+    progress: Optional[Callable[[str, float, float], object]] = None,
+    frame_interval: Optional[float] = None,
+) -> DesignOutput: ...
+def reach(scene: Mapping[str, object], angles_deg: Sequence[float]) -> List[ReachPoint]: ...
+def flat_pattern(scene: Mapping[str, object]) -> NDArray[np.float64]: ...
 def mesh_curvature(points: NDArray[np.float64], faces: NDArray[np.int64]) -> MeshCurvature: ...
 def resch_pattern(
     loops: int, side: float = 0.03, *, svg: Optional[_Path] = None, fold: Optional[_Path] = None

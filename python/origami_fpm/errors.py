@@ -24,6 +24,19 @@ class SceneError(OrigamiError, ValueError):
         self.field = field
 
 
+class DesignError(OrigamiError, ValueError):
+    """An inverse design's input is unknown, of the wrong type or out of range, or the design
+    cannot be carried out with it (e.g. no forward solve of the program succeeded).
+
+    ``field`` is the dotted name of the offending key, as a design file names it (e.g.
+    ``"design.bounds_deg"``, ``"target.radius"``), or ``None`` when no single key is at fault.
+    """
+
+    def __init__(self, message: str, *, field: Optional[str] = None) -> None:
+        super().__init__(message)
+        self.field = field
+
+
 class UnstableError(OrigamiError, RuntimeError):
     """The solver stopped a run before its numbers went non-finite or unphysical.
 

@@ -422,3 +422,150 @@ class SurfaceCurvature(MeshCurvature):
     ``vertices`` ((vertices, 3), m)."""
 
     vertices: FloatArray
+
+
+# -- inverse design -----------------------------------------------------------------------------
+
+#: ``design.variables``: which tucks share an angle.
+Tying = Literal["tuck", "ring", "symmetric"]
+
+
+class FitError(TypedDict):
+    """A fit's error: the RMS distance of the tuck axis points to the target after the best
+    rigid alignment, m, and that over the pattern radius."""
+
+    rms_m: float
+    rms_relative: float
+
+
+class Verification(TypedDict):
+    """``verification``: the designed scene unfolded in full from the folded state: its fit
+    (m, relative), the largest Y-dihedral difference from the continuation's rest shape
+    (degrees), whether that is the same equilibrium (within 0.5°), how the unfolding ended,
+    whether its end is a minimum of the energy and the tangent stiffness's lowest eigenvalue
+    there (N/m; ``None`` where it could not be judged), and its wall time (s)."""
+
+    rms_m: float
+    rms_relative: float
+    max_y_diff_deg: float
+    same_equilibrium: bool
+    stop: StopReason
+    stable: Optional[bool]
+    min_eigenvalue: Optional[float]
+    wall_time_s: float
+
+
+Principal = TypedDict("Principal", {"k1": float, "k2": float, "class": CurvatureClass})
+Principal.__doc__ = """Principal curvatures k1 ≥ k2 (1/m; a dome bulging towards +z is positive)
+and the class of a surface."""
+
+
+class CurvatureComparison(TypedDict):
+    """``curvature``: the target's (analytic, or of its surface under the aligned axis points)
+    against the achieved shape's (the verified unfolding's where there is one)."""
+
+    target: Principal
+    achieved: Principal
+
+
+class Programmed(TypedDict):
+    """One programmed variable: its tucks, its neutral angle (degrees) and the bound it ends
+    at (within 0.05°), if any."""
+
+    tucks: List[int]
+    neutral_angle_deg: float
+    at_bound: Optional[Literal["lower", "upper"]]
+
+
+class RestStability(TypedDict):
+    """``rest``: whether the continuation's rest shape is a minimum of the energy, and the
+    tangent stiffness's lowest eigenvalue (rigid-body modes removed), N/m."""
+
+    stable: bool
+    min_eigenvalue: float
+
+
+class ForwardStats(TypedDict):
+    """``forward``: rest shapes solved, of them implicit unfoldings, and Newton iterations."""
+
+    solves: int
+    unfoldings: int
+    newton_iterations: int
+
+
+class Evaluation(TypedDict):
+    """One evaluation of the optimisation (a forward solve): the programmed angles (per
+    variable, degrees), the objective (squared relative RMS plus the smoothness term) and the
+    relative RMS."""
+
+    angles_deg: List[float]
+    objective: float
+    rms_relative: float
+
+
+@final
+class DesignReport(TypedDict):
+    """The report of a design, the record ``origami-fpm design --report`` writes
+    (``crates/origami-fpm/src/design/report.rs``): the target in words, the tying and number
+    of variables, the pattern radius the relative errors are of (m), the fits of the start
+    program and of the design (by continuation), the verification (``None`` with
+    ``verify=False``), curvatures, the designed neutral angle per tuck (degrees) and per
+    variable, the rest shape's stability, L-BFGS iterations, forward-solve counts, why the
+    optimiser stopped, the rounds of optimisation and verification, whether the target is
+    reached (within ``tolerance``), what limits the fit in words, the wall time (s) and every
+    evaluation. Non-finite numbers are ``None``, as in the JSON."""
+
+    target: str
+    variables: Tying
+    variable_count: int
+    pattern_radius_m: float
+    start: FitError
+    fit: FitError
+    verification: Optional[Verification]
+    curvature: CurvatureComparison
+    neutral_angles_deg: List[float]
+    program: List[Programmed]
+    rest: Optional[RestStability]
+    iterations: int
+    forward: ForwardStats
+    stopped: str
+    rounds: int
+    reachable: bool
+    limits: List[str]
+    wall_time_s: float
+    history: List[Evaluation]
+
+
+ReachPoint = TypedDict(
+    "ReachPoint",
+    {
+        "inner_deg": float,
+        "outer_deg": float,
+        "k1": float,
+        "k2": float,
+        "class": CurvatureClass,
+        "stable": bool,
+    },
+)
+ReachPoint.__doc__ = """One program of the reachability map: the neutral angles of the centre and
+the outer ring (degrees; equal for a uniform program, linear by ring between), the principal
+curvatures of its rest shape's axis points (1/m), their class, and whether the rest shape is a
+minimum of the energy."""
+
+
+class DesignOutput(TypedDict):
+    """What ``_core.design`` returns (documented on :class:`origami_fpm.design.Design`): the
+    report, the designed scene's tables and TOML text, the aligned axis points of the achieved
+    shape and their closest target points ((tucks, 3), m, target frame), their signed
+    distances ((tucks,), m), each top-mesh vertex's tuck, the top mesh's faces, and the
+    verification run's raw output (``None`` unless verified)."""
+
+    report: DesignReport
+    scene: SceneDict
+    scene_toml: str
+    achieved_points: FloatArray
+    target_points: FloatArray
+    residuals: FloatArray
+    vertex_tuck: IntArray
+    top_faces: IntArray
+    result: Optional[RunOutput]

@@ -6,17 +6,25 @@ use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+pyo3::import_exception!(origami_fpm.errors, DesignError);
 pyo3::import_exception!(origami_fpm.errors, OrigamiError);
 pyo3::import_exception!(origami_fpm.errors, SceneError);
 pyo3::import_exception!(origami_fpm.errors, UnstableError);
 
 /// The Python exception of a core error:
 /// - a scene or pattern error is a `SceneError` whose `field` is [`Error::field`];
+/// - a design error (a `target.*` or `design.*` key, or a design that cannot be carried out)
+///   is a `DesignError` whose `field` is the key, where there is one;
 /// - an instability is an `UnstableError` (see [`unstable`]);
 /// - a file error is an `OSError` (its errno subclass, e.g. `FileNotFoundError`, with the path);
 /// - anything else is an `OrigamiError`.
 pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
     match &e {
+        Error::InvalidDesign { .. } | Error::Design(_) => design_error(py, e.to_string(), e.field()),
+        // A target file's syntax error names its `target.*` key: a design input.
+        Error::SceneSyntax { field: Some(f), .. } if f.starts_with("target.") => {
+            design_error(py, e.to_string(), e.field())
+        }
         Error::InvalidField { .. } | Error::SceneSyntax { .. } | Error::InvalidPattern(_) => {
             scene_error(py, e.to_string(), e.field())
         }
@@ -33,9 +41,8 @@ pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
             }
             None => PyOSError::new_err(e.to_string()),
         },
-        Error::InvalidDesign { .. } => scene_error(py, e.to_string(), e.field()),
         Error::Interrupted(_) => pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string()),
-        Error::ThreadPool(_) | Error::Stiffness(_) | Error::Design(_) => OrigamiError::new_err(e.to_string()),
+        Error::ThreadPool(_) | Error::Stiffness(_) => OrigamiError::new_err(e.to_string()),
     }
 }
 
@@ -59,10 +66,21 @@ pub fn field_in<'a>(e: &'a Error, scene: &Scene) -> Option<&'a str> {
 
 /// A `SceneError` with its message and the dotted field it names.
 pub fn scene_error(py: Python<'_>, message: String, field: Option<&str>) -> PyErr {
+    with_field(py, py.get_type::<SceneError>().into_any(), message, field)
+}
+
+/// A `DesignError` with its message and the dotted key it names (`design.bounds_deg`,
+/// `target.radius`), if any.
+pub fn design_error(py: Python<'_>, message: String, field: Option<&str>) -> PyErr {
+    with_field(py, py.get_type::<DesignError>().into_any(), message, field)
+}
+
+/// An exception of class `class(message, field=field)`.
+fn with_field(py: Python<'_>, class: Bound<'_, PyAny>, message: String, field: Option<&str>) -> PyErr {
     let make = || -> PyResult<PyErr> {
         let kwargs = PyDict::new(py);
         kwargs.set_item("field", field)?;
-        let err = py.get_type::<SceneError>().call((message.clone(),), Some(&kwargs))?;
+        let err = class.call((message.clone(),), Some(&kwargs))?;
         Ok(PyErr::from_value(err))
     };
     make().unwrap_or_else(|e| e)

@@ -9,6 +9,7 @@
 //! - [`scene`]: the default scene, validation, scene files, `check` and its text;
 //! - [`run`]: one run, through the core's run path;
 //! - [`sweep`]: many runs in parallel;
+//! - [`design`]: the inverse design of a crease program, and what a pattern reaches;
 //! - [`curvature`]: curvatures of a triangle mesh;
 //! - [`pattern`]: a Resch crease pattern written as SVG and FOLD.
 //!
@@ -16,6 +17,7 @@
 //! `python/origami_fpm/_core.pyi` types this module.
 
 mod curvature;
+mod design;
 mod errors;
 mod pattern;
 mod run;
@@ -34,6 +36,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scene::check_text, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(design::design, m)?)?;
+    m.add_function(wrap_pyfunction!(design::reach, m)?)?;
+    m.add_function(wrap_pyfunction!(design::flat_pattern, m)?)?;
     m.add_function(wrap_pyfunction!(curvature::mesh_curvature, m)?)?;
     m.add_function(wrap_pyfunction!(pattern::resch_pattern, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

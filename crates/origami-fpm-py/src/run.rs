@@ -114,7 +114,7 @@ pub fn run<'py>(
 
 /// The dict of a finished run: frames, energy history, the model's tables, the summary and
 /// the lines the CLI prints of it.
-fn output<'py>(py: Python<'py>, model: &Model, sim: Simulation) -> PyResult<Bound<'py, PyDict>> {
+pub fn output<'py>(py: Python<'py>, model: &Model, sim: Simulation) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let frames = sim.frames.unwrap_or_default();
     let n = frames.time.len();
