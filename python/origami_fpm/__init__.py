@@ -1,6 +1,7 @@
 """origami_fpm: free, energy-driven unfolding of origami tessellations (bar-and-particle finite
 particle method), driven from Python. The solver is the Rust core; this package adds scenes,
-runs, sweeps (on this machine or a Dask cluster), plots and an interactive 3D view (``view``).
+runs, sweeps (on this machine or a Dask cluster), inverse design of crease programs
+(``design``, ``reach``), plots and an interactive 3D view (``view``).
 
 >>> import origami_fpm as of
 >>> result = of.run(of.Scene.resch(loops=1, **{"solver.dt": 1e-3, "solver.mass_scaling": 4e4}))
@@ -13,7 +14,8 @@ Units: SI.
 from __future__ import annotations
 
 from . import _core
-from .errors import MissingExtraError, OrigamiError, SceneError, UnstableError
+from .design import Design, design, dome_range, reach
+from .errors import DesignError, MissingExtraError, OrigamiError, SceneError, UnstableError
 from .mcap_io import McapResult, load_mcap
 from .runner import Result, run
 from .scene import Scene
@@ -23,6 +25,8 @@ from .view import View, view
 __version__: str = _core.__version__
 
 __all__ = [
+    "Design",
+    "DesignError",
     "MissingExtraError",
     "OrigamiError",
     "Result",
@@ -31,8 +35,11 @@ __all__ = [
     "UnstableError",
     "View",
     "McapResult",
+    "design",
+    "dome_range",
     "expand",
     "load_mcap",
+    "reach",
     "figures",
     "run",
     "sweep",

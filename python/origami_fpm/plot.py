@@ -1,6 +1,6 @@
 """Figures of a run with matplotlib (the ``plot`` extra: ``pip install '.[plot]'`` from a clone): the 3D shape at any
-frame, energy histories (paper Fig. 4 style), dihedral histories (Fig. 5 style) and the crease
-pattern. Every function returns a :class:`matplotlib.figure.Figure` made without pyplot, so it
+frame, energy histories (paper Fig. 4 style), dihedral histories (Fig. 5 style), the crease
+pattern, and an inverse design's target against its achieved shape. Every function returns a :class:`matplotlib.figure.Figure` made without pyplot, so it
 renders to a file with no display: ``fig.savefig("shape.png")``.
 """
 
@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Dict, List, Optional, Tuple, Union
 import numpy as np
 
 from ._extras import needs_extra
+from .design import Design
 from .runner import Result
 
 if TYPE_CHECKING:
@@ -168,4 +169,57 @@ def curvature_map(result: Result, frame: int = -1, field: str = "mean", title: O
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     ax.set_title(title or f"{c['class']}: k1 = {c['k1']:.3g}, k2 = {c['k2']:.3g} 1/m")
+    return fig
+
+
+def design(design: Design, title: Optional[str] = None) -> Figure:
+    """An inverse design (:func:`origami_fpm.design`) in three panels: the target surface
+    under the achieved shape's aligned axis points in 3D (the target points over the top mesh,
+    the axis points coloured by their signed distance), the error map seen from above (that
+    distance per tuck, mm) and the optimisation history (the RMS of every forward solve, % of
+    the pattern radius, with the verified RMS)."""
+    with needs_extra("plot", "plot.design"):
+        from matplotlib.tri import Triangulation
+
+    achieved = design.achieved_points() * 1e3
+    target = design.target_points() * 1e3
+    error = design.residuals * 1e3
+    faces = design.top_faces
+    lim = max(float(np.abs(error).max()), 1e-9)
+    fig = _figure(figsize=(16, 5), what="plot.design")
+    fig.subplots_adjust(left=0.03, right=0.97, wspace=0.35)
+    ax = fig.add_subplot(1, 3, 1, projection="3d")
+    ax.plot_trisurf(target[:, 0], target[:, 1], target[:, 2], triangles=faces, color="#bbbbbb", alpha=0.45, linewidth=0.2, edgecolor="#888888")
+    ax.scatter(achieved[:, 0], achieved[:, 1], achieved[:, 2], c=error, cmap="coolwarm", vmin=-lim, vmax=lim, s=18, depthshade=False)
+    lo, hi = np.minimum(achieved.min(axis=0), target.min(axis=0)), np.maximum(achieved.max(axis=0), target.max(axis=0))
+    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-9)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_zlabel("z [mm]")
+    ax.set_title("target (grey) and achieved axis points")
+    ax2 = fig.add_subplot(1, 3, 2)
+    mesh = Triangulation(achieved[:, 0], achieved[:, 1], faces)
+    shade = ax2.tripcolor(mesh, error, shading="gouraud", cmap="coolwarm", vmin=-lim, vmax=lim)
+    ax2.triplot(mesh, color="k", lw=0.2)
+    ax2.scatter(achieved[:, 0], achieved[:, 1], c=error, cmap="coolwarm", vmin=-lim, vmax=lim, s=12, edgecolors="k", linewidths=0.3)
+    fig.colorbar(shade, ax=ax2, label="distance to the target [mm]")
+    ax2.set_aspect("equal")
+    ax2.set_xlabel("x [mm]")
+    ax2.set_ylabel("y [mm]")
+    ax2.set_title("error map (per tuck)")
+    ax3 = fig.add_subplot(1, 3, 3)
+    rms = [100 * e["rms_relative"] for e in design.history]
+    ax3.semilogy(np.arange(1, len(rms) + 1), rms, ".-", lw=1, label="forward solves")
+    verified = design.report["verification"]
+    if verified is not None:
+        ax3.axhline(100 * verified["rms_relative"], color="k", ls="--", lw=1, label="verified")
+    ax3.set_xlabel("forward solve")
+    ax3.set_ylabel("RMS [% of the pattern radius]")
+    ax3.legend(fontsize=8)
+    ax3.set_title("optimisation")
+    r = design.report
+    fig.suptitle(title or f"{r['target']}: RMS {100 * design.rms_relative:.3g}% of the pattern radius ({r['variable_count']} variables, {r['variables']})")
     return fig
