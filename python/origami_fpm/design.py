@@ -333,7 +333,7 @@ def _check_types(settings: Mapping[str, Any]) -> None:
     if not (isinstance(bounds, list) and len(bounds) == 2 and all(number(b) for b in bounds)):
         refuse("bounds_deg", "(lower, upper) in degrees, 0 < lower < upper < 180")
     if not isinstance(settings["variables"], str):
-        refuse("variables", 'one of "tuck", "ring", "symmetric"')
+        refuse("variables", 'one of "uniform", "tuck", "ring", "symmetric"')
 
 
 def reach(scene: SceneLike, angles_deg: Sequence[float] = (80.0, 100.0, 120.0, 140.0, 160.0)) -> List[ReachPoint]:

@@ -427,7 +427,7 @@ class SurfaceCurvature(MeshCurvature):
 # -- inverse design -----------------------------------------------------------------------------
 
 #: ``design.variables``: which tucks share an angle.
-Tying = Literal["tuck", "ring", "symmetric"]
+Tying = Literal["uniform", "tuck", "ring", "symmetric"]
 
 
 class FitError(TypedDict):
@@ -435,6 +435,14 @@ class FitError(TypedDict):
     rigid alignment, m, and that over the pattern radius."""
 
     rms_m: float
+    rms_relative: float
+
+
+class UniformFit(TypedDict):
+    """``uniform``: the best uniform program (every tuck at one neutral angle, degrees), the
+    design's baseline and first stage, and its fit by continuation over the pattern radius."""
+
+    neutral_angle_deg: float
     rms_relative: float
 
 
@@ -494,10 +502,12 @@ class ForwardStats(TypedDict):
 
 
 class Evaluation(TypedDict):
-    """One evaluation of the optimisation (a forward solve): the programmed angles (per
-    variable, degrees), the objective (squared relative RMS plus the smoothness term) and the
-    relative RMS."""
+    """One evaluation of the optimisation (a forward solve): its stage (``"uniform"``: the
+    search for the best uniform program; ``"program"``: the design's own variables), the
+    programmed angles (per variable of the stage, degrees), the objective (squared relative RMS
+    plus the smoothness term) and the relative RMS."""
 
+    stage: Literal["uniform", "program"]
     angles_deg: List[float]
     objective: float
     rms_relative: float
@@ -508,7 +518,8 @@ class DesignReport(TypedDict):
     """The report of a design, the record ``origami-fpm design --report`` writes
     (``crates/origami-fpm/src/design/report.rs``): the target in words, the tying and number
     of variables, the pattern radius the relative errors are of (m), the fits of the start
-    program and of the design (by continuation), the verification (``None`` with
+    program, of the best uniform program (``None`` when the variables are uniform) and of the
+    design (by continuation), the verification (``None`` with
     ``verify=False``), curvatures, the designed neutral angle per tuck (degrees) and per
     variable, the rest shape's stability, L-BFGS iterations, forward-solve counts, why the
     optimiser stopped, the rounds of optimisation and verification, whether the target is
@@ -520,6 +531,7 @@ class DesignReport(TypedDict):
     variable_count: int
     pattern_radius_m: float
     start: FitError
+    uniform: Optional[UniformFit]
     fit: FitError
     verification: Optional[Verification]
     curvature: CurvatureComparison

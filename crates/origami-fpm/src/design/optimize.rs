@@ -3,7 +3,8 @@
 //!
 //! Bounds are kept by the change of variables θ = c + w·sin s (c, w the bounds' centre and
 //! half-width): every s is feasible and dθ/ds = w·cos s, so the unconstrained quasi-Newton
-//! method applies; a variable at a bound has a zero gradient in s, which the report names.
+//! method applies; a variable at a bound has a zero gradient in s, which the report names
+//! (starts are kept just inside the bounds, so that none begins stuck on one).
 
 use super::forward::{Forward, Rest};
 use super::objective::{Fit, Objective};
@@ -185,7 +186,10 @@ pub fn optimise(
         history: &history,
         progress: RefCell::new(progress),
     };
-    let s0: Vec<f64> = start.iter().map(|&a| bound.s(a)).collect();
+    // A start on a bound would have a zero gradient in s (dθ/ds = 0 there) and never leave
+    // it: starts are kept 1% of the range inside.
+    let inset = 0.01 * (hi - lo);
+    let s0: Vec<f64> = start.iter().map(|&a| bound.s(a.clamp(lo + inset, hi - inset))).collect();
     let solver = LBFGS::new(MoreThuenteLineSearch::new(), MEMORY)
         .with_tolerance_grad(1e-10)
         .and_then(|s| s.with_tolerance_cost(1e-10))
