@@ -15,7 +15,7 @@ ifeq ($(CI),true)
 export CARGO_INCREMENTAL := 0
 endif
 
-.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff paper-figures docs view-check
+.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff design-study paper-figures docs view-check
 
 # Set everything up (optimized build, the Python module in .venv) and run an example
 # unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python (pictures and the
@@ -135,6 +135,12 @@ view-check:
 tradeoff:
 	$(CARGO) build --release -p origami-fpm-cli
 	./target/release/origami-fpm tradeoff --loops 3 --loops 8 --out docs/results
+
+# The inverse design on analytic targets (domes, cylinder, saddle, Gaussian bump on 4 and 6
+# loops) beside the best uniform program for each: docs/results/design.{md,json} (about 20 min).
+design-study:
+	$(CARGO) build --release -p origami-fpm-cli
+	./target/release/origami-fpm design-study --loops 4 --loops 6 --out docs/results
 
 # The Python API reference, from the package's docstrings, as HTML in out/api/ (pdoc, installed
 # into $(VENV) with the `docs` extra). The package's __all__ lists its functions and classes, so

@@ -438,6 +438,16 @@ class FitError(TypedDict):
     rms_relative: float
 
 
+class ShapeFit(TypedDict):
+    """``fit``: the designed shape's error (as :class:`FitError`) and the top surface's
+    corrugation: the RMS about their mean of the top-triangle vertices' distances to the aligned
+    target, m."""
+
+    rms_m: float
+    rms_relative: float
+    corrugation_m: float
+
+
 class UniformFit(TypedDict):
     """``uniform``: the best uniform program (every tuck at one neutral angle, degrees), the
     design's baseline and first stage, and its fit by continuation over the pattern radius."""
@@ -448,13 +458,14 @@ class UniformFit(TypedDict):
 
 class Verification(TypedDict):
     """``verification``: the designed scene unfolded in full from the folded state: its fit
-    (m, relative), the largest Y-dihedral difference from the continuation's rest shape
+    (m, relative), the top surface's corrugation (m), the largest Y-dihedral difference from the continuation's rest shape
     (degrees), whether that is the same equilibrium (within 0.5°), how the unfolding ended,
     whether its end is a minimum of the energy and the tangent stiffness's lowest eigenvalue
     there (N/m; ``None`` where it could not be judged), and its wall time (s)."""
 
     rms_m: float
     rms_relative: float
+    corrugation_m: float
     max_y_diff_deg: float
     same_equilibrium: bool
     stop: StopReason
@@ -532,7 +543,7 @@ class DesignReport(TypedDict):
     pattern_radius_m: float
     start: FitError
     uniform: Optional[UniformFit]
-    fit: FitError
+    fit: ShapeFit
     verification: Optional[Verification]
     curvature: CurvatureComparison
     neutral_angles_deg: List[float]

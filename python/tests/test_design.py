@@ -117,7 +117,7 @@ def test_a_sphere_target_gives_the_issues_report_keys():
     r = d.report
     for key in ("fit", "verification", "curvature", "neutral_angles_deg", "iterations", "wall_time_s", "reachable"):
         assert key in r
-    assert set(r["fit"]) == {"rms_m", "rms_relative"}
+    assert set(r["fit"]) == {"rms_m", "rms_relative", "corrugation_m"}
     v = r["verification"]
     assert v is not None
     assert {"rms_relative", "max_y_diff_deg", "same_equilibrium"} <= set(v)

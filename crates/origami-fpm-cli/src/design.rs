@@ -89,10 +89,11 @@ fn summary_lines(d: &Design) -> Vec<String> {
             r.variable_count, r.variables, r.forward.solves, r.iterations, r.wall_time_s
         ),
         format!(
-            "fit: RMS {:.3}% of the pattern radius ({:.3e} m; start {:.3}%)",
+            "fit: RMS {:.3}% of the pattern radius ({:.3e} m; start {:.3}%), top surface corrugation {:.3e} m",
             100.0 * r.fit.rms_relative,
             r.fit.rms_m,
-            100.0 * r.start.rms_relative
+            100.0 * r.start.rms_relative,
+            r.fit.corrugation_m
         ),
     ];
     if let Some(v) = &r.verification {

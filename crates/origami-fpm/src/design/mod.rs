@@ -29,7 +29,7 @@ use file::Settings;
 use forward::Forward;
 use objective::{Fit, Objective};
 use optimize::{optimise, Evaluation};
-use report::{CurvatureComparison, DesignReport, FitError, Principal, Programmed, RestStability};
+use report::{CurvatureComparison, DesignReport, FitError, Principal, Programmed, RestStability, ShapeFit};
 use std::cell::RefCell;
 use std::time::Instant;
 use target::Target;
@@ -234,9 +234,10 @@ pub fn design(base: &Scene, target: Target, settings: &Settings, hooks: Hooks) -
             rms_relative: first,
         },
         uniform,
-        fit: FitError {
+        fit: ShapeFit {
             rms_m: optimum.fit.rms_m,
             rms_relative: optimum.fit.rms_relative,
+            corrugation_m: optimum.fit.corrugation_m,
         },
         verification,
         curvature,

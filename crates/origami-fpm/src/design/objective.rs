@@ -19,6 +19,12 @@ pub struct Fit {
     pub alignment: Alignment,
     /// (tucks' axis points) the points, simulation frame, m.
     pub points: Vec<Vector3<f64>>,
+    /// The top surface's corrugation: the RMS about their mean of the top-triangle vertices'
+    /// distances to the aligned target, m (the ripple of the surface a user sees, which the
+    /// axis points average out).
+    pub corrugation_m: f64,
+    /// That mean: how far the top surface lies above the axis points' fit, m.
+    pub top_offset_m: f64,
 }
 
 /// The objective over one model's top mesh and one target.
@@ -32,6 +38,8 @@ pub struct Objective {
     pub radius: f64,
     /// Index of the centre tuck's axis point (the anchor of canonical targets' start poses).
     anchor: usize,
+    /// The particles of the top triangles (the panels outside the tucks), ascending.
+    top: Vec<u32>,
     /// The pose of the last alignment, the start of the next.
     pose: Option<Isometry3<f64>>,
 }
@@ -44,11 +52,18 @@ impl Objective {
         let centroid = flat.iter().sum::<Vector3<f64>>() / flat.len().max(1) as f64;
         let radius = flat.iter().map(|p| (p - centroid).norm()).fold(0.0, f64::max);
         let anchor = (mesh.vertex_tuck.iter()).position(|&t| t == 0).unwrap_or(0);
+        let mut top: Vec<u32> = (crate::io::mesh::panel_tucks(model).iter().zip(&model.panel_nodes))
+            .filter(|(t, _)| t.is_none())
+            .flat_map(|(_, p)| *p)
+            .collect();
+        top.sort_unstable();
+        top.dedup();
         Objective {
             mesh,
             target,
             radius,
             anchor,
+            top,
             pose: None,
         }
     }
@@ -74,11 +89,23 @@ impl Objective {
             alignment.translation.into(),
             alignment.rotation.into(),
         ));
+        let d: Vec<f64> = (self.top.iter())
+            .map(|&p| {
+                self.target
+                    .distance(&(alignment.rotation * x[p as usize] + alignment.translation))
+                    .0
+            })
+            .collect();
+        let n = d.len().max(1) as f64;
+        let top_offset_m = d.iter().sum::<f64>() / n;
+        let corrugation_m = (d.iter().map(|v| (v - top_offset_m).powi(2)).sum::<f64>() / n).sqrt();
         Fit {
             rms_m: alignment.rms,
             rms_relative: alignment.rms / self.radius,
             alignment,
             points,
+            corrugation_m,
+            top_offset_m,
         }
     }
 

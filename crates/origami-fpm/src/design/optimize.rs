@@ -189,7 +189,10 @@ pub fn optimise(
     // A start on a bound would have a zero gradient in s (dθ/ds = 0 there) and never leave
     // it: starts are kept 1% of the range inside.
     let inset = 0.01 * (hi - lo);
-    let s0: Vec<f64> = start.iter().map(|&a| bound.s(a.clamp(lo + inset, hi - inset))).collect();
+    let s0: Vec<f64> = start
+        .iter()
+        .map(|&a| bound.s(a.clamp(lo + inset, hi - inset)))
+        .collect();
     let solver = LBFGS::new(MoreThuenteLineSearch::new(), MEMORY)
         .with_tolerance_grad(1e-10)
         .and_then(|s| s.with_tolerance_cost(1e-10))

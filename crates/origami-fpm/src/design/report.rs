@@ -15,6 +15,18 @@ pub struct FitError {
     pub rms_relative: f64,
 }
 
+/// The fit of the designed shape.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ShapeFit {
+    /// RMS distance of the tuck axis points to the target after alignment, m.
+    pub rms_m: f64,
+    /// `rms_m` over the pattern radius.
+    pub rms_relative: f64,
+    /// The top surface's corrugation: the RMS about their mean of the top-triangle vertices'
+    /// distances to the aligned target, m.
+    pub corrugation_m: f64,
+}
+
 /// The best uniform program, the design's first stage.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Uniform {
@@ -81,7 +93,7 @@ pub struct DesignReport {
     /// The best uniform program (the first stage; none when the variables are uniform).
     pub uniform: Option<Uniform>,
     /// The fit of the designed program's rest shape reached by continuation.
-    pub fit: FitError,
+    pub fit: ShapeFit,
     /// The full unfolding of the designed scene from the folded state.
     pub verification: Option<Verification>,
     /// Target against achieved curvature.

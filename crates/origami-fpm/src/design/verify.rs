@@ -40,6 +40,8 @@ pub struct Verification {
     pub rms_m: f64,
     /// `rms_m` over the pattern radius.
     pub rms_relative: f64,
+    /// The top surface's corrugation about the aligned target, m ([`super::objective::Fit`]).
+    pub corrugation_m: f64,
     /// Largest difference of a Y dihedral from the continuation's rest shape, degrees.
     pub max_y_diff_deg: f64,
     /// Whether the unfolding reached the continuation's equilibrium (every Y dihedral within
@@ -84,6 +86,7 @@ pub fn verify(
     let verification = Verification {
         rms_m: fit.rms_m,
         rms_relative: fit.rms_relative,
+        corrugation_m: fit.corrugation_m,
         max_y_diff_deg,
         same_equilibrium: max_y_diff_deg <= SAME_EQUILIBRIUM_DEG,
         stop: match sim.report.stop_reason {
