@@ -15,7 +15,7 @@ ifeq ($(CI),true)
 export CARGO_INCREMENTAL := 0
 endif
 
-.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff design-study paper-figures docs view-check
+.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff design-study design-figures paper-figures docs view-check
 
 # Set everything up (optimized build, the Python module in .venv) and run an example
 # unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python (pictures and the
@@ -141,6 +141,14 @@ tradeoff:
 design-study:
 	$(CARGO) build --release -p origami-fpm-cli
 	./target/release/origami-fpm design-study --loops 4 --loops 6 --out docs/results
+
+# The design examples' figures (plot.design of examples/design/planted.toml and dome.toml):
+# docs/figures/design-{planted,dome}-4.png.
+design-figures:
+	$(PYTHON) -m venv $(VENV)
+	$(call PIP_INSTALL,$(VENV)) ".[plot]"
+	$(VENV)/bin/python examples/design/figures.py examples/design/planted.toml docs/figures/design-planted-4.png
+	$(VENV)/bin/python examples/design/figures.py examples/design/dome.toml docs/figures/design-dome-4.png
 
 # The Python API reference, from the package's docstrings, as HTML in out/api/ (pdoc, installed
 # into $(VENV) with the `docs` extra). The package's __all__ lists its functions and classes, so
