@@ -240,7 +240,7 @@ def design(
     target: Mapping[str, Any],
     *,
     variables: Tying = "symmetric",
-    bounds_deg: Tuple[float, float] = (30.0, 170.0),
+    bounds_deg: Tuple[float, float] = (90.0, 170.0),
     start_deg: float = 120.0,
     smoothness: float = 0.0,
     max_iterations: int = 40,

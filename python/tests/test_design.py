@@ -57,7 +57,7 @@ def test_a_planted_target_is_found_and_verified(planted):
     assert r["reachable"] is True and r["variable_count"] == len(PLANTED)
     # (The angles need not be the planted ones: the centre tuck and the first ring move the
     # axis points little, so other programs fit the planted shape as well.)
-    assert all(30.0 <= p["neutral_angle_deg"] <= 170.0 for p in d.program)
+    assert all(90.0 <= p["neutral_angle_deg"] <= 170.0 for p in d.program)
 
 
 def test_the_points_and_residuals_are_those_of_the_verified_fit(planted):
@@ -129,7 +129,7 @@ def test_a_sphere_target_gives_the_issues_report_keys():
     assert r["reachable"] == (v["rms_relative"] <= 0.01)
     assert 1 <= r["iterations"] <= 2 and r["wall_time_s"] > v["wall_time_s"] > 0
     assert len(r["neutral_angles_deg"]) == 19
-    assert all(30.0 <= a <= 170.0 for a in r["neutral_angles_deg"])
+    assert all(90.0 <= a <= 170.0 for a in r["neutral_angles_deg"])
     _conforms(r, types.DesignReport)
 
 

@@ -89,7 +89,9 @@ fn planted(loops: u32, tying: Tying, degrees: &[f64]) -> (f64, f64) {
     );
     let mesh = TopMesh::of(&model);
     let target = Target::mesh(mesh.positions(&sim.state.position), mesh.faces.clone(), "planted").unwrap();
+    // Bounds wide enough for the planted programs (some angles below the default 90°).
     let settings = Settings {
+        bounds_deg: [30.0, 170.0],
         max_iterations: 40,
         ..Settings::default()
     };

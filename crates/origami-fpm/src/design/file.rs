@@ -15,7 +15,9 @@ pub struct Settings {
     /// Which tucks share an angle: `"uniform"` (all), `"ring"`, `"symmetric"` (D3 orbits) or
     /// `"tuck"` (none).
     pub variables: Tying,
-    /// Bounds of every programmed angle, the paper's dihedral, degrees.
+    /// Bounds of every programmed angle, the paper's dihedral, degrees. The default lower
+    /// bound, 90°, keeps the sheet deployed: the objective measures distance, not extent, and
+    /// a sheet whose tucks stay nearly folded is small enough to fit any surface closely.
     pub bounds_deg: [f64; 2],
     /// The uniform program the optimisation starts from, degrees.
     pub start_deg: f64,
@@ -35,7 +37,7 @@ impl Default for Settings {
     fn default() -> Settings {
         Settings {
             variables: Tying::Symmetric,
-            bounds_deg: [30.0, 170.0],
+            bounds_deg: [90.0, 170.0],
             start_deg: 120.0,
             smoothness: 0.0,
             max_iterations: 40,
