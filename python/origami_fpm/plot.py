@@ -6,12 +6,13 @@ renders to a file with no display: ``fig.savefig("shape.png")``.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Dict, List, Optional, Tuple, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
 from ._extras import needs_extra
 from .design import Design
+from .types import FloatArray
 from .runner import Result
 
 if TYPE_CHECKING:
@@ -27,6 +28,18 @@ def _figure(figsize: Tuple[float, float], what: str) -> Figure:
         from matplotlib.figure import Figure
 
     return Figure(figsize=figsize)
+
+
+def _equal_axes(ax: Any, points: FloatArray) -> None:
+    """Equal scales on a 3D axes' x, y and z around ``points`` ((n, 3), mm), labelled in mm."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-9)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_zlabel("z [mm]")
 
 
 def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Optional[str] = None) -> Figure:
@@ -50,14 +63,7 @@ def shape(result: Result, frame: int = -1, color_by: str = "kind", title: Option
     ax = fig.add_subplot(projection="3d")
     polys = Poly3DCollection(x[result.panels], facecolors=colours, edgecolors="k", linewidths=0.2, alpha=0.95)
     ax.add_collection3d(polys)
-    lo, hi = x.min(axis=0), x.max(axis=0)
-    centre, half = (lo + hi) / 2, max((hi - lo).max() / 2, 1e-9)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_zlabel("z [mm]")
+    _equal_axes(ax, x)
     t = result.time[frame]
     ax.set_title(title or f"t = {t:.3g} s")
     return fig
@@ -191,14 +197,7 @@ def design(design: Design, title: Optional[str] = None) -> Figure:
     ax = fig.add_subplot(1, 3, 1, projection="3d")
     ax.plot_trisurf(target[:, 0], target[:, 1], target[:, 2], triangles=faces, color="#bbbbbb", alpha=0.45, linewidth=0.2, edgecolor="#888888")
     ax.scatter(achieved[:, 0], achieved[:, 1], achieved[:, 2], c=error, cmap="coolwarm", vmin=-lim, vmax=lim, s=18, depthshade=False)
-    lo, hi = np.minimum(achieved.min(axis=0), target.min(axis=0)), np.maximum(achieved.max(axis=0), target.max(axis=0))
-    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-9)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_zlabel("z [mm]")
+    _equal_axes(ax, np.vstack([achieved, target]))
     ax.set_title("target (grey) and achieved axis points")
     ax2 = fig.add_subplot(1, 3, 2)
     mesh = Triangulation(achieved[:, 0], achieved[:, 1], faces)

@@ -10,20 +10,15 @@ use origami_fpm::design::target::{Target, TargetSpec};
 use origami_fpm::design::variables::Tying;
 use origami_fpm::design::{design, reach, Hooks};
 use origami_fpm::io::{check_writable, write_atomic};
-use origami_fpm::scene::{PatternKind, PatternSpec, Scene};
+use origami_fpm::scene::Scene;
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// The paper's regime (dt 1 ms with its mass scaling, contact on), run to rest.
 pub fn base(loops: u32) -> Scene {
-    let mut s = Scene {
-        pattern: PatternSpec {
-            kind: PatternKind::Resch,
-            loops: Some(loops),
-            ..PatternSpec::default()
-        },
-        ..Scene::default()
-    };
+    // The default scene's pattern is the Resch pattern.
+    let mut s = Scene::default();
+    s.pattern.loops = Some(loops);
     s.creases.neutral_angle_deg = 120.0;
     s.solver.dt = 1e-3.into();
     s.solver.mass_scaling = 4e4.into();

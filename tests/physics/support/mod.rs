@@ -47,19 +47,7 @@ pub fn y_creases(model: &Model) -> impl Iterator<Item = usize> + '_ {
 /// Every crease permutation of the pattern's symmetry group, the identity first: the closure of
 /// the model's generators under composition.
 pub fn crease_symmetry_group(model: &Model) -> Vec<Vec<u32>> {
-    let identity: Vec<u32> = (0..model.creases() as u32).collect();
-    let mut group = vec![identity];
-    let mut i = 0;
-    while i < group.len() {
-        for g in &model.crease_symmetries {
-            let composed: Vec<u32> = group[i].iter().map(|&c| g[c as usize]).collect();
-            if !group.contains(&composed) {
-                group.push(composed);
-            }
-        }
-        i += 1;
-    }
-    group
+    origami_fpm::analysis::symmetry::closure(&model.crease_symmetries, model.creases())
 }
 
 /// The largest difference (degrees) between the Y-crease angles `a` and `b` (rad), taken for

@@ -25,15 +25,15 @@ pub fn symmetry_deviations(model: &Model, theta: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Every element of the group the model's particle symmetries generate, as particle
-/// permutations (`out[g][p]` the image of p), the identity first.
-pub fn group(model: &Model) -> Vec<Vec<u32>> {
-    let identity: Vec<u32> = (0..model.particles() as u32).collect();
+/// Every element of the group the permutations `generators` (of `n` items) generate, the
+/// identity first: their closure under composition (`out[g][i]` the image of item i).
+pub fn closure(generators: &[Vec<u32>], n: usize) -> Vec<Vec<u32>> {
+    let identity: Vec<u32> = (0..n as u32).collect();
     let mut elements = vec![identity];
     let mut k = 0;
     while k < elements.len() {
-        for generator in &model.particle_symmetries {
-            let composed: Vec<u32> = elements[k].iter().map(|&p| generator[p as usize]).collect();
+        for generator in generators {
+            let composed: Vec<u32> = elements[k].iter().map(|&i| generator[i as usize]).collect();
             if !elements.contains(&composed) {
                 elements.push(composed);
             }
@@ -41,6 +41,12 @@ pub fn group(model: &Model) -> Vec<Vec<u32>> {
         k += 1;
     }
     elements
+}
+
+/// Every element of the model's symmetry group acting on particles ([`closure`] of its
+/// particle symmetries), the identity first.
+pub fn group(model: &Model) -> Vec<Vec<u32>> {
+    closure(&model.particle_symmetries, model.particles())
 }
 
 /// The symmetric part of positions `x` (particles, m) under `group` ([`group`]):

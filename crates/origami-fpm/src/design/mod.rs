@@ -105,6 +105,18 @@ pub fn design(base: &Scene, target: Target, settings: &Settings, hooks: Hooks) -
         interrupt,
     } = hooks.verification;
     let mut history = Vec::new();
+    // One optimisation of `vars` from `from`; its evaluations join the history.
+    let mut stage = |vars: &Variables, label, from: &[f64], smoothness| {
+        let mut optimum = optimise(
+            &forward,
+            &objective,
+            (vars, label),
+            (from, smoothness, settings.max_iterations),
+            &mut *on_evaluation,
+        )?;
+        history.append(&mut optimum.history);
+        Ok::<_, crate::Error>(optimum)
+    };
     let mut rounds = Vec::new();
     let mut program = start;
     // The best uniform program (one angle: a cheap search along the branch the unfolding
@@ -113,14 +125,7 @@ pub fn design(base: &Scene, target: Target, settings: &Settings, hooks: Hooks) -
     let mut from_uniform = None;
     if settings.variables != variables::Tying::Uniform {
         let all = Variables::new(forward.borrow().model(), variables::Tying::Uniform, (lo, hi))?;
-        let mut best = optimise(
-            &forward,
-            &objective,
-            (&all, "uniform"),
-            (&program[..1], 0.0, settings.max_iterations),
-            &mut *on_evaluation,
-        )?;
-        history.append(&mut best.history);
+        let best = stage(&all, "uniform", &program[..1], 0.0)?;
         uniform = Some(report::Uniform {
             neutral_angle_deg: best.angles[0].to_degrees(),
             rms_relative: best.fit.rms_relative,
@@ -130,27 +135,13 @@ pub fn design(base: &Scene, target: Target, settings: &Settings, hooks: Hooks) -
         forward.borrow_mut().set_base(Some(0));
     }
     for round in 1..=MAX_ROUNDS {
-        let mut optimum = optimise(
-            &forward,
-            &objective,
-            (&vars, "program"),
-            (&program, settings.smoothness, settings.max_iterations),
-            &mut *on_evaluation,
-        )?;
-        history.append(&mut optimum.history);
+        let mut optimum = stage(&vars, "program", &program, settings.smoothness)?;
         // A design that ends worse than the best uniform program is run again from that one
         // (the first round only), and the better kept.
         if let (1, Some((at, start)), Some(u)) = (round, from_uniform.take(), uniform.as_ref()) {
             if optimum.fit.rms_relative > u.rms_relative {
                 forward.borrow_mut().set_base(at);
-                let mut again = optimise(
-                    &forward,
-                    &objective,
-                    (&vars, "program"),
-                    (&start, settings.smoothness, settings.max_iterations),
-                    &mut *on_evaluation,
-                )?;
-                history.append(&mut again.history);
+                let again = stage(&vars, "program", &start, settings.smoothness)?;
                 if again.fit.rms_relative < optimum.fit.rms_relative {
                     optimum = again;
                 }

@@ -8,7 +8,6 @@ use crate::analysis::{crease_angles, stiffness};
 use crate::error::Result;
 use crate::pattern::selection::TuckSelection;
 use crate::pattern::CreaseKind;
-use crate::run::StopReason;
 use crate::scene::{CreaseGroup, Scene};
 use crate::session::{simulate, Request, Simulation};
 use crate::state::State;
@@ -89,13 +88,7 @@ pub fn verify(
         corrugation_m: fit.corrugation_m,
         max_y_diff_deg,
         same_equilibrium: max_y_diff_deg <= SAME_EQUILIBRIUM_DEG,
-        stop: match sim.report.stop_reason {
-            StopReason::Rest => "rest",
-            StopReason::TEnd => "t_end",
-            StopReason::Interrupted => "interrupted",
-            StopReason::Unstable => "unstable",
-        }
-        .to_string(),
+        stop: sim.report.stop_reason.name().to_string(),
         stable,
         min_eigenvalue,
         wall_time_s: sim.report.wall_time_s,
