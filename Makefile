@@ -15,7 +15,7 @@ ifeq ($(CI),true)
 export CARGO_INCREMENTAL := 0
 endif
 
-.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff design-study design-figures paper-figures docs view-check
+.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff implicit-matrix design-study design-figures paper-figures docs view-check
 
 # Set everything up (optimized build, the Python module in .venv) and run an example
 # unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python (pictures and the
@@ -135,6 +135,13 @@ view-check:
 tradeoff:
 	$(CARGO) build --release -p origami-fpm-cli
 	./target/release/origami-fpm tradeoff --loops 3 --loops 8 --out docs/results
+
+# The implicit method against the explicit one on the paper's Resch scene: 3, 4, 6 and 8 loops,
+# Y neutral angles 60°, 104.05° and 120°, contact off and auto, each case's two runs to rest
+# one after the other on one thread: docs/results/implicit.{md,csv}.
+implicit-matrix:
+	$(CARGO) build --release -p origami-fpm-diagnostics --bin implicit-matrix
+	./target/release/implicit-matrix --out docs/results
 
 # The inverse design on analytic targets (domes, cylinder, saddle, Gaussian bump on 4 and 6
 # loops) beside the best uniform program for each: docs/results/design.{md,json} (about 20 min).
