@@ -3,6 +3,7 @@
 //! numerical dissipation term, a typed error where Newton cannot converge, and the scene
 //! combinations it refuses.
 
+use crate::support::observers::PenetrationWatch;
 use crate::support::{resch, resch_paper, simple_fold, y_creases};
 use origami_fpm::analysis::crease_angles;
 use origami_fpm::model::{BarMode, ContactMode, Method};
@@ -154,13 +155,50 @@ fn newton_that_cannot_converge_stops_with_the_typed_error() {
 }
 
 #[test]
-fn implicit_refuses_contact_and_rigid_bars_by_field() {
-    let mut scene = implicit(resch_paper(3));
-    scene.contact.mode = ContactMode::On;
-    match origami_fpm::compile(&scene) {
-        Err(Error::InvalidField { field, .. }) => assert_eq!(field, "contact.mode"),
-        other => panic!("{other:?}"),
+fn with_contact_the_implicit_method_rests_where_the_explicit_one_does_without_penetrations() {
+    // The 3- and 4-loop paper scenes with contact auto: the implicit run, checked for
+    // penetrations by the independent all-pairs test after every step, rests where the explicit
+    // run with contact does, in a hundredth of its steps and with its ledger closed.
+    for loops in [3, 4] {
+        let mut scene = resch_paper(loops);
+        scene.solver.t_end = 400.0;
+        scene.contact.mode = ContactMode::Auto;
+        let (explicit_report, explicit) = rest(&scene);
+        let model = origami_fpm::compile(&implicit(scene.clone())).unwrap();
+        let mut state = State::new(&model);
+        let mut watch = PenetrationWatch::new(1, 1e-9 * 0.03);
+        let report = run(&model, &mut state, &mut watch).unwrap();
+        assert_eq!(report.stop_reason, StopReason::Rest, "{:?}", report.instability);
+        let theta = crease_angles(&model, &state);
+        let dy = largest_difference_deg(&explicit, &theta, y_creases(&model));
+        eprintln!(
+            "{loops} loops with contact: implicit {} steps, explicit {}; Y within {dy:.2e}°; \
+             {} frames checked, deepest penetration {:e} m; balance {:.2e}",
+            report.steps,
+            explicit_report.steps,
+            watch.frames,
+            watch.deepest,
+            report.energy.balance_error()
+        );
+        assert!(dy < 0.05, "{loops} loops: Y dihedrals {dy}° from the explicit rest");
+        assert_eq!(watch.deepest, 0.0, "{loops} loops: a penetration at {:?}", watch.first);
+        assert!(
+            watch.frames + 1 >= report.steps,
+            "{} frames for {} steps",
+            watch.frames,
+            report.steps
+        );
+        assert!(report.steps * 100 < explicit_report.steps, "{} steps", report.steps);
+        assert!(
+            report.energy.balance_error() < 1e-2,
+            "balance {}",
+            report.energy.balance_error()
+        );
     }
+}
+
+#[test]
+fn implicit_refuses_rigid_bars_and_a_short_dt_max_by_field() {
     let mut scene = implicit(resch_paper(3));
     scene.solver.bars = BarMode::Rigid;
     match origami_fpm::compile(&scene) {

@@ -108,7 +108,7 @@ fn cases(loops: u32) -> Vec<Case> {
             s.solver.dt = dt.into();
         });
     }
-    // Backward Euler from 1 ms, its step growing to dt_max (contact off: it does not model it).
+    // Backward Euler from 1 ms, its step growing to dt_max (contact off, like the reference).
     for dt_max in [1.0, 10.0, 100.0] {
         add("implicit", format!("implicit, dt 1 ms to {dt_max} s"), &|s| {
             s.solver.method = Method::Implicit;

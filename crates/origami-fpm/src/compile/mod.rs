@@ -17,7 +17,7 @@ mod gather;
 mod pattern;
 mod time_step;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::model::{Constraints, Model, Options};
 use crate::pattern::{CreaseKind, Pattern};
 use crate::scene::{Scene, Solver};
@@ -92,14 +92,6 @@ pub fn from_pattern(pattern: &Pattern, scene: &Scene) -> Result<Model> {
         opt: options(&scene.solver, mass_scaling),
     };
     model.contact = contact::contact_model(&model, scene, pattern, el.crease_panels)?;
-    if model.implicit() && model.contact.is_some() {
-        return Err(Error::invalid(
-            "contact.mode",
-            format!("\"{}\"", scene.contact.mode.name()),
-            "turns contact on for this scene, which the implicit method does not model: set contact.mode = \"off\" \
-             (panels may then pass through each other) or use solver.method = \"explicit\"",
-        ));
-    }
     time_step::pick_time_step(&mut model, &scene.solver)?;
     Ok(model)
 }

@@ -61,6 +61,7 @@ pub(crate) mod response;
 pub(crate) mod solve;
 
 mod events;
+pub(crate) mod gaps;
 mod hinge;
 mod pairs;
 mod round;

@@ -17,7 +17,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::sparse_system::{Definite, Dofs, SparseSystem, NONE};
+use crate::contact::gaps::{self, Gap, Hinge};
+use crate::contact::{self, solve::Mobility, ContactWorkspace};
 use crate::forces::{self, crease::Tracked, Forces};
+use crate::geometry::dihedral_and_gradient;
+use crate::model::ContactModel;
 use crate::model::Model;
 use crate::state::State;
 use nalgebra::Vector3;
@@ -38,6 +42,19 @@ const REFACTOR_RATIO: f64 = 0.25;
 /// farther than this fraction of the shortest bar (52 µm on the Resch pattern of 30 mm): beyond
 /// it the bars' turn changes the matrix too much for the old factor to converge.
 const CHORD_RANGE: f64 = 3e-3;
+
+/// The pairs within this fraction of the contact margin at a step's start get a gap penalty
+/// in its Newton solve ([`Penalty`]).
+const GAP_REACH: f64 = 0.1;
+
+/// The penalty starts this fraction of the shortest bar outside the exact contact layers (the
+/// thickness, the hinge margin), so that it holds a pressed pair before the exact correction
+/// sees it: 1.7 µm on the Resch pattern of 30 mm, under which κ carries about 1 N.
+const PENALTY_OFFSET: f64 = 1e-4;
+/// A step whose exact contact correction moves a particle farther than this fraction of the
+/// shortest bar is taken again shorter: the correction is one linearised Newton step, and
+/// beyond this it strains the bars it turns.
+const CONTACT_RANGE: f64 = 0.02;
 
 /// What the implicit method keeps between steps.
 #[derive(Clone, Debug)]
@@ -71,6 +88,10 @@ pub(crate) struct Implicit {
     trial_forces: Forces,
     /// (bars) each bar's tension as the Newton iteration carries it, N.
     tension: Vec<f64>,
+    /// (contact) the gaps of the pairs that start the step close, and the creases that start
+    /// it near closing ([`Penalty`]).
+    gaps: Vec<Gap>,
+    hinges: Vec<Hinge>,
 }
 
 /// What the implicit steps of a run did (the summary's `solver.implicit`).
@@ -115,6 +136,8 @@ impl Implicit {
             parallel: crate::parallel::worth_it(model.bars() + model.creases()),
             trial_forces: Forces::new(model),
             tension: vec![0.0; model.bars()],
+            gaps: Vec::new(),
+            hinges: Vec::new(),
         }
     }
 }
@@ -123,7 +146,13 @@ impl Implicit {
 /// the next scheduled change and on `t_end`); `forces` ends holding the evaluation at the new
 /// positions. On failure at the smallest step (`opt.dt`), `imp.failure` says why and `state`
 /// is unchanged.
-pub(crate) fn step(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces) {
+pub(crate) fn step(
+    model: &Model,
+    state: &mut State,
+    imp: &mut Implicit,
+    forces: &mut Forces,
+    mut contact: Option<&mut ContactWorkspace>,
+) {
     if state.step == 0 {
         // The energies at the start, which the first step's ledger entries start from.
         let tracked = (&mut imp.theta[..], &mut imp.dir[..]);
@@ -141,7 +170,7 @@ pub(crate) fn step(model: &Model, state: &mut State, imp: &mut Implicit, forces:
     let cut = h < planned;
     loop {
         let before = imp.stats.factorisations;
-        match attempt(model, state, imp, forces, h) {
+        match attempt(model, state, imp, forces, contact.as_deref_mut(), h) {
             Ok(()) => {
                 let factorisations = imp.stats.factorisations - before;
                 imp.stats.max_step = imp.stats.max_step.max(h);
@@ -195,12 +224,32 @@ fn until_next_change(model: &Model, t: f64) -> f64 {
 /// modes until it is undone, through t it does not. The iteration converges to the same
 /// minimum of E; only its path changes (quadratic from the first iterations instead of
 /// several linear ones, docs/design/decisions.md).
-fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Forces, h: f64) -> Result<(), String> {
+fn attempt(
+    model: &Model,
+    state: &mut State,
+    imp: &mut Implicit,
+    forces: &mut Forces,
+    contact: Option<&mut ContactWorkspace>,
+    h: f64,
+) -> Result<(), String> {
     let t1 = state.time + h;
     let opt = &model.opt;
     let released = model.constraints.as_ref().map_or(0, |c| c.released_by(t1));
-    if imp.system.is_none() || released != imp.released {
-        let system = SparseSystem::new(model, Dofs::of(model, t1))?;
+    // The gaps of the pairs that start the step close, and a pattern that holds their blocks.
+    match (&model.contact, contact.as_deref()) {
+        (Some(cm), Some(cw)) if cm.vertex_panel => {
+            gaps::gaps(&cw.list, &state.position, GAP_REACH * cm.margin, &mut imp.gaps)
+        }
+        _ => imp.gaps.clear(),
+    }
+    match &model.contact {
+        Some(cm) if cm.hinge => gaps::hinges(model, cm, &state.position, &state.crease_theta, &mut imp.hinges),
+        _ => imp.hinges.clear(),
+    }
+    let pairs: Vec<[u32; 4]> = imp.gaps.iter().map(|g| g.nodes).collect();
+    let same_pairs = imp.system.as_ref().is_some_and(|s| s.pairs() == &pairs[..]);
+    if imp.system.is_none() || released != imp.released || !same_pairs {
+        let system = SparseSystem::with_pairs(model, Dofs::of(model, t1), pairs)?;
         imp.stats.unknowns = 3 * system.dofs.nodes() as u64;
         imp.stats.matrix_entries = system.entries() as u64;
         imp.rhs = vec![0.0; 3 * system.dofs.nodes()];
@@ -221,9 +270,12 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         ramp_old,
         parallel,
         tension,
+        gaps,
+        hinges,
         ..
     } = imp;
     let parallel = *parallel;
+    let penalty = Penalty::of(model, (gaps, hinges));
     for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
         let len = (state.position[q as usize] - state.position[p as usize]).norm();
         let rest = model.bar_rest_length[b];
@@ -258,7 +310,7 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         (neutral, theta, dir),
         trial_forces,
         (mass_factor, parallel),
-    );
+    ) + penalty.energy(x, theta);
     // The factor is taken anew at a step's first iteration and whenever the corrections stop
     // shrinking fast; in between, iterations reuse it (each then costs a solve, not a
     // factorisation).
@@ -267,12 +319,13 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
     for iteration in 1..=opt.newton_max_iterations {
         // The gradient of E on the nodes: mass_factor·m·(x − x̂) − f.
         gradient(model, &system.dofs, (x, x_hat), trial_forces, mass_factor, rhs);
+        penalty.add_gradient(model, &system.dofs, (x, theta), rhs);
         let factored_before = stats.factorisations;
         let slope = newton_direction(
             model,
             system,
             ((x, theta, neutral), tension),
-            mass_factor,
+            (mass_factor, &penalty),
             rhs,
             refactor,
             stats,
@@ -298,7 +351,7 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
                 (neutral, theta, dir),
                 trial_forces,
                 (mass_factor, parallel),
-            );
+            ) + penalty.energy(trial, theta);
             if e_trial.is_finite() && e_trial <= e + ARMIJO * alpha * slope {
                 e = e_trial;
                 accepted = true;
@@ -327,7 +380,23 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         stats.newton_iterations += 1;
         if converged_in_rounding || alpha * largest <= tolerance {
             // Converged: E and the forces were taken at x by the line search.
+            let mut contact_work = match (&model.contact, contact) {
+                (Some(cm), Some(cw)) => {
+                    let step = (
+                        &mut x[..],
+                        &mut theta[..],
+                        &mut dir[..],
+                        &neutral[..],
+                        &mut *trial_forces,
+                    );
+                    resolve_contact(model, state, cm, cw, system, step, (mass_factor, parallel))?
+                }
+                _ => 0.0,
+            };
+            contact_work += penalty.work(model, &state.position, (x, theta));
             accept(model, state, (x, trial_forces, forces), (theta, dir), h, ramp_old);
+            state.contact_work += contact_work;
+            state.contact_power = contact_work / h;
             return Ok(());
         }
     }
@@ -335,6 +404,206 @@ fn attempt(model: &Model, state: &mut State, imp: &mut Implicit, forces: &mut Fo
         "Newton did not converge in solver.newton_max_iterations = {} iterations (step h = {h:.3e} s)",
         opt.newton_max_iterations
     ))
+}
+
+/// The one-sided penalty ½·κ·d² on every linearised gap that comes closer than the contact
+/// thickness h, d = h − g ([`crate::contact::gaps`]), and on every closing crease whose wing
+/// tips come inside the hinge layer's margin (d its depth as a gap): part of the incremental
+/// potential of a step with contact, so that a pressed stack and a closed hinge push back
+/// within the Newton solve instead of through the exact correction after it. κ is the bars'
+/// mean axial stiffness EA/ℓ0: a penalty's penetration is a bar's stretch under the same force.
+struct Penalty<'a> {
+    gaps: &'a [Gap],
+    hinges: &'a [Hinge],
+    /// Penalty stiffness κ, N/m.
+    kappa: f64,
+    /// The contact thickness h widened by the offset, m.
+    thickness: f64,
+    /// How far outside the exact contact layers the penalty starts, m.
+    offset: f64,
+}
+
+impl<'a> Penalty<'a> {
+    fn of(model: &Model, (gaps, hinges): (&'a [Gap], &'a [Hinge])) -> Penalty<'a> {
+        let kappa = (model.bar_ea.iter().zip(&model.bar_rest_length))
+            .map(|(ea, l)| ea / l)
+            .sum::<f64>()
+            / model.bars().max(1) as f64;
+        let offset = PENALTY_OFFSET * model.shortest_bar();
+        let thickness = model.contact.as_ref().map_or(0.0, |cm| cm.thickness) + offset;
+        Penalty {
+            offset,
+            gaps,
+            hinges,
+            kappa,
+            thickness,
+        }
+    }
+
+    /// Each gap's penetration below h at `x` (particles, m), m, with the gap; 0 when clear.
+    fn depths<'b>(&'b self, x: &'b [Vector3<f64>]) -> impl Iterator<Item = (usize, &'a Gap, f64)> + 'b {
+        (self.gaps.iter().enumerate()).map(move |(k, g)| (k, g, (self.thickness - g.at(x)).max(0.0)))
+    }
+
+    /// The closing creases inside their margin at the tracked dihedrals `theta` (creases,
+    /// rad), with their depth (m) and the gradient of the depth over the crease's particles
+    /// at `x` (particles, m).
+    fn hinge_depths<'b>(
+        &'b self,
+        model: &'b Model,
+        x: &'b [Vector3<f64>],
+        theta: &'b [f64],
+    ) -> impl Iterator<Item = (usize, f64, [Vector3<f64>; 4])> + 'b {
+        self.hinges.iter().filter_map(move |h| {
+            let c = h.crease as usize;
+            let d = h.depth(theta[c], self.offset);
+            (d > 0.0).then(|| {
+                let [xi, xj, xk, xl] = model.crease_nodes[c].map(|p| x[p as usize]);
+                let (_, grad) = dihedral_and_gradient(&xi, &xj, &xk, &xl);
+                (c, d, grad.map(|g| g * (-h.sign * h.length)))
+            })
+        })
+    }
+
+    /// The penalty's energy at `x` with its tracked dihedrals `theta`, J.
+    fn energy(&self, x: &[Vector3<f64>], theta: &[f64]) -> f64 {
+        let gaps: f64 = self.depths(x).map(|(_, _, d)| d * d).sum();
+        let hinges: f64 = (self.hinges.iter())
+            .map(|h| h.depth(theta[h.crease as usize], self.offset).powi(2))
+            .sum();
+        0.5 * self.kappa * (gaps + hinges)
+    }
+
+    /// The penalty's force on each particle at `x` with `theta`, N, to `f(particle, force)`.
+    fn forces(&self, model: &Model, x: &[Vector3<f64>], theta: &[f64], mut f: impl FnMut(usize, Vector3<f64>)) {
+        for (_, g, d) in self.depths(x).filter(|&(_, _, d)| d > 0.0) {
+            for (&p, &c) in g.nodes.iter().zip(&g.c) {
+                f(p as usize, g.n * (self.kappa * d * c));
+            }
+        }
+        for (c, d, grad) in self.hinge_depths(model, x, theta) {
+            for (&p, g) in model.crease_nodes[c].iter().zip(grad) {
+                f(p as usize, g * (-self.kappa * d));
+            }
+        }
+    }
+
+    /// Adds the penalty's gradient at `x` with `theta` to `out` (3·nodes), N.
+    fn add_gradient(&self, model: &Model, dofs: &Dofs, (x, theta): (&[Vector3<f64>], &[f64]), out: &mut [f64]) {
+        self.forces(model, x, theta, |p, force| dofs.add_to_node(p, &-force, out));
+    }
+
+    /// Adds the Gauss–Newton Hessian κ·∇d·∇dᵀ of the penalties active at `x` with `theta` to
+    /// the assembled matrix (pair k of the system's pattern is gap k), N/m.
+    fn add_hessian(&self, model: &Model, system: &mut SparseSystem, (x, theta): (&[Vector3<f64>], &[f64])) {
+        for (k, g, d) in self.depths(x) {
+            if d > 0.0 {
+                system.add_pair(k, &g.c, &g.n, self.kappa);
+            }
+        }
+        for (c, _, grad) in self.hinge_depths(model, x, theta) {
+            system.add_crease_outer(c, &grad, self.kappa);
+        }
+    }
+
+    /// The work of the penalty's forces at `x1` (with `theta1`) over the step from `x0`
+    /// (particles, m) taken out of the sheet, −Σ F·Δx, J.
+    fn work(&self, model: &Model, x0: &[Vector3<f64>], (x1, theta1): (&[Vector3<f64>], &[f64])) -> f64 {
+        let mut work = 0.0;
+        self.forces(model, x1, theta1, |p, force| work -= force.dot(&(x1[p] - x0[p])));
+        work
+    }
+}
+
+/// Contact (§3.3) on the step's Newton solution `x` (particles, m): the explicit method's
+/// detection and coupled correction over the sweep from the step's start to `x`, with the
+/// Newton matrix as the mobility ([`NewtonMobility`]), so that a push moves its neighbours as
+/// the step's stiffness and inertia would, one Newton step of the step's potential with the
+/// contact forces added. The forces and tracked angles are then taken again at the corrected
+/// `x`. Returns the contact work of the step, −Σ F·Δx with F = mass_factor·Jᵀμ (J), or why
+/// the step must be taken again (a penetration left).
+fn resolve_contact(
+    model: &Model,
+    state: &mut State,
+    cm: &ContactModel,
+    cw: &mut ContactWorkspace,
+    system: &SparseSystem,
+    (x, theta, dir, neutral, out): StepEnd,
+    (mass_factor, parallel): (f64, bool),
+) -> Result<f64, String> {
+    let x0 = &state.position;
+    cw.begin(model, cm, x0, state.time);
+    let mut mobility = NewtonMobility {
+        system,
+        mass_factor,
+        rhs: vec![0.0; 3 * system.dofs.nodes()],
+    };
+    let before = x.to_vec();
+    let sc = contact::resolve_round(model, cm, x0, x, &state.crease_theta, cw, Some(&mut mobility));
+    cw.finish(cm, x0, x);
+    let (worst, moved) = (x.iter().zip(&before))
+        .map(|(a, b)| (a - b).norm())
+        .enumerate()
+        .fold((0, 0.0), |acc, (p, d)| if d > acc.1 { (p, d) } else { acc });
+    if moved > CONTACT_RANGE * model.shortest_bar() {
+        return Err(format!(
+            "contact moved particle {worst} by {moved:.3e} m, more than the step's linearisation holds"
+        ));
+    }
+    if sc.residual > 0.0 || sc.zone_rounds > 0 {
+        return Err(format!(
+            "contact needed the impact zones after {} passes (penetration left: {:.3e} m)",
+            sc.passes, sc.residual
+        ));
+    }
+    super::central_difference::record_contact(state, &sc);
+    if cw.touched.is_empty() {
+        return Ok(0.0);
+    }
+    // Impact zones move particles with their own masses: hold the supports and ties again.
+    hold(model, &system.dofs, x);
+    evaluate(model, state, (x, neutral), (theta, dir), out, parallel);
+    let work = (cw.touched.iter())
+        .map(|&p| cw.impulse[p as usize].dot(&(x[p as usize] - state.position[p as usize])))
+        .sum::<f64>();
+    Ok(-mass_factor * work)
+}
+
+/// The step's end as contact corrects it: positions (particles, m), tracked crease angles
+/// and their directions, the neutral angles (creases, rad), and the forces there.
+type StepEnd<'a> = (
+    &'a mut [Vector3<f64>],
+    &'a mut [f64],
+    &'a mut [[f64; 2]],
+    &'a [f64],
+    &'a mut Forces,
+);
+
+/// The response of the step's Newton matrix H = mass_factor·M + ∇²U to a contact push: a push
+/// whose free response is u = M⁻¹·f moves the nodes by H⁻¹·(mass_factor·M·u), which is u itself
+/// when the elements are left out. The factor is the step's last one (definite by
+/// construction); a tie group's response goes on its first particle, whose row entries stand
+/// for the group in the contact solve.
+struct NewtonMobility<'a> {
+    system: &'a SparseSystem,
+    mass_factor: f64,
+    /// (3·nodes) the right-hand side and solution of a solve, N then m.
+    rhs: Vec<f64>,
+}
+
+impl Mobility for NewtonMobility<'_> {
+    fn constrain(&mut self, u: &mut [Vector3<f64>]) {
+        let dofs = &self.system.dofs;
+        for (n, &p) in dofs.particle.iter().enumerate() {
+            let f = u[p as usize] * (self.mass_factor * dofs.mass[n]);
+            self.rhs[3 * n..3 * n + 3].copy_from_slice(f.as_slice());
+        }
+        self.system.solve(&mut self.rhs);
+        u.fill(Vector3::zeros());
+        for (n, &p) in dofs.particle.iter().enumerate() {
+            u[p as usize] = Dofs::node_vector(&self.rhs, n);
+        }
+    }
 }
 
 /// A configuration the Newton matrix is assembled at: positions (particles, m), tracked crease
@@ -364,7 +633,7 @@ fn newton_direction(
     model: &Model,
     system: &mut SparseSystem,
     (at, tension): (Configuration, &[f64]),
-    mass_factor: f64,
+    (mass_factor, penalty): (f64, &Penalty),
     rhs: &mut [f64],
     refactor: bool,
     stats: &mut ImplicitStats,
@@ -388,7 +657,9 @@ fn newton_direction(
         if definite != Definite::Exact {
             stats.projected_factorisations += 1;
         }
-        if !system.assemble_and_factor(model, at, mass_factor, definite, Some(tension)) {
+        system.assemble_at_tension(model, at, mass_factor, definite, Some(tension));
+        penalty.add_hessian(model, system, (at.0, at.1));
+        if !system.factor() {
             continue;
         }
         if let Some(slope) = descent(system, rhs) {

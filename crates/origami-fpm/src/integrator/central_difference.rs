@@ -36,7 +36,7 @@ const CONTACT_ROUNDS: u32 = 16;
 /// (docs/design/implicit.md), of the adaptive length it chooses.
 pub fn step(model: &Model, state: &mut State, ws: &mut Workspace) {
     if let Some(imp) = ws.implicit.as_mut() {
-        super::backward_euler::step(model, state, imp, &mut ws.forces);
+        super::backward_euler::step(model, state, imp, &mut ws.forces, ws.contact.as_mut());
         return;
     }
     let dt = model.opt.dt;
@@ -307,16 +307,21 @@ fn resolve_contact(model: &Model, state: &mut State, ws: &mut Workspace, t: f64,
         }
     };
     cw.finish(cm, x0, x1);
-    state.contact_events += sc.events as u64;
-    state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
-    state.contact_passes += sc.passes as u64;
-    state.contact_zone_steps += (sc.zone_rounds > 0) as u64;
-    state.contact_unresolved_steps += (sc.residual > 0.0) as u64;
+    record_contact(state, &sc);
     // Impact zones move particles with their own masses: hold the supports and ties again.
     if let Some(c) = &model.constraints {
         super::constraints::apply(model, c, &mut ws.next_position, t + dt);
     }
     true
+}
+
+/// Adds a step's contact figures to the run's totals in `state`.
+pub(super) fn record_contact(state: &mut State, sc: &contact::StepContact) {
+    state.contact_events += sc.events as u64;
+    state.contact_max_penetration = state.contact_max_penetration.max(sc.residual);
+    state.contact_passes += sc.passes as u64;
+    state.contact_zone_steps += (sc.zone_rounds > 0) as u64;
+    state.contact_unresolved_steps += (sc.residual > 0.0) as u64;
 }
 
 /// 5. Velocities v_n of the corrected prediction with each chunk's damping power, and the

@@ -96,6 +96,10 @@ pub(crate) struct SparseSystem {
     bar_entry: Vec<u32>,
     /// (creases × 144) the same for each crease's 12×12 block over (i, j, k, l).
     crease_entry: Vec<u32>,
+    /// Contact pairs in the pattern besides the elements: each one's four particles.
+    pairs: Vec<[u32; 4]>,
+    /// (pairs × 144) the same for each pair's 12×12 block.
+    pair_entry: Vec<u32>,
     /// The pattern's Cholesky analysis and the last factor.
     cholesky: SparseCholesky,
 }
@@ -118,13 +122,21 @@ impl SparseSystem {
     /// The pattern of `model`'s elements on `dofs`, and its symbolic factorisation (which
     /// fails only when memory runs out: the message says so).
     pub(crate) fn new(model: &Model, dofs: Dofs) -> Result<SparseSystem, String> {
+        SparseSystem::with_pairs(model, dofs, Vec::new())
+    }
+
+    /// The same pattern with the blocks of the contact pairs `pairs` (each one's four
+    /// particles) added.
+    pub(crate) fn with_pairs(model: &Model, dofs: Dofs, pairs: Vec<[u32; 4]>) -> Result<SparseSystem, String> {
         let n = 3 * dofs.nodes();
         let mut rows: Vec<Vec<u32>> = vec![Vec::new(); n];
         for (c, column) in rows.iter_mut().enumerate() {
             column.push(c as u32);
         }
-        let elements = (model.bar_nodes.iter().map(|b| &b[..])).chain(model.crease_nodes.iter().map(|c| &c[..]));
-        for nodes in elements.clone() {
+        let elements = (model.bar_nodes.iter().map(|b| &b[..]))
+            .chain(model.crease_nodes.iter().map(|c| &c[..]))
+            .chain(pairs.iter().map(|c| &c[..]));
+        for nodes in elements {
             for_entries(&dofs, nodes, |_, row, col| rows[col as usize].push(row));
         }
         let mut col_ptr = Vec::with_capacity(n + 1);
@@ -151,6 +163,7 @@ impl SparseSystem {
         };
         let bar_entry = model.bar_nodes.iter().flat_map(|b| entries(b)).collect();
         let crease_entry = model.crease_nodes.iter().flat_map(|c| entries(c)).collect();
+        let pair_entry = pairs.iter().flat_map(|c| entries(c)).collect();
         let values = vec![0.0; row_idx.len()];
         // faer's supernodal factor on these patterns (an 8-loop run to rest takes a third of
         // the time the simplicial one needs).
@@ -163,6 +176,8 @@ impl SparseSystem {
             diagonal,
             bar_entry,
             crease_entry,
+            pairs,
+            pair_entry,
             cholesky,
         })
     }
@@ -175,29 +190,44 @@ impl SparseSystem {
             .fold(0.0, f64::max)
     }
 
+    /// The contact pairs the pattern holds besides the elements.
+    pub(crate) fn pairs(&self) -> &[[u32; 4]] {
+        &self.pairs
+    }
+
+    /// Adds κ·(c⊗n)(c⊗n)ᵀ, the Hessian of ½κ·g² for the gap g = Σᵢ cᵢ·n·xᵢ over pair k's
+    /// particles (N/m), to the assembled matrix.
+    pub(crate) fn add_pair(&mut self, k: usize, c: &[f64; 4], n: &Vector3<f64>, kappa: f64) {
+        let entry = &self.pair_entry[144 * k..144 * k + 144];
+        let nn = n * n.transpose() * kappa;
+        for (r, col) in (0..12).flat_map(|r| (0..12).map(move |col| (r, col))) {
+            let e = entry[12 * r + col];
+            if e != NONE {
+                self.values[e as usize] += c[r / 3] * c[col / 3] * nn[(r % 3, col % 3)];
+            }
+        }
+    }
+
+    /// Adds k·g·gᵀ for the gradient g (over crease c's particles i, j, k, l) of a quantity
+    /// of that crease (N/m) to the assembled matrix.
+    pub(crate) fn add_crease_outer(&mut self, c: usize, g: &[Vector3<f64>; 4], k: f64) {
+        let entry = &self.crease_entry[144 * c..144 * c + 144];
+        for (r, col) in (0..12).flat_map(|r| (0..12).map(move |col| (r, col))) {
+            let e = entry[12 * r + col];
+            if e != NONE {
+                self.values[e as usize] += k * g[r / 3][r % 3] * g[col / 3][col % 3];
+            }
+        }
+    }
+
     /// Stored entries of the upper triangle.
     pub(crate) fn entries(&self) -> usize {
         self.values.len()
     }
 
     /// Assembles `mass_factor`·M + ∇²U at `x` (m) with the neutral angles `neutral` and the
-    /// crease angles `theta` (rad) of that configuration (the bars' transverse stiffness from
-    /// `tension`, see [`SparseSystem::assemble_at_tension`]), then factors it. Returns false
-    /// if the matrix is not positive definite.
-    pub(crate) fn assemble_and_factor(
-        &mut self,
-        model: &Model,
-        at: (&[Vector3<f64>], &[f64], &[f64]),
-        mass_factor: f64,
-        definite: Definite,
-        tension: Option<&[f64]>,
-    ) -> bool {
-        self.assemble_at_tension(model, at, mass_factor, definite, tension);
-        self.factor()
-    }
-
-    /// Assembles `mass_factor`·M + ∇²U (see [`SparseSystem::assemble_and_factor`]) without
-    /// factoring it.
+    /// crease angles `theta` (rad) of that configuration, without factoring it
+    /// ([`SparseSystem::factor`]).
     pub(crate) fn assemble(
         &mut self,
         model: &Model,

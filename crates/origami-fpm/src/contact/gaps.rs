@@ -1,0 +1,115 @@
+//! The gaps of the candidate pairs that start a step close, each linearised at the step's
+//! start: g(x) = n·(A(x) − B(x)) with the closest features' weights and the unit normal n from
+//! B to A taken at the start, so that g is exact there and linear in the positions. The
+//! implicit method puts a one-sided penalty on them inside its Newton solve (the contacts of
+//! a pressed stack then hold within a step, and the exact correction that follows only has
+//! the remainder to remove).
+
+use super::broad_phase::CandidateList;
+use super::narrow_phase::{closest_point, segment_closest};
+use crate::model::{ContactModel, Model};
+use nalgebra::Vector3;
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+/// One pair's linearised gap: g(x) = Σᵢ cᵢ·n·x[nodes[i]], m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Gap {
+    /// The pair's particles: a vertex and a panel's corners, or two edges' ends.
+    pub(crate) nodes: [u32; 4],
+    /// The weight of each particle: +1 and the panel's barycentric weights negated, or the
+    /// two edges' closest-point weights, the second edge's negated.
+    pub(crate) c: [f64; 4],
+    /// Unit normal from the second feature to the first at the start.
+    pub(crate) n: Vector3<f64>,
+}
+
+impl Gap {
+    /// The gap at `x` (particles, m), m.
+    pub(crate) fn at(&self, x: &[Vector3<f64>]) -> f64 {
+        (self.nodes.iter().zip(&self.c))
+            .map(|(&p, &c)| c * self.n.dot(&x[p as usize]))
+            .sum()
+    }
+}
+
+/// The gaps of the candidates of `list` closer than `reach` (m) at `x0` (particles, m), into
+/// `out`, vertex–panel pairs first. A pair whose features touch at the start (no normal) is
+/// left to the exact correction.
+pub(crate) fn gaps(list: &CandidateList, x0: &[Vector3<f64>], reach: f64, out: &mut Vec<Gap>) {
+    out.clear();
+    let tiny = 1e-9 * reach;
+    for cand in &list.candidates {
+        let [v, a, b, c] = cand.nodes.map(|p| p as usize);
+        let (w, closest) = closest_point(&x0[v], &x0[a], &x0[b], &x0[c]);
+        let d = x0[v] - closest;
+        let distance = d.norm();
+        if distance < reach && distance > tiny {
+            out.push(Gap {
+                nodes: cand.nodes,
+                c: [1.0, -w[0], -w[1], -w[2]],
+                n: d / distance,
+            });
+        }
+    }
+    for cand in &list.edge_candidates {
+        let [p0, p1, q0, q1] = cand.nodes.map(|p| p as usize);
+        let (s, u, distance) = segment_closest(&x0[p0], &x0[p1], &x0[q0], &x0[q1]);
+        if distance < reach && distance > tiny {
+            let d = (x0[p0] + (x0[p1] - x0[p0]) * s) - (x0[q0] + (x0[q1] - x0[q0]) * u);
+            out.push(Gap {
+                nodes: cand.nodes,
+                c: [1.0 - s, s, u - 1.0, -u],
+                n: d / distance,
+            });
+        }
+    }
+}
+
+/// A crease within a quarter turn of closing at the step's start, whose wing tip must stay
+/// on its side of the other panel: its gap is L·θ (near 0) or L·(2π − θ) (near 2π), with L
+/// the wings' mean lever arm, and it must stay above L·`margin`, the hinge layer's threshold
+/// (`hinge::hinge_row`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Hinge {
+    pub(crate) crease: u32,
+    /// +1 closing towards 0, −1 towards 2π.
+    pub(crate) sign: f64,
+    /// Mean lever arm of the two wing tips about the crease, m.
+    pub(crate) length: f64,
+    /// Smallest angle from the closed side, rad.
+    pub(crate) margin: f64,
+}
+
+impl Hinge {
+    /// How far the tracked dihedral `theta` (rad) is inside the margin widened by `offset`
+    /// (m), as a gap, m (0 clear).
+    pub(crate) fn depth(&self, theta: f64, offset: f64) -> f64 {
+        let from_closed = if self.sign > 0.0 { theta } else { TAU - theta };
+        (self.length * (self.margin - from_closed) + offset).max(0.0)
+    }
+}
+
+/// The creases of `model` within a quarter turn of closing at the tracked dihedrals `theta0`
+/// (creases, rad) and positions `x0` (particles, m), into `out`.
+pub(crate) fn hinges(model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], theta0: &[f64], out: &mut Vec<Hinge>) {
+    out.clear();
+    for (c, &theta) in theta0.iter().enumerate() {
+        let sign = if theta < FRAC_PI_2 {
+            1.0
+        } else if theta > TAU - FRAC_PI_2 {
+            -1.0
+        } else {
+            continue;
+        };
+        let [xi, xj, xk, xl] = model.crease_nodes[c].map(|p| x0[p as usize]);
+        let axis = (xk - xj).normalize();
+        let lever = |p: Vector3<f64>| (p - xj).cross(&axis).norm();
+        let (li, ll) = (lever(xi), lever(xl));
+        out.push(Hinge {
+            crease: c as u32,
+            sign,
+            length: 0.5 * (li + ll),
+            margin: 2.0 * cm.tolerance / li.min(ll),
+        });
+    }
+}
