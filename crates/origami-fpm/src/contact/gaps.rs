@@ -21,6 +21,8 @@ pub(crate) struct Gap {
     pub(crate) c: [f64; 4],
     /// Unit normal from the second feature to the first at the start.
     pub(crate) n: Vector3<f64>,
+    /// Whether the pair is two edges (else a vertex and a panel).
+    pub(crate) edges: bool,
 }
 
 impl Gap {
@@ -32,37 +34,60 @@ impl Gap {
     }
 }
 
-/// The gaps of the candidates of `list` closer than `reach` (m) at `x0` (particles, m), into
-/// `out`, vertex–panel pairs first. A pair whose features touch at the start (no normal) is
-/// left to the exact correction.
-pub(crate) fn gaps(list: &CandidateList, x0: &[Vector3<f64>], reach: f64, out: &mut Vec<Gap>) {
+/// The gaps of the candidates of `list` closer than `reach` (m) at the step's start `x0` or at
+/// its predicted end `x1` (particles, m), into `out`, vertex–panel pairs first. A pair close at
+/// the start is linearised at its closest points there; one that only comes close, at its
+/// closest points at the predicted end, with the normal their separation has at the start
+/// (the side it starts on). A pair with no normal (features touching) is left to the exact
+/// correction.
+pub(crate) fn gaps(list: &CandidateList, (x0, x1): (&[Vector3<f64>], &[Vector3<f64>]), reach: f64, out: &mut Vec<Gap>) {
     out.clear();
-    let tiny = 1e-9 * reach;
-    for cand in &list.candidates {
-        let [v, a, b, c] = cand.nodes.map(|p| p as usize);
-        let (w, closest) = closest_point(&x0[v], &x0[a], &x0[b], &x0[c]);
-        let d = x0[v] - closest;
-        let distance = d.norm();
-        if distance < reach && distance > tiny {
-            out.push(Gap {
-                nodes: cand.nodes,
-                c: [1.0, -w[0], -w[1], -w[2]],
-                n: d / distance,
-            });
+    let pairs =
+        (list.candidates.iter().map(|c| (false, c.nodes))).chain(list.edge_candidates.iter().map(|c| (true, c.nodes)));
+    for (edges, nodes) in pairs {
+        let (d0, c0) = closest(edges, nodes, x0);
+        let (d, c) = if d0 < reach {
+            (d0, c0)
+        } else {
+            closest(edges, nodes, x1)
+        };
+        if d < reach {
+            out.extend(gap(edges, nodes, c, x0, reach));
         }
     }
-    for cand in &list.edge_candidates {
-        let [p0, p1, q0, q1] = cand.nodes.map(|p| p as usize);
-        let (s, u, distance) = segment_closest(&x0[p0], &x0[p1], &x0[q0], &x0[q1]);
-        if distance < reach && distance > tiny {
-            let d = (x0[p0] + (x0[p1] - x0[p0]) * s) - (x0[q0] + (x0[q1] - x0[q0]) * u);
-            out.push(Gap {
-                nodes: cand.nodes,
-                c: [1.0 - s, s, u - 1.0, -u],
-                n: d / distance,
-            });
-        }
+}
+
+/// The gap of a pair (two edges with `edges`, else a vertex and a panel) over `nodes`
+/// linearised at its closest points at `x0` (particles, m), if it is closer than `reach` (m)
+/// there and its features do not touch.
+pub(crate) fn gap_at(edges: bool, nodes: [u32; 4], x0: &[Vector3<f64>], reach: f64) -> Option<Gap> {
+    let (d, c) = closest(edges, nodes, x0);
+    (d < reach).then(|| gap(edges, nodes, c, x0, reach)).flatten()
+}
+
+/// The distance of a pair at `x` (m) and the weights of its closest points (as in [`Gap`]).
+fn closest(edges: bool, nodes: [u32; 4], x: &[Vector3<f64>]) -> (f64, [f64; 4]) {
+    let [a, b, c, d] = nodes.map(|p| x[p as usize]);
+    if edges {
+        let (s, u, distance) = segment_closest(&a, &b, &c, &d);
+        (distance, [1.0 - s, s, u - 1.0, -u])
+    } else {
+        let (w, q) = closest_point(&a, &b, &c, &d);
+        ((a - q).norm(), [1.0, -w[0], -w[1], -w[2]])
     }
+}
+
+/// The gap of weights `c` over `nodes`, with the normal of their separation at `x0`; none
+/// when the features touch there (no normal).
+fn gap(edges: bool, nodes: [u32; 4], c: [f64; 4], x0: &[Vector3<f64>], reach: f64) -> Option<Gap> {
+    let d: Vector3<f64> = (nodes.iter().zip(&c)).map(|(&p, &c)| x0[p as usize] * c).sum();
+    let distance = d.norm();
+    (distance > 1e-9 * reach).then(|| Gap {
+        nodes,
+        c,
+        n: d / distance,
+        edges,
+    })
 }
 
 /// A crease within a quarter turn of closing at the step's start, whose wing tip must stay

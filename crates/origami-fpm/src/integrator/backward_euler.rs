@@ -45,16 +45,24 @@ const CHORD_RANGE: f64 = 3e-3;
 
 /// The pairs within this fraction of the contact margin at a step's start get a gap penalty
 /// in its Newton solve ([`Penalty`]).
-const GAP_REACH: f64 = 0.1;
+const GAP_REACH: f64 = 0.01;
 
 /// The penalty starts this fraction of the shortest bar outside the exact contact layers (the
 /// thickness, the hinge margin), so that it holds a pressed pair before the exact correction
 /// sees it: 1.7 µm on the Resch pattern of 30 mm, under which κ carries about 1 N.
-const PENALTY_OFFSET: f64 = 1e-4;
+const PENALTY_OFFSET: f64 = 1e-3;
 /// A step whose exact contact correction moves a particle farther than this fraction of the
 /// shortest bar is taken again shorter: the correction is one linearised Newton step, and
 /// beyond this it strains the bars it turns.
 const CONTACT_RANGE: f64 = 0.02;
+
+/// A pair a failed attempt met keeps its penalty while its gap stays within this fraction of
+/// the contact margin.
+const MISSED_REACH: f64 = 0.1;
+
+/// A pattern may hold this many contact pairs beyond twice those a step needs before it is
+/// analysed anew for fewer.
+const SPARE_PAIRS: usize = 64;
 
 /// What the implicit method keeps between steps.
 #[derive(Clone, Debug)]
@@ -92,6 +100,9 @@ pub(crate) struct Implicit {
     /// it near closing ([`Penalty`]).
     gaps: Vec<Gap>,
     hinges: Vec<Hinge>,
+    /// (contact) the gaps of the pairs a failed attempt of this step met without a penalty:
+    /// the next attempt adds them to its own.
+    missed: Vec<Gap>,
 }
 
 /// What the implicit steps of a run did (the summary's `solver.implicit`).
@@ -138,6 +149,7 @@ impl Implicit {
             tension: vec![0.0; model.bars()],
             gaps: Vec::new(),
             hinges: Vec::new(),
+            missed: Vec::new(),
         }
     }
 }
@@ -229,26 +241,52 @@ fn attempt(
     state: &mut State,
     imp: &mut Implicit,
     forces: &mut Forces,
-    contact: Option<&mut ContactWorkspace>,
+    mut contact: Option<&mut ContactWorkspace>,
     h: f64,
 ) -> Result<(), String> {
     let t1 = state.time + h;
     let opt = &model.opt;
     let released = model.constraints.as_ref().map_or(0, |c| c.released_by(t1));
-    // The gaps of the pairs that start the step close, and a pattern that holds their blocks.
-    match (&model.contact, contact.as_deref()) {
-        (Some(cm), Some(cw)) if cm.vertex_panel => {
-            gaps::gaps(&cw.list, &state.position, GAP_REACH * cm.margin, &mut imp.gaps)
+    // The gaps of the pairs close at the step's start or at its predicted end x₀ + h·v₀ (the
+    // candidate list kept for that sweep), and a pattern that holds their blocks.
+    imp.gaps.clear();
+    if let (Some(cm), Some(cw)) = (&model.contact, contact.as_deref_mut()) {
+        let x0 = &state.position;
+        cw.begin(model, cm, x0, state.time);
+        if cm.vertex_panel {
+            for p in 0..model.particles() {
+                imp.trial[p] = x0[p] + state.velocity[p] * h;
+            }
+            cw.list.maintain(model, cm, x0, &imp.trial);
+            gaps::gaps(&cw.list, (x0, &imp.trial), GAP_REACH * cm.margin, &mut imp.gaps);
+            // The pairs failed attempts met, linearised again here while they stay near.
+            let reach = MISSED_REACH * cm.margin;
+            imp.missed
+                .retain_mut(|m| match gaps::gap_at(m.edges, m.nodes, x0, reach) {
+                    Some(g) => {
+                        *m = g;
+                        true
+                    }
+                    None => false,
+                });
+            let held = |m: &&Gap| !imp.gaps.iter().any(|g| g.nodes == m.nodes);
+            let missed: Vec<Gap> = imp.missed.iter().filter(held).copied().collect();
+            imp.gaps.extend(missed);
         }
-        _ => imp.gaps.clear(),
     }
     match &model.contact {
         Some(cm) if cm.hinge => gaps::hinges(model, cm, &state.position, &state.crease_theta, &mut imp.hinges),
         _ => imp.hinges.clear(),
     }
-    let pairs: Vec<[u32; 4]> = imp.gaps.iter().map(|g| g.nodes).collect();
-    let same_pairs = imp.system.as_ref().is_some_and(|s| s.pairs() == &pairs[..]);
-    if imp.system.is_none() || released != imp.released || !same_pairs {
+    // The pattern is kept while it holds every gap's pair and not many more (its symbolic
+    // analysis is redone otherwise).
+    let mut pairs: Vec<[u32; 4]> = imp.gaps.iter().map(|g| g.nodes).collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    let holds = imp.system.as_ref().is_some_and(|s| {
+        s.pairs().len() <= 2 * pairs.len() + SPARE_PAIRS && pairs.iter().all(|p| s.pair_slot(p).is_some())
+    });
+    if imp.system.is_none() || released != imp.released || !holds {
         let system = SparseSystem::with_pairs(model, Dofs::of(model, t1), pairs)?;
         imp.stats.unknowns = 3 * system.dofs.nodes() as u64;
         imp.stats.matrix_entries = system.entries() as u64;
@@ -272,6 +310,7 @@ fn attempt(
         tension,
         gaps,
         hinges,
+        missed,
         ..
     } = imp;
     let parallel = *parallel;
@@ -389,7 +428,8 @@ fn attempt(
                         &neutral[..],
                         &mut *trial_forces,
                     );
-                    resolve_contact(model, state, cm, cw, system, step, (mass_factor, parallel))?
+                    let gaps = (penalty.gaps, &mut *missed);
+                    resolve_contact(model, state, (cm, cw, gaps), system, step, (mass_factor, parallel))?
                 }
                 _ => 0.0,
             };
@@ -465,25 +505,37 @@ impl<'a> Penalty<'a> {
         })
     }
 
+    /// The penalty of depth d, J, and its first and second derivatives, N and N/m: cubic
+    /// κ·d³/(6ε) over the offset ε, then quadratic, so that its stiffness grows continuously
+    /// and a Newton iteration does not jump between gaps switched on and off.
+    fn phi(&self, d: f64) -> (f64, f64, f64) {
+        let (k, e) = (self.kappa, self.offset);
+        if d <= 0.0 {
+            (0.0, 0.0, 0.0)
+        } else if d < e {
+            (k * d * d * d / (6.0 * e), k * d * d / (2.0 * e), k * d / e)
+        } else {
+            (k * (d * d / 2.0 - e * d / 2.0 + e * e / 6.0), k * (d - e / 2.0), k)
+        }
+    }
+
     /// The penalty's energy at `x` with its tracked dihedrals `theta`, J.
     fn energy(&self, x: &[Vector3<f64>], theta: &[f64]) -> f64 {
-        let gaps: f64 = self.depths(x).map(|(_, _, d)| d * d).sum();
-        let hinges: f64 = (self.hinges.iter())
-            .map(|h| h.depth(theta[h.crease as usize], self.offset).powi(2))
-            .sum();
-        0.5 * self.kappa * (gaps + hinges)
+        let gaps: f64 = self.depths(x).map(|(_, _, d)| self.phi(d).0).sum();
+        let hinges = (self.hinges.iter()).map(|h| h.depth(theta[h.crease as usize], self.offset));
+        gaps + hinges.map(|d| self.phi(d).0).sum::<f64>()
     }
 
     /// The penalty's force on each particle at `x` with `theta`, N, to `f(particle, force)`.
     fn forces(&self, model: &Model, x: &[Vector3<f64>], theta: &[f64], mut f: impl FnMut(usize, Vector3<f64>)) {
         for (_, g, d) in self.depths(x).filter(|&(_, _, d)| d > 0.0) {
             for (&p, &c) in g.nodes.iter().zip(&g.c) {
-                f(p as usize, g.n * (self.kappa * d * c));
+                f(p as usize, g.n * (self.phi(d).1 * c));
             }
         }
         for (c, d, grad) in self.hinge_depths(model, x, theta) {
             for (&p, g) in model.crease_nodes[c].iter().zip(grad) {
-                f(p as usize, g * (-self.kappa * d));
+                f(p as usize, g * -self.phi(d).1);
             }
         }
     }
@@ -496,13 +548,13 @@ impl<'a> Penalty<'a> {
     /// Adds the Gauss–Newton Hessian κ·∇d·∇dᵀ of the penalties active at `x` with `theta` to
     /// the assembled matrix (pair k of the system's pattern is gap k), N/m.
     fn add_hessian(&self, model: &Model, system: &mut SparseSystem, (x, theta): (&[Vector3<f64>], &[f64])) {
-        for (k, g, d) in self.depths(x) {
-            if d > 0.0 {
-                system.add_pair(k, &g.c, &g.n, self.kappa);
+        for (_, g, d) in self.depths(x) {
+            if let Some(k) = system.pair_slot(&g.nodes).filter(|_| d > 0.0) {
+                system.add_pair(k, &g.c, &g.n, self.phi(d).2);
             }
         }
-        for (c, _, grad) in self.hinge_depths(model, x, theta) {
-            system.add_crease_outer(c, &grad, self.kappa);
+        for (c, d, grad) in self.hinge_depths(model, x, theta) {
+            system.add_crease_outer(c, &grad, self.phi(d).2);
         }
     }
 
@@ -525,14 +577,12 @@ impl<'a> Penalty<'a> {
 fn resolve_contact(
     model: &Model,
     state: &mut State,
-    cm: &ContactModel,
-    cw: &mut ContactWorkspace,
+    (cm, cw, (gaps, missed)): (&ContactModel, &mut ContactWorkspace, (&[Gap], &mut Vec<Gap>)),
     system: &SparseSystem,
     (x, theta, dir, neutral, out): StepEnd,
     (mass_factor, parallel): (f64, bool),
 ) -> Result<f64, String> {
     let x0 = &state.position;
-    cw.begin(model, cm, x0, state.time);
     let mut mobility = NewtonMobility {
         system,
         mass_factor,
@@ -545,16 +595,28 @@ fn resolve_contact(
         .map(|(a, b)| (a - b).norm())
         .enumerate()
         .fold((0, 0.0), |acc, (p, d)| if d > acc.1 { (p, d) } else { acc });
-    if moved > CONTACT_RANGE * model.shortest_bar() {
-        return Err(format!(
+    let failure = if moved > CONTACT_RANGE * model.shortest_bar() {
+        Some(format!(
             "contact moved particle {worst} by {moved:.3e} m, more than the step's linearisation holds"
-        ));
-    }
-    if sc.residual > 0.0 || sc.zone_rounds > 0 {
-        return Err(format!(
+        ))
+    } else if sc.residual > 0.0 || sc.zone_rounds > 0 {
+        Some(format!(
             "contact needed the impact zones after {} passes (penetration left: {:.3e} m)",
             sc.passes, sc.residual
-        ));
+        ))
+    } else {
+        None
+    };
+    if let Some(why) = failure {
+        // The pairs near the Newton solution, within twice the correction, that the penalty
+        // did not hold: the next attempt holds them too.
+        let reach = (GAP_REACH * cm.margin).max(2.0 * moved);
+        let mut near = Vec::new();
+        gaps::gaps(&cw.list, (x0, &before), reach, &mut near);
+        let new = |m: &&Gap| !gaps.iter().chain(missed.iter()).any(|g| g.nodes == m.nodes);
+        let new: Vec<Gap> = near.iter().filter(new).copied().collect();
+        missed.extend(new);
+        return Err(why);
     }
     super::central_difference::record_contact(state, &sc);
     if cw.touched.is_empty() {

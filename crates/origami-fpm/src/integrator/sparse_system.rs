@@ -10,6 +10,7 @@ use super::sparse_cholesky::SparseCholesky;
 use crate::forces::hessian::{bar_stiffness, bar_stiffness_at_tension, dihedral_hessian, Matrix12};
 use crate::model::{Groups, Model};
 use nalgebra::Vector3;
+use std::collections::HashMap;
 
 /// No degree of freedom: a held particle, or a skipped matrix entry.
 pub(crate) const NONE: u32 = u32::MAX;
@@ -98,6 +99,8 @@ pub(crate) struct SparseSystem {
     crease_entry: Vec<u32>,
     /// Contact pairs in the pattern besides the elements: each one's four particles.
     pairs: Vec<[u32; 4]>,
+    /// Where each of `pairs` is in it.
+    pair_slot: HashMap<[u32; 4], u32>,
     /// (pairs × 144) the same for each pair's 12×12 block.
     pair_entry: Vec<u32>,
     /// The pattern's Cholesky analysis and the last factor.
@@ -176,6 +179,7 @@ impl SparseSystem {
             diagonal,
             bar_entry,
             crease_entry,
+            pair_slot: (pairs.iter().enumerate()).map(|(k, &p)| (p, k as u32)).collect(),
             pairs,
             pair_entry,
             cholesky,
@@ -193,6 +197,11 @@ impl SparseSystem {
     /// The contact pairs the pattern holds besides the elements.
     pub(crate) fn pairs(&self) -> &[[u32; 4]] {
         &self.pairs
+    }
+
+    /// Where the pair over `nodes` is among [`SparseSystem::pairs`], if the pattern holds it.
+    pub(crate) fn pair_slot(&self, nodes: &[u32; 4]) -> Option<usize> {
+        self.pair_slot.get(nodes).map(|&k| k as usize)
     }
 
     /// Adds κ·(c⊗n)(c⊗n)ᵀ, the Hessian of ½κ·g² for the gap g = Σᵢ cᵢ·n·xᵢ over pair k's
