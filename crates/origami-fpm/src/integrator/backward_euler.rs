@@ -43,18 +43,19 @@ const REFACTOR_RATIO: f64 = 0.25;
 /// it the bars' turn changes the matrix too much for the old factor to converge.
 const CHORD_RANGE: f64 = 3e-3;
 
-/// The pairs within this fraction of the contact margin at a step's start get a gap penalty
-/// in its Newton solve ([`Penalty`]).
+/// The pairs within this fraction of the contact margin (17 µm on the Resch pattern of 30 mm,
+/// the penalty's offset) at a step's start or its predicted end get a gap penalty in its
+/// Newton solve ([`Penalty`]).
 const GAP_REACH: f64 = 0.01;
 
 /// The penalty starts this fraction of the shortest bar outside the exact contact layers (the
 /// thickness, the hinge margin), so that it holds a pressed pair before the exact correction
-/// sees it: 1.7 µm on the Resch pattern of 30 mm, under which κ carries about 1 N.
+/// sees it: 17 µm on the Resch pattern of 30 mm, over which κ carries about 6 N.
 const PENALTY_OFFSET: f64 = 1e-3;
 /// A step whose exact contact correction moves a particle farther than this fraction of the
 /// shortest bar is taken again shorter: the correction is one linearised Newton step, and
 /// beyond this it strains the bars it turns.
-const CONTACT_RANGE: f64 = 0.02;
+const CONTACT_RANGE: f64 = 0.05;
 
 /// A pair a failed attempt met keeps its penalty while its gap stays within this fraction of
 /// the contact margin.
