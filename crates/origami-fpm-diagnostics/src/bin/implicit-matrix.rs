@@ -18,7 +18,7 @@
 //! --contact both --out docs/results --threads 1` (`make implicit-matrix`).
 
 use origami_fpm::analysis::energy::EnergySample;
-use origami_fpm::analysis::{crease_angles, surface_curvature};
+use origami_fpm::analysis::{crease_angles, surface_curvature, symmetry};
 use origami_fpm::error::count;
 use origami_fpm::io::write_atomic;
 use origami_fpm::model::ContactMode;
@@ -203,6 +203,9 @@ struct Run {
     newton_iterations: Option<u64>,
     /// (Y creases) final dihedrals, rad.
     y: Vec<f64>,
+    /// (symmetries × Y creases) the final Y dihedrals of each image of the final state under
+    /// the pattern's symmetry group (the identity first), rad.
+    y_images: Vec<Vec<f64>>,
 }
 
 /// One case: its settings and its two runs.
@@ -227,6 +230,18 @@ impl Case {
     fn max_dy_deg(&self) -> Option<f64> {
         match (&self.explicit, &self.implicit) {
             (Ok(e), Ok(i)) if e.y.len() == i.y.len() => Some(max_difference_deg(&e.y, &i.y)),
+            _ => None,
+        }
+    }
+
+    /// The same for the image of the explicit shape under the pattern's symmetry group nearest
+    /// to the implicit one, degrees: two runs that end in mirror or rotated copies of one
+    /// symmetry-breaking shape differ by 0.
+    fn max_dy_sym_deg(&self) -> Option<f64> {
+        match (&self.explicit, &self.implicit) {
+            (Ok(e), Ok(i)) if e.y.len() == i.y.len() => (e.y_images.iter())
+                .map(|image| max_difference_deg(image, &i.y))
+                .reduce(f64::min),
             _ => None,
         }
     }
@@ -286,6 +301,9 @@ fn measure(scene: &Scene) -> Result<Run, String> {
         .map_err(|e| e.to_string())?;
     let curvature = surface_curvature(&model, &state);
     let theta = crease_angles(&model, &state);
+    let y_creases: Vec<usize> = (0..model.creases())
+        .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
+        .collect();
     Ok(Run {
         stop: report.stop_reason.name(),
         steps: report.steps,
@@ -300,9 +318,10 @@ fn measure(scene: &Scene) -> Result<Run, String> {
         k2: curvature.as_ref().map_or(f64::NAN, |c| c.k2),
         factorisations: report.implicit.map(|s| s.factorisations),
         newton_iterations: report.implicit.map(|s| s.newton_iterations),
-        y: (0..model.creases())
-            .filter(|&c| model.crease_kind[c] == CreaseKind::Y)
-            .map(|c| theta[c])
+        y: y_creases.iter().map(|&c| theta[c]).collect(),
+        y_images: symmetry::closure(&model.crease_symmetries, model.creases())
+            .iter()
+            .map(|g| y_creases.iter().map(|&c| theta[g[c] as usize]).collect())
             .collect(),
     })
 }
@@ -398,7 +417,9 @@ creases' neutral angle θN and contact `off` or `auto`, run twice to rest (`rest
 explicit method at Δt = 1 ms (the paper's regime), then by the implicit method (backward \
 Euler, from 1 ms up to `dt_max` = 10 s). *wall* is the run report's `wall_time_s` less the \
 time the penetration check below took; *ratio* the explicit wall over the implicit one; *max \
-\\|ΔY\\|* the largest difference of a Y crease's final dihedral between the two runs; *class* \
+\\|ΔY\\|* the largest difference of a Y crease's final dihedral between the two runs, and *up \
+to symmetry* the same against the image of the explicit shape under the pattern's symmetry \
+group nearest to the implicit one (0 for mirror or rotated copies of one shape); *class* \
 the curvature class of the final top surface (`analysis::curvature`, as the run summary names \
 it) and k1 ≥ k2 the principal curvatures of its quadric fit; *deepest* the deepest \
 penetration the independent check of the physics tests (`tests/physics/support/penetration.rs`) \
@@ -430,14 +451,14 @@ fn cell(text: &str) -> String {
 fn case_table(cases: &[Case]) -> String {
     let mut t = String::from(
         "| loops | θN [deg] | contact | explicit wall [s] | implicit wall [s] | ratio | max \\|ΔY\\| [deg] \
-         | class explicit / implicit | same class |\n|---|---|---|---|---|---|---|---|---|\n",
+         | up to symmetry [deg] | class explicit / implicit | same class |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for c in cases {
         let wall = |r: &Result<Run, String>| r.as_ref().map_or("error".into(), |r| format!("{:.3}", r.wall_s));
         let class = |r: &Result<Run, String>| r.as_ref().map_or("error", |r| r.class);
         let _ = writeln!(
             t,
-            "| {} | {} | {} | {} | {} | {} | {} | {} / {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} |",
             c.loops,
             c.angle,
             contact_name(c.contact),
@@ -445,6 +466,7 @@ fn case_table(cases: &[Case]) -> String {
             wall(&c.implicit),
             fmt_opt(c.ratio(), |r| format!("{r:.1}")),
             fmt_opt(c.max_dy_deg(), |d| format!("{d:.2e}")),
+            fmt_opt(c.max_dy_sym_deg(), |d| format!("{d:.2e}")),
             class(&c.explicit),
             class(&c.implicit),
             c.same_class().map_or("–", |s| if s { "yes" } else { "no" }),
@@ -496,13 +518,14 @@ fn csv(cases: &[Case]) -> String {
     let mut t = String::from(
         "loops,theta_n_deg,contact,method,end,steps,sim_time_s,wall_s,frames,deepest_sampled_m,\
          deepest_end_m,class,k1_per_m,k2_per_m,factorisations,newton_iterations,wall_ratio,\
-         max_dy_deg,same_class,error\n",
+         max_dy_deg,max_dy_up_to_symmetry_deg,same_class,error\n",
     );
     for c in cases {
         let shared = format!(
-            "{},{},{}",
+            "{},{},{},{}",
             fmt_opt(c.ratio(), |r| format!("{r:e}")).replace('–', ""),
             fmt_opt(c.max_dy_deg(), |d| format!("{d:e}")).replace('–', ""),
+            fmt_opt(c.max_dy_sym_deg(), |d| format!("{d:e}")).replace('–', ""),
             c.same_class().map_or("", |s| if s { "yes" } else { "no" })
         );
         for (method, r) in c.runs() {
@@ -584,6 +607,8 @@ fn contact_findings(contact: ContactMode, group: &[&Case]) -> String {
                 w.max_dy_deg().unwrap_or(0.0),
                 where_(w)
             );
+            let sym = both.iter().filter_map(|c| c.max_dy_sym_deg()).fold(0.0, f64::max);
+            let _ = write!(text, " and within {sym:.2e}° up to the pattern's symmetry");
         }
         let _ = write!(
             text,
@@ -797,7 +822,7 @@ mod tests {
         let csv = csv(std::slice::from_ref(&case));
         assert_eq!(
             csv.lines().nth(2),
-            Some("3,104.05,auto,implicit,error,,,,,,,,,,,,,,,\"refused \"\"here\"\"\"")
+            Some("3,104.05,auto,implicit,error,,,,,,,,,,,,,,,,\"refused \"\"here\"\"\"")
         );
         assert_eq!(case.ratio(), None);
     }
@@ -819,7 +844,22 @@ mod tests {
             factorisations: None,
             newton_iterations: None,
             y: y.to_vec(),
+            // The identity and one other symmetry: the Y creases in reverse order.
+            y_images: vec![y.to_vec(), y.iter().rev().copied().collect()],
         })
+    }
+
+    #[test]
+    fn a_mirror_copy_differs_by_nothing_up_to_symmetry() {
+        let case = Case {
+            loops: 8,
+            angle: 120.0,
+            contact: ContactMode::Auto,
+            explicit: at_rest(40.0, &[1.0, 2.0], "flat", 0.0),
+            implicit: at_rest(10.0, &[2.0, 1.0], "flat", 0.0),
+        };
+        assert!((case.max_dy_deg().unwrap() - 1f64.to_degrees()).abs() < 1e-12);
+        assert_eq!(case.max_dy_sym_deg(), Some(0.0));
     }
 
     #[test]
@@ -845,11 +885,12 @@ mod tests {
             findings(&cases),
             "With contact `off`, in the 1 case that ran both methods the implicit run is 20.0× faster than the \
              explicit one, every Y dihedral ends within 2.50e-1° of the explicit run's (the largest difference at \
-             8 loops, θN = 104.05°), and the curvature class is the same in 1 of 1. The independent check finds \
+             8 loops, θN = 104.05°) and within 2.50e-1° up to the pattern's symmetry, and the curvature class is \
+             the same in 1 of 1. The independent check finds \
              panels through each other in 1 of 2 runs (deepest 1.6e-2 m). With contact `auto`, in the 1 case that \
              ran both methods the implicit run is 8.0× faster than the explicit one, every Y dihedral ends within \
-             5.00e-1° of the explicit run's (the largest difference at 8 loops, θN = 104.05°), and the curvature \
-             class is the same in 0 of 1 (explicit / implicit: 8 loops, θN = 104.05°: dome / saddle). The \
+             5.00e-1° of the explicit run's (the largest difference at 8 loops, θN = 104.05°) and within 5.00e-1° \
+             up to the pattern's symmetry, and the curvature class is the same in 0 of 1 (explicit / implicit: 8 loops, θN = 104.05°: dome / saddle). The \
              independent check finds panels through each other in 1 of 2 runs (deepest 2.0e-4 m). On the 8-loop \
              paper scene (θN = 104.05°) with contact off the implicit run is 20.0× faster with every Y dihedral \
              within 2.50e-1° (targets: ≥ 20× met, within 0.5° met). On the 8-loop paper scene (θN = 104.05°) \
