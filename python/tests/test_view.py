@@ -159,8 +159,8 @@ def test_the_energy_history_is_capped(run2):
 
 
 def test_an_implicit_run_shows_its_numerical_dissipation_and_its_adaptive_step():
-    # The paper's 1-loop unit to rest by backward Euler (no contact: the implicit method has
-    # none); its step starts at 1 ms and grows up to dt_max = 5 s.
+    # The paper's 1-loop unit to rest by backward Euler, contact off (the view's line names it);
+    # its step starts at 1 ms and grows up to dt_max = 5 s.
     scene = paper_unit(
         loops=1, **{"solver.method": "implicit", "solver.dt_max": 5.0, "contact.mode": "off", "solver.t_end": 100.0}
     )

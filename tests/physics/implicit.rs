@@ -215,20 +215,24 @@ fn implicit_refuses_rigid_bars_and_a_short_dt_max_by_field() {
 
 #[test]
 fn implicit_runs_are_bitwise_the_same_on_one_and_two_threads() {
-    let mut scene = implicit(resch_paper(4));
-    scene.solver.t_end = 20.0;
-    let positions = |threads: usize| {
-        let mut s = scene.clone();
-        s.solver.threads = threads;
-        let model = origami_fpm::compile(&s).unwrap();
-        let mut state = State::new(&model);
-        run(&model, &mut state, &mut NoObserver).unwrap();
-        state.position
-    };
-    let (one, two) = (positions(1), positions(2));
-    let same = one
-        .iter()
-        .zip(&two)
-        .all(|(a, b)| (0..3).all(|k| a[k].to_bits() == b[k].to_bits()));
-    assert!(same, "positions differ between 1 and 2 threads");
+    // Contact off and on (the contact layers' checks run on the pool on large patterns).
+    for contact in [ContactMode::Off, ContactMode::Auto] {
+        let mut scene = implicit(resch_paper(4));
+        scene.solver.t_end = 20.0;
+        scene.contact.mode = contact;
+        let positions = |threads: usize| {
+            let mut s = scene.clone();
+            s.solver.threads = threads;
+            let model = origami_fpm::compile(&s).unwrap();
+            let mut state = State::new(&model);
+            run(&model, &mut state, &mut NoObserver).unwrap();
+            state.position
+        };
+        let (one, two) = (positions(1), positions(2));
+        let same = one
+            .iter()
+            .zip(&two)
+            .all(|(a, b)| (0..3).all(|k| a[k].to_bits() == b[k].to_bits()));
+        assert!(same, "positions differ between 1 and 2 threads (contact {contact:?})");
+    }
 }
