@@ -102,38 +102,54 @@ fn locks_released_and_ramped_neutral_angles_follow_the_explicit_path() {
     // 3 loops: the AD tucks locked until 2 s; the Y creases of ring 1 ramped from 104.05° to
     // 120° over [1 s, 3 s]. Steps land on the release and on the ramp's ends. Still creeping
     // at 400 s (kinetic energy 5e-7 J in both methods): the shapes at 60 s are compared, with
-    // steps of at most 1 s along that path (0.02° apart; 0.04° with the default 10 s).
-    let mut scene = resch_paper(3);
-    scene.solver.t_end = 60.0;
-    scene.solver.dt_max = 1.0;
-    scene.crease_group = vec![crate::support::axis_ad_lock(Some(2.0))];
-    scene.crease_group.push(origami_fpm::scene::CreaseGroup {
-        select: origami_fpm::pattern::selection::TuckSelection {
-            ring: Some(origami_fpm::pattern::selection::OneOrMany::One(1)),
-            ..Default::default()
-        },
-        neutral_angle_deg: Some(120.0),
-        ramp_from_deg: Some(104.05),
-        ramp: Some([1.0, 3.0]),
-        ..origami_fpm::scene::CreaseGroup::default()
-    });
-    let (_, explicit) = run_to(&scene, StopReason::TEnd);
-    let (report, theta) = run_to(&implicit(scene.clone()), StopReason::TEnd);
-    let model = origami_fpm::compile(&scene).unwrap();
-    let dy = largest_difference_deg(&explicit, &theta, y_creases(&model));
-    let last = report.final_energy();
-    eprintln!(
-        "locks and ramps: Y within {dy:.2e}°, actuation {:.4e} J, balance {:.2e}",
-        last.actuation,
-        report.energy.balance_error()
-    );
-    assert!(dy < 0.05, "Y dihedrals {dy}° from the explicit run");
-    assert!(last.actuation != 0.0);
-    assert!(
-        report.energy.balance_error() < 1e-2,
-        "balance {}",
-        report.energy.balance_error()
-    );
+    // steps of at most 1 s along that path (0.02° apart; 0.04° with the default 10 s). With
+    // contact too: the locked creases start closed, inside the hinge layer's margin.
+    for contact in [ContactMode::Off, ContactMode::Auto] {
+        let mut scene = resch_paper(3);
+        scene.solver.t_end = 60.0;
+        scene.solver.dt_max = 1.0;
+        scene.contact.mode = contact;
+        scene.crease_group = vec![crate::support::axis_ad_lock(Some(2.0))];
+        scene.crease_group.push(origami_fpm::scene::CreaseGroup {
+            select: origami_fpm::pattern::selection::TuckSelection {
+                ring: Some(origami_fpm::pattern::selection::OneOrMany::One(1)),
+                ..Default::default()
+            },
+            neutral_angle_deg: Some(120.0),
+            ramp_from_deg: Some(104.05),
+            ramp: Some([1.0, 3.0]),
+            ..origami_fpm::scene::CreaseGroup::default()
+        });
+        // With contact the implicit method's penalty holds pressed flaps up to its offset (1e-3
+        // of the shortest bar, 17 µm) apart, where the explicit layer holds them at the contact
+        // thickness (17 nm): on this path, still creeping at 60 s, that moves Y by 0.13°. The
+        // reference is the explicit run with the thickness at the offset (0.15° from the one at
+        // 17 nm).
+        let mut reference = scene.clone();
+        if contact != ContactMode::Off {
+            reference.contact.thickness = Some(1e-3 * scene.pattern.side / 3f64.sqrt());
+        }
+        let (_, explicit) = run_to(&reference, StopReason::TEnd);
+        let (report, theta) = run_to(&implicit(scene.clone()), StopReason::TEnd);
+        let model = origami_fpm::compile(&scene).unwrap();
+        let dy = largest_difference_deg(&explicit, &theta, y_creases(&model));
+        let last = report.final_energy();
+        eprintln!(
+            "locks and ramps, contact {contact:?}: Y within {dy:.2e}°, actuation {:.4e} J, balance {:.2e}",
+            last.actuation,
+            report.energy.balance_error()
+        );
+        assert!(
+            dy < 0.05,
+            "contact {contact:?}: Y dihedrals {dy}° from the explicit run"
+        );
+        assert!(last.actuation != 0.0);
+        assert!(
+            report.energy.balance_error() < 1e-2,
+            "balance {}",
+            report.energy.balance_error()
+        );
+    }
 }
 
 #[test]

@@ -103,20 +103,31 @@ pub(crate) struct Hinge {
     pub(crate) length: f64,
     /// Smallest angle from the closed side, rad.
     pub(crate) margin: f64,
+    /// How far outside L·margin the penalty starts, m: none for a crease a lock holds closed
+    /// (released, it starts inside any offset, which would push its flap open).
+    pub(crate) offset: f64,
 }
 
 impl Hinge {
-    /// How far the tracked dihedral `theta` (rad) is inside the margin widened by `offset`
-    /// (m), as a gap, m (0 clear).
-    pub(crate) fn depth(&self, theta: f64, offset: f64) -> f64 {
+    /// How far the tracked dihedral `theta` (rad) is inside the margin widened by the offset,
+    /// as a gap, m (0 clear).
+    pub(crate) fn depth(&self, theta: f64) -> f64 {
         let from_closed = if self.sign > 0.0 { theta } else { TAU - theta };
-        (self.length * (self.margin - from_closed) + offset).max(0.0)
+        (self.length * (self.margin - from_closed) + self.offset).max(0.0)
     }
 }
 
 /// The creases of `model` within a quarter turn of closing at the tracked dihedrals `theta0`
-/// (creases, rad) and positions `x0` (particles, m), into `out`.
-pub(crate) fn hinges(model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], theta0: &[f64], out: &mut Vec<Hinge>) {
+/// (creases, rad) and positions `x0` (particles, m), into `out`, their penalty `offset` (m)
+/// outside the margin (none for locked creases).
+pub(crate) fn hinges(
+    model: &Model,
+    cm: &ContactModel,
+    (x0, theta0): (&[Vector3<f64>], &[f64]),
+    offset: f64,
+    out: &mut Vec<Hinge>,
+) {
+    let locked = model.constraints.as_ref().map(|c| &c.locked_crease[..]);
     out.clear();
     for (c, &theta) in theta0.iter().enumerate() {
         let sign = if theta < FRAC_PI_2 {
@@ -135,6 +146,7 @@ pub(crate) fn hinges(model: &Model, cm: &ContactModel, x0: &[Vector3<f64>], thet
             sign,
             length: 0.5 * (li + ll),
             margin: 2.0 * cm.tolerance / li.min(ll),
+            offset: if locked.is_some_and(|l| l[c]) { 0.0 } else { offset },
         });
     }
 }

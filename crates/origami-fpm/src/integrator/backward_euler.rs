@@ -52,6 +52,11 @@ const GAP_REACH: f64 = 0.01;
 /// thickness, the hinge margin), so that it holds a pressed pair before the exact correction
 /// sees it: 17 µm on the Resch pattern of 30 mm, over which κ carries about 6 N.
 const PENALTY_OFFSET: f64 = 1e-3;
+/// The penalty's offset, m.
+fn penalty_offset(model: &Model) -> f64 {
+    PENALTY_OFFSET * model.shortest_bar()
+}
+
 /// A step whose exact contact correction moves a particle farther than this fraction of the
 /// shortest bar is taken again shorter: the correction is one linearised Newton step, and
 /// beyond this it strains the bars it turns.
@@ -276,7 +281,16 @@ fn attempt(
         }
     }
     match &model.contact {
-        Some(cm) if cm.hinge => gaps::hinges(model, cm, &state.position, &state.crease_theta, &mut imp.hinges),
+        Some(cm) if cm.hinge => {
+            let offset = penalty_offset(model);
+            gaps::hinges(
+                model,
+                cm,
+                (&state.position, &state.crease_theta),
+                offset,
+                &mut imp.hinges,
+            )
+        }
         _ => imp.hinges.clear(),
     }
     // The pattern is kept while it holds every gap's pair and not many more (its symbolic
@@ -294,6 +308,14 @@ fn attempt(
         imp.rhs = vec![0.0; 3 * system.dofs.nodes()];
         imp.system = Some(system);
         imp.released = released;
+    }
+    // A crease whose wing tips move as one (a lock's tie) cannot close through its neighbour.
+    if let Some(system) = &imp.system {
+        let node = &system.dofs.node;
+        imp.hinges.retain(|h| {
+            let [i, _, _, l] = model.crease_nodes[h.crease as usize];
+            node[i as usize] != node[l as usize]
+        });
     }
     let Implicit {
         system,
@@ -470,7 +492,7 @@ impl<'a> Penalty<'a> {
             .map(|(ea, l)| ea / l)
             .sum::<f64>()
             / model.bars().max(1) as f64;
-        let offset = PENALTY_OFFSET * model.shortest_bar();
+        let offset = penalty_offset(model);
         let thickness = model.contact.as_ref().map_or(0.0, |cm| cm.thickness) + offset;
         Penalty {
             offset,
@@ -497,7 +519,7 @@ impl<'a> Penalty<'a> {
     ) -> impl Iterator<Item = (usize, f64, [Vector3<f64>; 4])> + 'b {
         self.hinges.iter().filter_map(move |h| {
             let c = h.crease as usize;
-            let d = h.depth(theta[c], self.offset);
+            let d = h.depth(theta[c]);
             (d > 0.0).then(|| {
                 let [xi, xj, xk, xl] = model.crease_nodes[c].map(|p| x[p as usize]);
                 let (_, grad) = dihedral_and_gradient(&xi, &xj, &xk, &xl);
@@ -523,7 +545,7 @@ impl<'a> Penalty<'a> {
     /// The penalty's energy at `x` with its tracked dihedrals `theta`, J.
     fn energy(&self, x: &[Vector3<f64>], theta: &[f64]) -> f64 {
         let gaps: f64 = self.depths(x).map(|(_, _, d)| self.phi(d).0).sum();
-        let hinges = (self.hinges.iter()).map(|h| h.depth(theta[h.crease as usize], self.offset));
+        let hinges = (self.hinges.iter()).map(|h| h.depth(theta[h.crease as usize]));
         gaps + hinges.map(|d| self.phi(d).0).sum::<f64>()
     }
 
