@@ -52,7 +52,9 @@
 //!   clearances; `sweep_event`: the swept event search of a pair those bounds left;
 //! * `events`: the events, their depths and their rows;
 //! * [`broad_phase`], [`narrow_phase`], `response`, `solve`, `impact_zones`: the candidate
-//!   lists, the swept geometry, eqs. (6)–(9), the coupled solve, the fail-safe.
+//!   lists, the swept geometry, eqs. (6)–(9), the coupled solve, the fail-safe;
+//! * `gaps`: the pairs' and closing hinges' gaps linearised at a step's start, on which the
+//!   implicit method puts its penalty (docs/design/implicit.md, "Contact").
 
 pub mod broad_phase;
 pub(crate) mod impact_zones;
