@@ -6,10 +6,11 @@
 //! the remainder to remove).
 
 use super::broad_phase::CandidateList;
+use super::hinge::{closing_side, lever_and_margin};
 use super::narrow_phase::{closest_point, segment_closest};
 use crate::model::{ContactModel, Model};
 use nalgebra::Vector3;
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::TAU;
 
 /// One pair's linearised gap: g(x) = Σᵢ cᵢ·n·x[nodes[i]], m.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,22 +131,13 @@ pub(crate) fn hinges(
     let locked = model.constraints.as_ref().map(|c| &c.locked_crease[..]);
     out.clear();
     for (c, &theta) in theta0.iter().enumerate() {
-        let sign = if theta < FRAC_PI_2 {
-            1.0
-        } else if theta > TAU - FRAC_PI_2 {
-            -1.0
-        } else {
-            continue;
-        };
-        let [xi, xj, xk, xl] = model.crease_nodes[c].map(|p| x0[p as usize]);
-        let axis = (xk - xj).normalize();
-        let lever = |p: Vector3<f64>| (p - xj).cross(&axis).norm();
-        let (li, ll) = (lever(xi), lever(xl));
+        let Some(near_zero) = closing_side(theta) else { continue };
+        let (length, margin) = lever_and_margin(cm, model.crease_nodes[c].map(|p| x0[p as usize]));
         out.push(Hinge {
             crease: c as u32,
-            sign,
-            length: 0.5 * (li + ll),
-            margin: 2.0 * cm.tolerance / li.min(ll),
+            sign: if near_zero { 1.0 } else { -1.0 },
+            length,
+            margin,
             offset: if locked.is_some_and(|l| l[c]) { 0.0 } else { offset },
         });
     }

@@ -180,11 +180,7 @@ pub(crate) fn detect_hinges(
     cw: &mut ContactWorkspace,
     events: &mut Vec<Event>,
 ) {
-    let side = |c: usize| {
-        let t = theta0[c];
-        let near_zero = t < FRAC_PI_2;
-        (near_zero || t > TAU - FRAC_PI_2).then_some(near_zero)
-    };
+    let side = |c: usize| closing_side(theta0[c]);
     let gap_of = |c: usize, near_zero: bool| {
         let (gap, facing) = hinge_gap(model, c, x1);
         let crossed = if near_zero {
@@ -298,11 +294,7 @@ pub(crate) fn hinge_row(
     let [xi, xj, xk, xl] = nodes.map(|p| x[p as usize]);
     let (raw, grad) = dihedral_and_gradient(&xi, &xj, &xk, &xl);
     let theta = unwrap_near(raw, theta0[c]);
-    let axis = (xk - xj).normalize();
-    let lever = |p: Vector3<f64>| (p - xj).cross(&axis).norm();
-    let (li, ll) = (lever(xi), lever(xl));
-    let length = 0.5 * (li + ll);
-    let margin = 2.0 * cm.tolerance / li.min(ll);
+    let (length, margin) = lever_and_margin(cm, [xi, xj, xk, xl]);
     // g = ±L·θ, increasing away from the closed side.
     let (sign, excess) = if theta0[c] < FRAC_PI_2 {
         (1.0, margin - theta)
@@ -314,6 +306,23 @@ pub(crate) fn hinge_row(
         *o = (p, g * (sign * length));
     }
     (out, length * excess)
+}
+
+/// Which side a crease at the dihedral `theta` (rad) is within a quarter turn of closing on:
+/// `Some(true)` near 0, `Some(false)` near 2π, `None` for neither.
+pub(crate) fn closing_side(theta: f64) -> Option<bool> {
+    let near_zero = theta < FRAC_PI_2;
+    (near_zero || theta > TAU - FRAC_PI_2).then_some(near_zero)
+}
+
+/// A crease's hinge-layer lengths at its nodes [x_i, x_j, x_k, x_l]: the wing tips' mean lever
+/// arm L about the hinge (m), and the angle from the closed side (rad) at which the nearer tip
+/// is 2·tolerance from the other panel.
+pub(crate) fn lever_and_margin(cm: &ContactModel, [xi, xj, xk, xl]: [Vector3<f64>; 4]) -> (f64, f64) {
+    let axis = (xk - xj).normalize();
+    let lever = |p: Vector3<f64>| (p - xj).cross(&axis).norm();
+    let (li, ll) = (lever(xi), lever(xl));
+    (0.5 * (li + ll), 2.0 * cm.tolerance / li.min(ll))
 }
 
 #[cfg(test)]

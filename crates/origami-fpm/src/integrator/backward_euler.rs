@@ -109,6 +109,8 @@ pub(crate) struct Implicit {
     /// (contact) the gaps of the pairs a failed attempt of this step met without a penalty:
     /// the next attempt adds them to its own.
     missed: Vec<Gap>,
+    /// (contact) the penalty's stiffness κ, N/m ([`Penalty`]).
+    kappa: f64,
 }
 
 /// What the implicit steps of a run did (the summary's `solver.implicit`).
@@ -156,6 +158,7 @@ impl Implicit {
             gaps: Vec::new(),
             hinges: Vec::new(),
             missed: Vec::new(),
+            kappa: Penalty::stiffness(model),
         }
     }
 }
@@ -334,10 +337,11 @@ fn attempt(
         gaps,
         hinges,
         missed,
+        kappa,
         ..
     } = imp;
     let parallel = *parallel;
-    let penalty = Penalty::of(model, (gaps, hinges));
+    let penalty = Penalty::of(model, (gaps, hinges), *kappa);
     for (b, &[p, q]) in model.bar_nodes.iter().enumerate() {
         let len = (state.position[q as usize] - state.position[p as usize]).norm();
         let rest = model.bar_rest_length[b];
@@ -487,11 +491,15 @@ struct Penalty<'a> {
 }
 
 impl<'a> Penalty<'a> {
-    fn of(model: &Model, (gaps, hinges): (&'a [Gap], &'a [Hinge])) -> Penalty<'a> {
-        let kappa = (model.bar_ea.iter().zip(&model.bar_rest_length))
+    /// κ for `model`: its bars' mean axial stiffness EA/ℓ0, N/m.
+    fn stiffness(model: &Model) -> f64 {
+        (model.bar_ea.iter().zip(&model.bar_rest_length))
             .map(|(ea, l)| ea / l)
             .sum::<f64>()
-            / model.bars().max(1) as f64;
+            / model.bars().max(1) as f64
+    }
+
+    fn of(model: &Model, (gaps, hinges): (&'a [Gap], &'a [Hinge]), kappa: f64) -> Penalty<'a> {
         let offset = penalty_offset(model);
         let thickness = model.contact.as_ref().map_or(0.0, |cm| cm.thickness) + offset;
         Penalty {

@@ -207,26 +207,20 @@ impl SparseSystem {
     /// Adds κ·(c⊗n)(c⊗n)ᵀ, the Hessian of ½κ·g² for the gap g = Σᵢ cᵢ·n·xᵢ over pair k's
     /// particles (N/m), to the assembled matrix.
     pub(crate) fn add_pair(&mut self, k: usize, c: &[f64; 4], n: &Vector3<f64>, kappa: f64) {
-        let entry = &self.pair_entry[144 * k..144 * k + 144];
         let nn = n * n.transpose() * kappa;
-        for (r, col) in (0..12).flat_map(|r| (0..12).map(move |col| (r, col))) {
-            let e = entry[12 * r + col];
-            if e != NONE {
-                self.values[e as usize] += c[r / 3] * c[col / 3] * nn[(r % 3, col % 3)];
-            }
-        }
+        let entry = &self.pair_entry[144 * k..144 * k + 144];
+        add_block(&mut self.values, entry, 12, |r, col| {
+            c[r / 3] * c[col / 3] * nn[(r % 3, col % 3)]
+        });
     }
 
     /// Adds k·g·gᵀ for the gradient g (over crease c's particles i, j, k, l) of a quantity
     /// of that crease (N/m) to the assembled matrix.
     pub(crate) fn add_crease_outer(&mut self, c: usize, g: &[Vector3<f64>; 4], k: f64) {
         let entry = &self.crease_entry[144 * c..144 * c + 144];
-        for (r, col) in (0..12).flat_map(|r| (0..12).map(move |col| (r, col))) {
-            let e = entry[12 * r + col];
-            if e != NONE {
-                self.values[e as usize] += k * g[r / 3][r % 3] * g[col / 3][col % 3];
-            }
-        }
+        add_block(&mut self.values, entry, 12, |r, col| {
+            k * g[r / 3][r % 3] * g[col / 3][col % 3]
+        });
     }
 
     /// Stored entries of the upper triangle.
@@ -273,24 +267,16 @@ impl SparseSystem {
                     None => bar_stiffness(xp, xq, ea, rest, clamp),
                 };
                 let entry = &self.bar_entry[36 * b..36 * b + 36];
-                for (r, c) in (0..6).flat_map(|r| (0..6).map(move |c| (r, c))) {
-                    let e = entry[6 * r + c];
-                    if e != NONE {
-                        let sign = if (r < 3) == (c < 3) { 1.0 } else { -1.0 };
-                        self.values[e as usize] += sign * k[(r % 3, c % 3)];
-                    }
-                }
+                add_block(&mut self.values, entry, 6, |r, c| {
+                    let sign = if (r < 3) == (c < 3) { 1.0 } else { -1.0 };
+                    sign * k[(r % 3, c % 3)]
+                });
             }
         }
         for (c, nodes) in model.crease_nodes.iter().enumerate() {
             let h = crease_hessian(model, c, nodes, x, theta[c] - neutral[c], definite);
             let entry = &self.crease_entry[144 * c..144 * c + 144];
-            for (r, col) in (0..12).flat_map(|r| (0..12).map(move |col| (r, col))) {
-                let e = entry[12 * r + col];
-                if e != NONE {
-                    self.values[e as usize] += h[(r, col)];
-                }
-            }
+            add_block(&mut self.values, entry, 12, |r, col| h[(r, col)]);
         }
     }
 
@@ -346,6 +332,17 @@ impl SparseSystem {
     /// Solves the last factored matrix against `rhs` (3·nodes), in place.
     pub(crate) fn solve(&self, rhs: &mut [f64]) {
         self.cholesky.solve(rhs);
+    }
+}
+
+/// Adds the entries `value(local row, local column)` of a `w`×`w` element block to the stored
+/// `values` at `entry` (its [`for_entries`] map, [`NONE`] where an entry is not stored).
+fn add_block(values: &mut [f64], entry: &[u32], w: usize, value: impl Fn(usize, usize) -> f64) {
+    for (r, c) in (0..w).flat_map(|r| (0..w).map(move |c| (r, c))) {
+        let e = entry[w * r + c];
+        if e != NONE {
+            values[e as usize] += value(r, c);
+        }
     }
 }
 
