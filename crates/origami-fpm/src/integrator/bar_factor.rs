@@ -241,7 +241,7 @@ impl BarLlt {
         let Some(cholesky) = self.cholesky.as_mut() else { return };
         let m = &self.matrix;
         let largest = m.diagonal.iter().map(|&d| m.values[d as usize]).fold(0.0, f64::max);
-        cholesky.factor((&m.col_ptr, &m.row_idx), &m.values, 1e-12 * largest);
+        cholesky.factor(&m.values, 1e-12 * largest);
     }
 
     /// Solves A·x = b with the last factor, in place.

@@ -1,13 +1,18 @@
 //! faer's sparse Cholesky factor of one symmetric pattern, for the implicit method's Newton
 //! matrix and the rigid bars' contact mobility: the symbolic analysis (AMD ordering,
 //! elimination tree; faer picks supernodal or simplicial by the flop ratio) is done once per
-//! pattern, every numeric factorisation reuses it. Serial: the same bits on any pool.
+//! pattern, every numeric factorisation reuses it. The matrix is handed to faer already in the
+//! AMD order, as the lower triangle its supernodal factor reads, through an entry map made at
+//! the analysis: a gather instead of faer's own permutation and transpose at every
+//! factorisation. Serial: the same bits on any pool.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering,
 };
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
@@ -15,8 +20,19 @@ use std::sync::Arc;
 /// A symmetric matrix's Cholesky factor L·Lᵀ, its upper triangle given in CSC.
 #[derive(Clone, Debug)]
 pub(crate) struct SparseCholesky {
-    /// The symbolic factorisation of the pattern (shared by clones of a workspace).
+    /// The symbolic factorisation of the permuted pattern (shared by clones of a workspace).
     symbolic: Arc<SymbolicCholesky<u32>>,
+    /// The permuted matrix's triangle `side` in CSC: (unknowns + 1) column starts, (entries)
+    /// rows.
+    permuted: Arc<(Vec<u32>, Vec<u32>)>,
+    /// (entries) where each stored entry of the given upper triangle goes in `permuted`.
+    map: Arc<Vec<u32>>,
+    /// (unknowns) the unknown at each position of the AMD order.
+    order: Arc<Vec<u32>>,
+    /// The triangle `permuted` holds: the lower for the supernodal factor, else the upper.
+    side: Side,
+    /// (entries) the matrix in `permuted`'s layout: a working buffer.
+    permuted_values: Vec<f64>,
     /// (factor entries) the last numeric factor L.
     factor: Vec<f64>,
     /// Whether `factor` holds the factor of the last matrix given to [`SparseCholesky::factor`].
@@ -27,22 +43,52 @@ impl SparseCholesky {
     /// The analysis of the upper-triangle pattern (`col_ptr`, `row_idx`, ascending rows); it
     /// fails only when memory runs out (the message says so).
     pub(crate) fn analyse(col_ptr: &[u32], row_idx: &[u32]) -> Result<SparseCholesky, String> {
-        let pattern = csc_view(col_ptr, row_idx);
-        let symbolic = factorize_symbolic_cholesky(
-            pattern,
+        let n = col_ptr.len() - 1;
+        let failed = |e| format!("the sparse analysis of a {n}-unknown matrix failed: {e:?}");
+        let ordering = factorize_symbolic_cholesky(
+            csc_view(col_ptr, row_idx),
             Side::Upper,
             SymmetricOrdering::Amd,
             CholeskySymbolicParams::default(),
         )
-        .map_err(|e| {
-            format!(
-                "the sparse analysis of a {}-unknown matrix failed: {e:?}",
-                col_ptr.len() - 1
-            )
-        })?;
+        .map_err(failed)?;
+        let order: Vec<u32> = match ordering.perm() {
+            Some(perm) => perm.arrays().0.to_vec(),
+            None => (0..n as u32).collect(),
+        };
+        let mut position = vec![0u32; n];
+        for (i, &u) in order.iter().enumerate() {
+            position[u as usize] = i as u32;
+        }
+        // faer analyses the upper triangle; its supernodal factor reads the lower one, its
+        // simplicial one the upper.
+        let supernodal = matches!(ordering.raw(), SymbolicCholeskyRaw::Supernodal(_));
+        let (upper, _) = permuted_triangle((col_ptr, row_idx), &position, false);
+        let kind = if supernodal {
+            SupernodalThreshold::FORCE_SUPERNODAL
+        } else {
+            SupernodalThreshold::FORCE_SIMPLICIAL
+        };
+        let symbolic = factorize_symbolic_cholesky(
+            csc_view(&upper.0, &upper.1),
+            Side::Upper,
+            SymmetricOrdering::Identity,
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: kind,
+                ..Default::default()
+            },
+        )
+        .map_err(failed)?;
+        let side = if supernodal { Side::Lower } else { Side::Upper };
+        let (pattern, map) = permuted_triangle((col_ptr, row_idx), &position, supernodal);
         Ok(SparseCholesky {
             factor: vec![0.0; symbolic.len_val()],
             symbolic: Arc::new(symbolic),
+            permuted_values: vec![0.0; row_idx.len()],
+            permuted: Arc::new(pattern),
+            map: Arc::new(map),
+            order: Arc::new(order),
+            side,
             factored: false,
         })
     }
@@ -50,8 +96,12 @@ impl SparseCholesky {
     /// Factors the matrix with this pattern and the values `values` (one per stored entry),
     /// each pivot at most `floor` raised to `floor` (0: none); false if it is not positive
     /// definite.
-    pub(crate) fn factor(&mut self, (col_ptr, row_idx): (&[u32], &[u32]), values: &[f64], floor: f64) -> bool {
-        let matrix = SparseColMatRef::new(csc_view(col_ptr, row_idx), values);
+    pub(crate) fn factor(&mut self, values: &[f64], floor: f64) -> bool {
+        for (&m, &v) in self.map.iter().zip(values) {
+            self.permuted_values[m as usize] = v;
+        }
+        let (col_ptr, row_idx) = &*self.permuted;
+        let matrix = SparseColMatRef::new(csc_view(col_ptr, row_idx), &self.permuted_values);
         let regularization = LltRegularization {
             dynamic_regularization_delta: floor,
             dynamic_regularization_epsilon: floor,
@@ -64,7 +114,7 @@ impl SparseCholesky {
             .factorize_numeric_llt(
                 &mut self.factor,
                 matrix,
-                Side::Upper,
+                self.side,
                 regularization,
                 Par::Seq,
                 MemStack::new(&mut MemBuffer::new(scratch)),
@@ -89,10 +139,50 @@ impl SparseCholesky {
         debug_assert!(self.factored);
         let llt = LltRef::new(&self.symbolic, &self.factor);
         let n = rhs.len();
+        let mut permuted: Vec<f64> = self.order.iter().map(|&u| rhs[u as usize]).collect();
         let mut buffer = MemBuffer::new(llt.solve_in_place_scratch::<f64>(1, Par::Seq));
-        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
-        llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut buffer));
+        let view = MatMut::from_column_major_slice_mut(&mut permuted[..], n, 1);
+        llt.solve_in_place_with_conj(Conj::No, view, Par::Seq, MemStack::new(&mut buffer));
+        for (&p, &u) in permuted.iter().zip(self.order.iter()) {
+            rhs[u as usize] = p;
+        }
     }
+}
+
+/// The upper triangle's CSC pattern (`col_ptr`, `row_idx`) with unknown u moved to
+/// `position[u]`, as the lower triangle if `lower` else the upper (rows ascending), and where
+/// each given entry is in it.
+fn permuted_triangle(
+    (col_ptr, row_idx): (&[u32], &[u32]),
+    position: &[u32],
+    lower: bool,
+) -> ((Vec<u32>, Vec<u32>), Vec<u32>) {
+    let n = col_ptr.len() - 1;
+    let mut columns: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n];
+    for col in 0..n {
+        for e in col_ptr[col] as usize..col_ptr[col + 1] as usize {
+            let (r, c) = (position[row_idx[e] as usize], position[col]);
+            let (row, column) = if lower {
+                (r.max(c), r.min(c))
+            } else {
+                (r.min(c), r.max(c))
+            };
+            columns[column as usize].push((row, e as u32));
+        }
+    }
+    let mut starts = Vec::with_capacity(n + 1);
+    let mut rows = Vec::with_capacity(row_idx.len());
+    let mut map = vec![0u32; row_idx.len()];
+    starts.push(0);
+    for column in &mut columns {
+        column.sort_unstable();
+        for &(r, e) in column.iter() {
+            map[e as usize] = rows.len() as u32;
+            rows.push(r);
+        }
+        starts.push(rows.len() as u32);
+    }
+    ((starts, rows), map)
 }
 
 /// The square CSC pattern (`col_ptr`, `row_idx`) as faer views it (checked).

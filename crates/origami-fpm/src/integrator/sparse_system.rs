@@ -274,9 +274,23 @@ impl SparseSystem {
             }
         }
         for (c, nodes) in model.crease_nodes.iter().enumerate() {
-            let h = crease_hessian(model, c, nodes, x, theta[c] - neutral[c], definite);
             let entry = &self.crease_entry[144 * c..144 * c + 144];
-            add_block(&mut self.values, entry, 12, |r, col| h[(r, col)]);
+            let offset = theta[c] - neutral[c];
+            let kl = model.crease_stiffness[c] * model.crease_length[c];
+            let p = nodes.map(|n| x[n as usize]);
+            let (g, h) = dihedral_hessian(&p[0], &p[1], &p[2], &p[3]);
+            if definite == Definite::Projected {
+                let full = crease_hessian((&g, &h), offset, kl);
+                let mut eig = full.symmetric_eigen();
+                eig.eigenvalues.iter_mut().for_each(|v| *v = v.max(0.0));
+                let h = eig.recompose();
+                add_block(&mut self.values, entry, 12, |r, col| h[(r, col)]);
+            } else {
+                // Only the stored entries of k·ℓ·(∇θ·∇θᵀ + (θ − θN)·∇²θ) are formed.
+                add_block(&mut self.values, entry, 12, |r, col| {
+                    kl * (g[r / 3][r % 3] * g[col / 3][col % 3] + offset * h[(r, col)])
+                });
+            }
         }
     }
 
@@ -321,7 +335,7 @@ impl SparseSystem {
 
     /// Factors the assembled matrix; false if it is not positive definite.
     pub(crate) fn factor(&mut self) -> bool {
-        self.cholesky.factor((&self.col_ptr, &self.row_idx), &self.values, 0.0)
+        self.cholesky.factor(&self.values, 0.0)
     }
 
     /// Whether a factor is at hand (the last assembly was positive definite).
@@ -370,30 +384,12 @@ fn for_entries(dofs: &Dofs, nodes: &[u32], mut f: impl FnMut((usize, usize), u32
     }
 }
 
-/// A crease spring's Hessian k·ℓ·(∇θ·∇θᵀ + (θ − θN)·∇²θ) over (i, j, k, l), N/m; `offset` is
-/// θ − θN (rad). Projected: its positive semi-definite part.
-fn crease_hessian(
-    model: &Model,
-    c: usize,
-    nodes: &[u32; 4],
-    x: &[Vector3<f64>],
-    offset: f64,
-    definite: Definite,
-) -> Matrix12 {
-    let p = nodes.map(|n| x[n as usize]);
-    let (g, h) = dihedral_hessian(&p[0], &p[1], &p[2], &p[3]);
+/// A crease spring's Hessian k·ℓ·(∇θ·∇θᵀ + (θ − θN)·∇²θ) over (i, j, k, l), N/m, from the
+/// dihedral's gradient and Hessian, `offset` θ − θN (rad) and `kl` = k·ℓ (N·m/rad).
+fn crease_hessian((g, h): (&[Vector3<f64>; 4], &Matrix12), offset: f64, kl: f64) -> Matrix12 {
     let mut grad = nalgebra::SVector::<f64, 12>::zeros();
     for (a, ga) in g.iter().enumerate() {
         grad.fixed_rows_mut::<3>(3 * a).copy_from(ga);
     }
-    let kl = model.crease_stiffness[c] * model.crease_length[c];
-    let full = (grad * grad.transpose() + h * offset) * kl;
-    match definite {
-        Definite::Exact | Definite::BarsClamped => full,
-        Definite::Projected => {
-            let mut eig = full.symmetric_eigen();
-            eig.eigenvalues.iter_mut().for_each(|v| *v = v.max(0.0));
-            eig.recompose()
-        }
-    }
+    (grad * grad.transpose() + h * offset) * kl
 }
