@@ -138,7 +138,8 @@ tradeoff:
 
 # The implicit method against the explicit one on the paper's Resch scene: 3, 4, 6 and 8 loops,
 # Y neutral angles 60°, 104.05° and 120°, contact off and auto, each case's two runs to rest
-# one after the other on one thread: docs/results/implicit.{md,csv}.
+# on one thread, timed in 3 alternating rounds (each method's fastest counts):
+# docs/results/implicit.{md,csv} (about 20 minutes).
 implicit-matrix:
 	$(CARGO) build --release -p origami-fpm-diagnostics --bin implicit-matrix
 	./target/release/implicit-matrix --out docs/results

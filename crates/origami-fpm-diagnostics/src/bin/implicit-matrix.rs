@@ -1,5 +1,6 @@
 //! `implicit-matrix [--loops N]... [--angle DEG]... [--contact off|auto|both] [--out DIR]
-//! [--threads N]`: the implicit method against the explicit one on the paper's Resch scene.
+//! [--threads N] [--rounds N]`: the implicit method against the explicit one on the paper's
+//! Resch scene.
 //!
 //! Each case is a pattern size, a neutral angle θN of the Y creases and a contact mode. Its two
 //! runs go one after the other in this process, each to rest (`rest_tolerance` 1e-8, at most
@@ -14,8 +15,13 @@
 //! whether their classes agree. It writes `implicit.md` and `implicit.csv` into DIR. A run
 //! whose compile or run fails keeps its row, with the error.
 //!
+//! The machine's speed drifts over minutes, and an implicit run of a second meets that drift
+//! alone: with `--rounds N` each case's two runs are timed N times, the methods alternating,
+//! and each method's wall time is its fastest round. The runs are deterministic; the rounds
+//! after the first run without the penetration check and must end in the same step.
+//!
 //! Defaults: `--loops 3 --loops 4 --loops 6 --loops 8 --angle 60 --angle 104.05 --angle 120
-//! --contact both --out docs/results --threads 1` (`make implicit-matrix`).
+//! --contact both --out docs/results --threads 1 --rounds 3` (`make implicit-matrix`).
 
 use origami_fpm::analysis::energy::EnergySample;
 use origami_fpm::analysis::{crease_angles, surface_curvature, symmetry};
@@ -35,7 +41,7 @@ use std::str::FromStr;
 use std::time::{Duration, Instant};
 
 const USAGE: &str = "usage: implicit-matrix [--loops N]... [--angle DEG]... [--contact off|auto|both] \
-                     [--out DIR] [--threads N]";
+                     [--out DIR] [--threads N] [--rounds N]";
 
 /// Simulated time between two frames of an explicit run the independent penetration check
 /// looks at, s: every tenth sample (one each 10 ms). It checks every step of an implicit run.
@@ -57,6 +63,8 @@ struct Options {
     contacts: Vec<ContactMode>,
     out: PathBuf,
     threads: usize,
+    /// Timed rounds of each case's two runs.
+    rounds: usize,
 }
 
 impl Default for Options {
@@ -67,6 +75,7 @@ impl Default for Options {
             contacts: vec![ContactMode::Off, ContactMode::Auto],
             out: PathBuf::from("docs/results"),
             threads: 1,
+            rounds: 3,
         }
     }
 }
@@ -123,6 +132,12 @@ fn parse(args: &[String]) -> Result<Options, String> {
             }
             "--out" => o.out = PathBuf::from(value::<String>(a, it.next())?),
             "--threads" => o.threads = value(a, it.next())?,
+            "--rounds" => {
+                o.rounds = value(a, it.next())?;
+                if o.rounds == 0 {
+                    return Err("--rounds: at least one round".into());
+                }
+            }
             other => return Err(format!("unknown argument {other:?}")),
         }
     }
@@ -183,8 +198,10 @@ impl Observer for Watch {
 struct Run {
     stop: &'static str,
     steps: u64,
-    /// The run report's wall time less the penetration checks', s.
+    /// The run report's wall time less the penetration checks', s: the fastest round's.
     wall_s: f64,
+    /// The slowest round's, s.
+    slowest_s: f64,
     sim_time_s: f64,
     /// Frames the penetration check looked at during the run, and the wall time it took, s.
     frames: u64,
@@ -308,6 +325,7 @@ fn measure(scene: &Scene) -> Result<Run, String> {
         stop: report.stop_reason.name(),
         steps: report.steps,
         wall_s: report.wall_time_s - watch.spent.as_secs_f64(),
+        slowest_s: report.wall_time_s - watch.spent.as_secs_f64(),
         sim_time_s: report.sim_time,
         frames: watch.frames,
         check_s: watch.spent.as_secs_f64(),
@@ -326,6 +344,29 @@ fn measure(scene: &Scene) -> Result<Run, String> {
     })
 }
 
+/// The wall time of `scene` run again without observers, s; an error if it fails or ends in
+/// another step than the first round's `steps`.
+fn time_again(scene: &Scene, steps: u64) -> Result<f64, String> {
+    struct Nothing;
+    impl Observer for Nothing {
+        fn observe(&mut self, _: &Model, _: &State, _: &EnergySample) -> Flow {
+            Flow::Continue
+        }
+    }
+    let model = origami_fpm::compile(scene).map_err(|e| e.to_string())?;
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, &mut Nothing)
+        .and_then(|r| r.check())
+        .map_err(|e| e.to_string())?;
+    if report.steps != steps {
+        return Err(format!(
+            "a timing round ended after {} steps, the first after {steps}",
+            report.steps
+        ));
+    }
+    Ok(report.wall_time_s)
+}
+
 /// Runs every case and writes `implicit.md` and `implicit.csv` into `opts.out`, which is made
 /// and checked first (the matrix takes minutes).
 fn matrix(opts: &Options, command: &str) -> Result<(), String> {
@@ -340,11 +381,27 @@ fn matrix(opts: &Options, command: &str) -> Result<(), String> {
     for &loops in &opts.loops {
         for &angle in &opts.angles {
             for &contact in &opts.contacts {
-                let [explicit, implicit] = [Method::Explicit, Method::Implicit].map(|method| {
-                    let r = measure(&scene(loops, angle, contact, method, opts.threads));
-                    progress(loops, angle, contact, method, &r);
+                let methods = [Method::Explicit, Method::Implicit];
+                let scenes = methods.map(|method| scene(loops, angle, contact, method, opts.threads));
+                let mut runs = [0, 1].map(|k| {
+                    let r = measure(&scenes[k]);
+                    progress(loops, angle, contact, methods[k], &r);
                     r
                 });
+                for _ in 1..opts.rounds {
+                    for (r, scene) in runs.iter_mut().zip(&scenes) {
+                        if let Ok(run) = r {
+                            match time_again(scene, run.steps) {
+                                Ok(wall) => {
+                                    run.wall_s = run.wall_s.min(wall);
+                                    run.slowest_s = run.slowest_s.max(wall);
+                                }
+                                Err(e) => *r = Err(e),
+                            }
+                        }
+                    }
+                }
+                let [explicit, implicit] = runs;
                 cases.push(Case {
                     loops,
                     angle,
@@ -358,7 +415,7 @@ fn matrix(opts: &Options, command: &str) -> Result<(), String> {
     let header = provenance(command, &today(), &commit(), &machine());
     let page = format!(
         "{header}\n\n{}\n\n{}\n{}\n{}",
-        preamble(opts.threads),
+        preamble(opts.threads, opts.rounds),
         case_table(&cases),
         run_table(&cases),
         findings(&cases)
@@ -404,7 +461,7 @@ fn progress(loops: u32, angle: f64, contact: ContactMode, method: Method, r: &Re
 }
 
 /// What the tables hold, said above them.
-fn preamble(threads: usize) -> String {
+fn preamble(threads: usize, rounds: usize) -> String {
     let threads = match threads {
         0 => "all cores".to_string(),
         n => count(n as u64, "thread", "threads"),
@@ -416,7 +473,9 @@ creases' neutral angle θN and contact `off` or `auto`, run twice to rest (`rest
 1e-8, at most `t_end` = 400 s), one run after the other in one process on {threads}: by the \
 explicit method at Δt = 1 ms (the paper's regime), then by the implicit method (backward \
 Euler, from 1 ms up to `dt_max` = 10 s). *wall* is the run report's `wall_time_s` less the \
-time the penetration check below took; *ratio* the explicit wall over the implicit one; *max \
+time the penetration check below took, the fastest of {rounds} (the two methods' runs \
+alternating, the rounds after the first without the check; *slowest* the slowest of them); \
+*ratio* the explicit wall over the implicit one; *max \
 \\|ΔY\\|* the largest difference of a Y crease's final dihedral between the two runs, and *up \
 to symmetry* the same against the image of the explicit shape under the pattern's symmetry \
 group nearest to the implicit one (0 for mirror or rotated copies of one shape); *class* \
@@ -477,9 +536,10 @@ fn case_table(cases: &[Case]) -> String {
 
 fn run_table(cases: &[Case]) -> String {
     let mut t = String::from(
-        "| loops | θN [deg] | contact | method | end | steps | simulated [s] | wall [s] | frames \
-         | deepest sampled [m] | deepest at end [m] | class | k1 [1/m] | k2 [1/m] | factorisations \
-         | Newton iterations | error |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| loops | θN [deg] | contact | method | end | steps | simulated [s] | wall [s] | slowest [s] \
+         | frames | deepest sampled [m] | deepest at end [m] | class | k1 [1/m] | k2 [1/m] \
+         | factorisations | Newton iterations | error |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for c in cases {
         for (method, r) in c.runs() {
@@ -487,11 +547,12 @@ fn run_table(cases: &[Case]) -> String {
             let _ = match r {
                 Ok(r) => writeln!(
                     t,
-                    "{lead} {} | {} | {:.2} | {:.3} | {} | {} | {} | {} | {:.3} | {:.3} | {} | {} | |",
+                    "{lead} {} | {} | {:.2} | {:.3} | {:.3} | {} | {} | {} | {} | {:.3} | {:.3} | {} | {} | |",
                     r.stop,
                     r.steps,
                     r.sim_time_s,
                     r.wall_s,
+                    r.slowest_s,
                     r.frames,
                     metres(r.deepest_sampled_m),
                     metres(r.deepest_end_m),
@@ -501,7 +562,7 @@ fn run_table(cases: &[Case]) -> String {
                     r.factorisations.map_or("–".into(), |n| n.to_string()),
                     r.newton_iterations.map_or("–".into(), |n| n.to_string()),
                 ),
-                Err(e) => writeln!(t, "{lead} error | | | | | | | | | | | | {} |", cell(e)),
+                Err(e) => writeln!(t, "{lead} error | | | | | | | | | | | | | {} |", cell(e)),
             };
         }
     }
@@ -516,7 +577,7 @@ fn quoted(text: &str) -> String {
 /// One line per run; the case's figures (ratio, max |ΔY|, same class) on both of its lines.
 fn csv(cases: &[Case]) -> String {
     let mut t = String::from(
-        "loops,theta_n_deg,contact,method,end,steps,sim_time_s,wall_s,frames,deepest_sampled_m,\
+        "loops,theta_n_deg,contact,method,end,steps,sim_time_s,wall_s,slowest_s,frames,deepest_sampled_m,\
          deepest_end_m,class,k1_per_m,k2_per_m,factorisations,newton_iterations,wall_ratio,\
          max_dy_deg,max_dy_up_to_symmetry_deg,same_class,error\n",
     );
@@ -534,11 +595,12 @@ fn csv(cases: &[Case]) -> String {
             let _ = match r {
                 Ok(r) => writeln!(
                     t,
-                    "{lead},{},{},{:e},{:e},{},{:e},{:e},{},{:e},{:e},{},{},{shared},",
+                    "{lead},{},{},{:e},{:e},{:e},{},{:e},{:e},{},{:e},{:e},{},{},{shared},",
                     r.stop,
                     r.steps,
                     r.sim_time_s,
                     r.wall_s,
+                    r.slowest_s,
                     r.frames,
                     r.deepest_sampled_m,
                     r.deepest_end_m,
@@ -548,7 +610,7 @@ fn csv(cases: &[Case]) -> String {
                     opt(r.factorisations),
                     opt(r.newton_iterations),
                 ),
-                Err(e) => writeln!(t, "{lead},error,,,,,,,,,,,,{shared},{}", quoted(e)),
+                Err(e) => writeln!(t, "{lead},error,,,,,,,,,,,,,{shared},{}", quoted(e)),
             };
         }
     }
@@ -760,6 +822,7 @@ mod tests {
         assert_eq!(o.contacts, [ContactMode::Off, ContactMode::Auto]);
         assert_eq!(o.out, Path::new("docs/results"));
         assert_eq!(o.threads, 1);
+        assert_eq!(o.rounds, 3);
         assert_eq!(command(&args(&["--out", "docs/results"])), "make implicit-matrix");
     }
 
@@ -796,6 +859,7 @@ mod tests {
             "--angle: NaN is not a finite angle in degrees"
         );
         assert_eq!(err(&["--steps", "3"]), "unknown argument \"--steps\"");
+        assert_eq!(err(&["--rounds", "0"]), "--rounds: at least one round");
     }
 
     #[test]
@@ -816,13 +880,13 @@ mod tests {
         };
         let table = run_table(std::slice::from_ref(&case));
         assert!(
-            table.contains("| 3 | 104.05 | auto | explicit | error | | | | | | | | | | | | contact.mode: a \\| b |"),
+            table.contains("| 3 | 104.05 | auto | explicit | error | | | | | | | | | | | | | contact.mode: a \\| b |"),
             "{table}"
         );
         let csv = csv(std::slice::from_ref(&case));
         assert_eq!(
             csv.lines().nth(2),
-            Some("3,104.05,auto,implicit,error,,,,,,,,,,,,,,,,\"refused \"\"here\"\"\"")
+            Some("3,104.05,auto,implicit,error,,,,,,,,,,,,,,,,,\"refused \"\"here\"\"\"")
         );
         assert_eq!(case.ratio(), None);
     }
@@ -833,6 +897,7 @@ mod tests {
             stop: "rest",
             steps: 10,
             wall_s,
+            slowest_s: wall_s,
             sim_time_s: 100.0,
             frames: 9,
             check_s: 0.0,

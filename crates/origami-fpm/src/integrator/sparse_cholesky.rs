@@ -1,10 +1,12 @@
 //! faer's sparse Cholesky factor of one symmetric pattern, for the implicit method's Newton
 //! matrix and the rigid bars' contact mobility: the symbolic analysis (AMD ordering,
 //! elimination tree; faer picks supernodal or simplicial by the flop ratio) is done once per
-//! pattern, every numeric factorisation reuses it. The matrix is handed to faer already in the
-//! AMD order, as the lower triangle its supernodal factor reads, through an entry map made at
-//! the analysis: a gather instead of faer's own permutation and transpose at every
-//! factorisation. Serial: the same bits on any pool.
+//! pattern, every numeric factorisation reuses it. For the supernodal factor the matrix is
+//! handed to faer already in the AMD order, as the lower triangle that factor reads, through an
+//! entry map made at the analysis: a gather instead of faer's own permutation and transpose at
+//! every factorisation, with the same bits. (The simplicial factor's sums follow the order of
+//! the rows faer's permutation leaves, so it gets the matrix as given.) Serial: the same bits
+//! on any pool.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -22,15 +24,17 @@ use std::sync::Arc;
 pub(crate) struct SparseCholesky {
     /// The symbolic factorisation of the permuted pattern (shared by clones of a workspace).
     symbolic: Arc<SymbolicCholesky<u32>>,
-    /// The permuted matrix's triangle `side` in CSC: (unknowns + 1) column starts, (entries)
-    /// rows.
-    permuted: Arc<(Vec<u32>, Vec<u32>)>,
-    /// (entries) where each stored entry of the given upper triangle goes in `permuted`.
-    map: Arc<Vec<u32>>,
-    /// (unknowns) the unknown at each position of the AMD order.
-    order: Arc<Vec<u32>>,
-    /// The triangle `permuted` holds: the lower for the supernodal factor, else the upper.
+    /// The pattern faer factors, triangle `side` in CSC: (unknowns + 1) column starts,
+    /// (entries) rows.
+    pattern: Arc<(Vec<u32>, Vec<u32>)>,
+    /// The triangle `pattern` holds: the lower one in the AMD order for the supernodal factor,
+    /// the given upper one for the simplicial factor.
     side: Side,
+    /// (entries) where each stored entry of the given upper triangle goes in `pattern`, and
+    /// (unknowns) the unknown at each position of the AMD order: none when faer gets the matrix
+    /// as given.
+    map: Option<Arc<Vec<u32>>>,
+    order: Option<Arc<Vec<u32>>>,
     /// (entries) the matrix in `permuted`'s layout: a working buffer.
     permuted_values: Vec<f64>,
     /// (factor entries) the last numeric factor L.
@@ -56,39 +60,43 @@ impl SparseCholesky {
             Some(perm) => perm.arrays().0.to_vec(),
             None => (0..n as u32).collect(),
         };
+        if !matches!(ordering.raw(), SymbolicCholeskyRaw::Supernodal(_)) {
+            return Ok(SparseCholesky {
+                factor: vec![0.0; ordering.len_val()],
+                symbolic: Arc::new(ordering),
+                permuted_values: Vec::new(),
+                pattern: Arc::new((col_ptr.to_vec(), row_idx.to_vec())),
+                side: Side::Upper,
+                map: None,
+                order: None,
+                factored: false,
+            });
+        }
         let mut position = vec![0u32; n];
         for (i, &u) in order.iter().enumerate() {
             position[u as usize] = i as u32;
         }
-        // faer analyses the upper triangle; its supernodal factor reads the lower one, its
-        // simplicial one the upper.
-        let supernodal = matches!(ordering.raw(), SymbolicCholeskyRaw::Supernodal(_));
+        // faer analyses the upper triangle; its supernodal factor reads the lower one.
         let (upper, _) = permuted_triangle((col_ptr, row_idx), &position, false);
-        let kind = if supernodal {
-            SupernodalThreshold::FORCE_SUPERNODAL
-        } else {
-            SupernodalThreshold::FORCE_SIMPLICIAL
-        };
         let symbolic = factorize_symbolic_cholesky(
             csc_view(&upper.0, &upper.1),
             Side::Upper,
             SymmetricOrdering::Identity,
             CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: kind,
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
                 ..Default::default()
             },
         )
         .map_err(failed)?;
-        let side = if supernodal { Side::Lower } else { Side::Upper };
-        let (pattern, map) = permuted_triangle((col_ptr, row_idx), &position, supernodal);
+        let (pattern, map) = permuted_triangle((col_ptr, row_idx), &position, true);
         Ok(SparseCholesky {
             factor: vec![0.0; symbolic.len_val()],
             symbolic: Arc::new(symbolic),
             permuted_values: vec![0.0; row_idx.len()],
-            permuted: Arc::new(pattern),
-            map: Arc::new(map),
-            order: Arc::new(order),
-            side,
+            pattern: Arc::new(pattern),
+            side: Side::Lower,
+            map: Some(Arc::new(map)),
+            order: Some(Arc::new(order)),
             factored: false,
         })
     }
@@ -97,11 +105,17 @@ impl SparseCholesky {
     /// each pivot at most `floor` raised to `floor` (0: none); false if it is not positive
     /// definite.
     pub(crate) fn factor(&mut self, values: &[f64], floor: f64) -> bool {
-        for (&m, &v) in self.map.iter().zip(values) {
-            self.permuted_values[m as usize] = v;
-        }
-        let (col_ptr, row_idx) = &*self.permuted;
-        let matrix = SparseColMatRef::new(csc_view(col_ptr, row_idx), &self.permuted_values);
+        let values = match &self.map {
+            Some(map) => {
+                for (&m, &v) in map.iter().zip(values) {
+                    self.permuted_values[m as usize] = v;
+                }
+                &self.permuted_values[..]
+            }
+            None => values,
+        };
+        let (col_ptr, row_idx) = &*self.pattern;
+        let matrix = SparseColMatRef::new(csc_view(col_ptr, row_idx), values);
         let regularization = LltRegularization {
             dynamic_regularization_delta: floor,
             dynamic_regularization_epsilon: floor,
@@ -139,12 +153,20 @@ impl SparseCholesky {
         debug_assert!(self.factored);
         let llt = LltRef::new(&self.symbolic, &self.factor);
         let n = rhs.len();
-        let mut permuted: Vec<f64> = self.order.iter().map(|&u| rhs[u as usize]).collect();
         let mut buffer = MemBuffer::new(llt.solve_in_place_scratch::<f64>(1, Par::Seq));
-        let view = MatMut::from_column_major_slice_mut(&mut permuted[..], n, 1);
-        llt.solve_in_place_with_conj(Conj::No, view, Par::Seq, MemStack::new(&mut buffer));
-        for (&p, &u) in permuted.iter().zip(self.order.iter()) {
-            rhs[u as usize] = p;
+        let mut solve = |rhs: &mut [f64]| {
+            let view = MatMut::from_column_major_slice_mut(rhs, n, 1);
+            llt.solve_in_place_with_conj(Conj::No, view, Par::Seq, MemStack::new(&mut buffer));
+        };
+        match &self.order {
+            Some(order) => {
+                let mut permuted: Vec<f64> = order.iter().map(|&u| rhs[u as usize]).collect();
+                solve(&mut permuted);
+                for (&p, &u) in permuted.iter().zip(order.iter()) {
+                    rhs[u as usize] = p;
+                }
+            }
+            None => solve(rhs),
         }
     }
 }
