@@ -92,17 +92,17 @@ pub(crate) struct SparseSystem {
     values: Vec<f64>,
     /// (3·nodes) index of each diagonal entry in `values`.
     diagonal: Vec<u32>,
-    /// (bars × 36) index in `values` of each entry of a bar's 6×6 block (p then q, three rows
-    /// each), [`NONE`] where the entry is held, or is the lower copy of a symmetric pair.
-    bar_entry: Vec<u32>,
-    /// (creases × 144) the same for each crease's 12×12 block over (i, j, k, l).
-    crease_entry: Vec<u32>,
+    /// Where the stored entries of each bar's 6×6 block (p then q, three rows each) go: none
+    /// for a held particle's or for the lower copy of a symmetric pair.
+    bar_entry: Blocks,
+    /// The same for each crease's 12×12 block over (i, j, k, l).
+    crease_entry: Blocks,
     /// Contact pairs in the pattern besides the elements: each one's four particles.
     pairs: Vec<[u32; 4]>,
     /// Where each of `pairs` is in it.
     pair_slot: HashMap<[u32; 4], u32>,
-    /// (pairs × 144) the same for each pair's 12×12 block.
-    pair_entry: Vec<u32>,
+    /// The same for each pair's 12×12 block.
+    pair_entry: Blocks,
     /// The pattern's Cholesky analysis and the last factor.
     cholesky: SparseCholesky,
 }
@@ -156,17 +156,30 @@ impl SparseSystem {
             a as u32 + row_idx[a..b].binary_search(&row).expect("entry in the pattern") as u32
         };
         let diagonal = (0..n as u32).map(|c| find(c, c)).collect();
-        let entries = |nodes: &[u32]| {
-            let mut out = vec![NONE; 9 * nodes.len() * nodes.len()];
-            let w = 3 * nodes.len();
-            for_entries(&dofs, nodes, |local, row, col| {
-                out[local.0 * w + local.1] = find(row, col)
-            });
-            out
+        let blocks = |elements: &mut dyn Iterator<Item = &[u32]>| {
+            let mut b = Blocks {
+                start: vec![0],
+                ..Blocks::default()
+            };
+            let mut one = Vec::new();
+            for nodes in elements {
+                let w = 3 * nodes.len();
+                one.clear();
+                for_entries(&dofs, nodes, |local, row, col| {
+                    one.push(((local.0 * w + local.1) as u8, find(row, col)))
+                });
+                // In the block's row-major order: an entry two of its particles share (a tie
+                // group) takes their terms in that order.
+                one.sort_unstable_by_key(|&(l, _)| l);
+                b.local.extend(one.iter().map(|&(l, _)| l));
+                b.entry.extend(one.iter().map(|&(_, e)| e));
+                b.start.push(b.entry.len() as u32);
+            }
+            b
         };
-        let bar_entry = model.bar_nodes.iter().flat_map(|b| entries(b)).collect();
-        let crease_entry = model.crease_nodes.iter().flat_map(|c| entries(c)).collect();
-        let pair_entry = pairs.iter().flat_map(|c| entries(c)).collect();
+        let bar_entry = blocks(&mut model.bar_nodes.iter().map(|b| &b[..]));
+        let crease_entry = blocks(&mut model.crease_nodes.iter().map(|c| &c[..]));
+        let pair_entry = blocks(&mut pairs.iter().map(|c| &c[..]));
         let values = vec![0.0; row_idx.len()];
         // faer's supernodal factor on these patterns (an 8-loop run to rest takes a third of
         // the time the simplicial one needs).
@@ -208,7 +221,7 @@ impl SparseSystem {
     /// particles (N/m), to the assembled matrix.
     pub(crate) fn add_pair(&mut self, k: usize, c: &[f64; 4], n: &Vector3<f64>, kappa: f64) {
         let nn = n * n.transpose() * kappa;
-        let entry = &self.pair_entry[144 * k..144 * k + 144];
+        let entry = self.pair_entry.of(k);
         add_block(&mut self.values, entry, 12, |r, col| {
             c[r / 3] * c[col / 3] * nn[(r % 3, col % 3)]
         });
@@ -217,7 +230,7 @@ impl SparseSystem {
     /// Adds k·g·gᵀ for the gradient g (over crease c's particles i, j, k, l) of a quantity
     /// of that crease (N/m) to the assembled matrix.
     pub(crate) fn add_crease_outer(&mut self, c: usize, g: &[Vector3<f64>; 4], k: f64) {
-        let entry = &self.crease_entry[144 * c..144 * c + 144];
+        let entry = self.crease_entry.of(c);
         add_block(&mut self.values, entry, 12, |r, col| {
             k * g[r / 3][r % 3] * g[col / 3][col % 3]
         });
@@ -266,7 +279,7 @@ impl SparseSystem {
                     Some(t) => bar_stiffness_at_tension(xp, xq, ea, rest, t[b], clamp),
                     None => bar_stiffness(xp, xq, ea, rest, clamp),
                 };
-                let entry = &self.bar_entry[36 * b..36 * b + 36];
+                let entry = self.bar_entry.of(b);
                 add_block(&mut self.values, entry, 6, |r, c| {
                     let sign = if (r < 3) == (c < 3) { 1.0 } else { -1.0 };
                     sign * k[(r % 3, c % 3)]
@@ -274,7 +287,7 @@ impl SparseSystem {
             }
         }
         for (c, nodes) in model.crease_nodes.iter().enumerate() {
-            let entry = &self.crease_entry[144 * c..144 * c + 144];
+            let entry = self.crease_entry.of(c);
             let offset = theta[c] - neutral[c];
             let kl = model.crease_stiffness[c] * model.crease_length[c];
             let p = nodes.map(|n| x[n as usize]);
@@ -349,14 +362,33 @@ impl SparseSystem {
     }
 }
 
-/// Adds the entries `value(local row, local column)` of a `w`×`w` element block to the stored
-/// `values` at `entry` (its [`for_entries`] map, [`NONE`] where an entry is not stored).
-fn add_block(values: &mut [f64], entry: &[u32], w: usize, value: impl Fn(usize, usize) -> f64) {
-    for (r, c) in (0..w).flat_map(|r| (0..w).map(move |c| (r, c))) {
-        let e = entry[w * r + c];
-        if e != NONE {
-            values[e as usize] += value(r, c);
-        }
+/// Where the stored entries of a family of element blocks go in the matrix's values: element
+/// k's are `local[start[k]..start[k + 1]]` (row·w + column in its w×w block, ascending) and the
+/// same range of `entry` (their indices in the values).
+#[derive(Clone, Debug, Default)]
+struct Blocks {
+    /// (elements + 1) where each element's entries start.
+    start: Vec<u32>,
+    /// (stored entries) place in the element's block.
+    local: Vec<u8>,
+    /// (stored entries) index in the matrix's values.
+    entry: Vec<u32>,
+}
+
+impl Blocks {
+    /// Element k's stored entries: their places in its block and in the values.
+    fn of(&self, k: usize) -> (&[u8], &[u32]) {
+        let (a, b) = (self.start[k] as usize, self.start[k + 1] as usize);
+        (&self.local[a..b], &self.entry[a..b])
+    }
+}
+
+/// Adds the stored entries `value(local row, local column)` of a `w`×`w` element block to the
+/// matrix's `values` at their indices (`entry`, from [`Blocks::of`]).
+fn add_block(values: &mut [f64], (local, entry): (&[u8], &[u32]), w: usize, value: impl Fn(usize, usize) -> f64) {
+    for (&l, &e) in local.iter().zip(entry) {
+        let l = l as usize;
+        values[e as usize] += value(l / w, l % w);
     }
 }
 
