@@ -30,7 +30,7 @@ use origami_fpm::io::write_atomic;
 use origami_fpm::model::ContactMode;
 use origami_fpm::pattern::CreaseKind;
 use origami_fpm::scene::Method;
-use origami_fpm::{run, Flow, Model, Observer, Scene, State};
+use origami_fpm::{run, Flow, Model, NoObserver, Observer, RunReport, Scene, State};
 use origami_fpm_diagnostics::penetration::deepest_now;
 use origami_fpm_diagnostics::provenance::{commit, machine, provenance, today};
 use origami_fpm_diagnostics::scenes::resch_paper;
@@ -298,8 +298,6 @@ fn scene(loops: u32, angle: f64, contact: ContactMode, method: Method, threads: 
 /// Compiles and runs `scene` to rest with the penetration watch; an error (compile, run or an
 /// instability) is the message.
 fn measure(scene: &Scene) -> Result<Run, String> {
-    let model = origami_fpm::compile(scene).map_err(|e| e.to_string())?;
-    let mut state = State::new(&model);
     let tol = PENETRATION_TOL * scene.pattern.side;
     let interval = match scene.solver.method {
         Method::Explicit => CHECK_INTERVAL,
@@ -313,9 +311,7 @@ fn measure(scene: &Scene) -> Result<Run, String> {
         deepest: 0.0,
         spent: Duration::ZERO,
     };
-    let report = run(&model, &mut state, &mut watch)
-        .and_then(|r| r.check())
-        .map_err(|e| e.to_string())?;
+    let (model, state, report) = run_scene(scene, &mut watch)?;
     let curvature = surface_curvature(&model, &state);
     let theta = crease_angles(&model, &state);
     let y_creases: Vec<usize> = (0..model.creases())
@@ -344,20 +340,21 @@ fn measure(scene: &Scene) -> Result<Run, String> {
     })
 }
 
+/// Compiles `scene` and runs it from its start state with `observer`; the model, the final
+/// state and the report, or the compile's or run's error (an instability included).
+fn run_scene(scene: &Scene, observer: &mut dyn Observer) -> Result<(Model, State, RunReport), String> {
+    let model = origami_fpm::compile(scene).map_err(|e| e.to_string())?;
+    let mut state = State::new(&model);
+    let report = run(&model, &mut state, observer)
+        .and_then(|r| r.check())
+        .map_err(|e| e.to_string())?;
+    Ok((model, state, report))
+}
+
 /// The wall time of `scene` run again without observers, s; an error if it fails or ends in
 /// another step than the first round's `steps`.
 fn time_again(scene: &Scene, steps: u64) -> Result<f64, String> {
-    struct Nothing;
-    impl Observer for Nothing {
-        fn observe(&mut self, _: &Model, _: &State, _: &EnergySample) -> Flow {
-            Flow::Continue
-        }
-    }
-    let model = origami_fpm::compile(scene).map_err(|e| e.to_string())?;
-    let mut state = State::new(&model);
-    let report = run(&model, &mut state, &mut Nothing)
-        .and_then(|r| r.check())
-        .map_err(|e| e.to_string())?;
+    let (_, _, report) = run_scene(scene, &mut NoObserver)?;
     if report.steps != steps {
         return Err(format!(
             "a timing round ended after {} steps, the first after {steps}",

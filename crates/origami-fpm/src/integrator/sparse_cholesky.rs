@@ -56,10 +56,6 @@ impl SparseCholesky {
             CholeskySymbolicParams::default(),
         )
         .map_err(failed)?;
-        let order: Vec<u32> = match ordering.perm() {
-            Some(perm) => perm.arrays().0.to_vec(),
-            None => (0..n as u32).collect(),
-        };
         if !matches!(ordering.raw(), SymbolicCholeskyRaw::Supernodal(_)) {
             return Ok(SparseCholesky {
                 factor: vec![0.0; ordering.len_val()],
@@ -72,10 +68,14 @@ impl SparseCholesky {
                 factored: false,
             });
         }
-        let mut position = vec![0u32; n];
-        for (i, &u) in order.iter().enumerate() {
-            position[u as usize] = i as u32;
-        }
+        // The unknown at each position of the AMD order, and each unknown's position.
+        let (order, position): (Vec<u32>, Vec<u32>) = match ordering.perm() {
+            Some(perm) => {
+                let (forward, inverse) = perm.arrays();
+                (forward.to_vec(), inverse.to_vec())
+            }
+            None => ((0..n as u32).collect(), (0..n as u32).collect()),
+        };
         // faer analyses the upper triangle; its supernodal factor reads the lower one.
         let (upper, _) = permuted_triangle((col_ptr, row_idx), &position, false);
         let symbolic = factorize_symbolic_cholesky(
