@@ -37,6 +37,7 @@ fn auto_follows_its_rule() {
 /// many evaluations.
 #[test]
 fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
+    use origami_fpm::contact::broad_phase::TIERS;
     use origami_fpm::integrator::step;
     use origami_fpm::integrator::Workspace;
     let mut scene = resch(4);
@@ -47,9 +48,9 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
         let mut ws = Workspace::new(&model);
         ws.contact.as_mut().unwrap().exhaustive = exhaustive;
         let mut state = State::new(&model);
-        // The most vertex–panel and edge–edge pairs seen in the near and in the far tier, and
-        // resting on their planes.
-        let mut tiers = [[0usize; 2]; 2];
+        // The most vertex–panel and edge–edge pairs seen in each trigger tier (near, then the
+        // far ones), and resting on their planes.
+        let mut tiers = [[0usize; TIERS]; 2];
         let mut resting = [0usize; 2];
         for _ in 0..2000 {
             step(&model, &mut state, &mut ws);
@@ -58,10 +59,16 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
                 *most = (*most).max(rest.len());
             }
             let len = [list.candidates.len(), list.edge_candidates.len()];
-            let far = [0, 1].map(|kind| (0..len[kind]).filter(|&k| list.is_far(kind == 1, k as u32)).count());
-            for kind in 0..2 {
-                tiers[kind][0] = tiers[kind][0].max(len[kind] - far[kind]);
-                tiers[kind][1] = tiers[kind][1].max(far[kind]);
+            for (kind, most) in tiers.iter_mut().enumerate() {
+                let mut count = [0usize; TIERS];
+                for k in 0..len[kind] {
+                    if let Some(tier) = list.trigger_tier(kind == 1, k as u32) {
+                        count[tier] += 1;
+                    }
+                }
+                for (m, c) in most.iter_mut().zip(count) {
+                    *m = (*m).max(c);
+                }
             }
         }
         let cw = ws.contact.as_ref().unwrap();
@@ -70,7 +77,7 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
     let ((gated, (tiers, resting, wakes), checks), (all, (_, all_resting, _), all_checks)) = (go(false), go(true));
     eprintln!(
         "triggers, 4 loops, 2000 steps: {} events, {} passes; hinge gaps evaluated {checks} against {all_checks}; \
-         most near and far pairs {tiers:?}; most resting {resting:?}, {wakes} woken",
+         most pairs per tier {tiers:?}; most resting {resting:?}, {wakes} woken",
         gated.contact_events, gated.contact_passes
     );
     // The hinge triggers skip evaluations of the creases within a quarter turn of closing: about
@@ -84,7 +91,7 @@ fn the_first_pass_triggers_skip_only_pairs_that_cannot_be_events() {
     );
     assert!(
         tiers.iter().flatten().all(|&n| n > 100),
-        "most near and far pairs (vertex-panel, edge-edge): {tiers:?}"
+        "most pairs per trigger tier (vertex-panel, edge-edge): {tiers:?}"
     );
     assert!(
         resting.iter().all(|&n| n > 100) && wakes > 1000 && all_resting == [0, 0],

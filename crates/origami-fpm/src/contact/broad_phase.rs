@@ -183,27 +183,33 @@ pub(super) fn set_bit(words: &mut [u64], k: usize, on: bool) {
 /// Fraction of the margin from which a pair's trigger share puts it in the far tier.
 const FAR_SHARE: f64 = 1.0 / 128.0;
 
-/// Trigger tiers: the far tier (shares from `far_share`) and below it near tiers whose shares
-/// shrink by [`TIER_RATIO`] each. A particle that reaches the trigger of one tier visits only
-/// that tier's pairs. Two: more near tiers visit hardly fewer pairs, as the near pairs of a
-/// fired particle are nearly all within a share of h (docs/design/decisions.md, "Trigger
-/// tiers"). At most 7 (a flag bit each, and one for the hinge trigger).
-pub(crate) const TIERS: usize = 2;
+/// Trigger tiers: tier 0 holds the near pairs (shares below `far_share`); tiers 1 and up the
+/// far ones, from `far_share` up, each [`TIER_RATIO`] times the shares of the last, the top
+/// tier unbounded. A particle that reaches the trigger of one tier visits only that tier's
+/// pairs, so the travel that fires a particle's pairs a few µm away no longer fires those a
+/// millimetre away with them. Four: a fifth tier visits as many pairs. More near tiers (below
+/// `far_share`) visit hardly fewer pairs, as the near pairs of a fired particle are nearly all
+/// within a share of h (docs/design/decisions.md, "Trigger tiers"). At most 7 (a flag bit
+/// each, and one for the hinge trigger).
+pub const TIERS: usize = 4;
 
-/// Ratio of the shares (m) that bound consecutive near tiers.
+/// Ratio of the shares (m) that bound consecutive far tiers.
 const TIER_RATIO: f64 = 4.0;
 
 /// The tier byte of a resting pair (`CandidateList::tier`): above every tier's flag bit.
 pub(crate) const RESTING: u8 = 7;
 
-/// The trigger tier of a pair whose trigger share is `share` (m): `TIERS − 1` (far) from
-/// `far_share`, one lower for each factor of [`TIER_RATIO`] below it, 0 at the least (also
-/// for the −∞ share of a NaN distance).
+/// The trigger tier of a pair whose trigger share is `share` (m): 0 below `far_share` (also
+/// for the −∞ share of a NaN distance), else 1 plus the number of factors of [`TIER_RATIO`]
+/// the share is above `far_share`, at most `TIERS − 1`.
 fn tier_of(share: f64, far_share: f64) -> u8 {
-    let (mut tier, mut bound) = (TIERS - 1, far_share);
-    while tier > 0 && share < bound {
-        tier -= 1;
-        bound /= TIER_RATIO;
+    if share.is_nan() || share < far_share {
+        return 0;
+    }
+    let (mut tier, mut bound) = (1, far_share * TIER_RATIO);
+    while tier < TIERS - 1 && share >= bound {
+        tier += 1;
+        bound *= TIER_RATIO;
     }
     tier as u8
 }
@@ -292,10 +298,11 @@ impl CandidateList {
         (distance, bound, ps.map(|p| p as usize))
     }
 
-    /// Whether candidate k of a layer (as in `CandidateList::pair`) is in the far tier
-    /// (`tier`).
-    pub fn is_far(&self, edges: bool, k: u32) -> bool {
-        self.tier[edges as usize][k as usize] == (TIERS - 1) as u8
+    /// The trigger tier of candidate k of a layer (as in `CandidateList::pair`): 0 for a near
+    /// pair, 1 to `TIERS − 1` for the far ones (`tier_of`), none for a resting pair.
+    pub fn trigger_tier(&self, edges: bool, k: u32) -> Option<usize> {
+        let tier = self.tier[edges as usize][k as usize];
+        (tier != RESTING).then_some(tier as usize)
     }
 
     /// The trigger tier of candidate k of a layer (`tier`; [`RESTING`] for a resting pair).
@@ -553,7 +560,8 @@ impl CandidateList {
                 });
             }
         }
-        self.candidates.sort_by(|p, q| {
+        // (Each key is one pair's, so an unstable sort gives the same order.)
+        self.candidates.sort_unstable_by(|p, q| {
             p.distance
                 .total_cmp(&q.distance)
                 .then(p.vertex.cmp(&q.vertex))
@@ -674,6 +682,6 @@ impl CandidateList {
         };
         bvh.traverse_bvtt_single_tree::<false>(&mut BvhWorkspace::default(), &mut visit);
         self.edge_candidates
-            .sort_by(|p, q| p.distance.total_cmp(&q.distance).then(p.edges.cmp(&q.edges)));
+            .sort_unstable_by(|p, q| p.distance.total_cmp(&q.distance).then(p.edges.cmp(&q.edges)));
     }
 }
