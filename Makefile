@@ -15,7 +15,7 @@ ifeq ($(CI),true)
 export CARGO_INCREMENTAL := 0
 endif
 
-.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff implicit-matrix design-study design-figures paper-figures docs view-check
+.PHONY: demo test bench bench-report memory-check python-env wheel-test portable-parity tradeoff implicit-matrix contact-cost design-study design-figures paper-figures docs view-check
 
 # Set everything up (optimized build, the Python module in .venv) and run an example
 # unfolding: the paper's 3-loop Fig. 6 run, from the CLI and from Python (pictures and the
@@ -70,7 +70,8 @@ portable-parity:
 
 # Every test: first the Debian chromium the Python suite's browser test drives
 # (tools/install-chromium.sh installs it when it is missing; an apt failure shows before the long
-# Rust suites, not after), then formatting, lints as errors, docs as errors, the Rust suites
+# Rust suites, not after), then formatting, lints as errors (also of the contact-cost study's
+# build with the contact-probe counters), docs as errors, the Rust suites
 # (optimized), then, in a fresh virtual environment, the Python type checks (mypy --strict on
 # the package; stubtest: the extension's stub against the compiled module) and the Python suite,
 # then the wheel test.
@@ -78,6 +79,7 @@ test:
 	./tools/install-chromium.sh
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
+	$(CARGO) clippy --release -p origami-fpm-diagnostics --features contact-probe --bin contact-cost -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
 	set -o pipefail; $(CARGO) test --release --workspace 2>&1 | tee .test.log
 	$(MAKE) --no-print-directory portable-parity
@@ -143,6 +145,14 @@ tradeoff:
 implicit-matrix:
 	$(CARGO) build --release -p origami-fpm-diagnostics --bin implicit-matrix
 	./target/release/implicit-matrix --out docs/results
+
+# Where a contact step's time goes (list builds, selection, hinges, pair checks, events), its
+# counts, and the pairs any exact detection must test, in the step benchmarks' windows on one
+# thread: docs/results/contact-cost.md (about 3 min). The core is built with the `contact-probe`
+# counters for this program only (cargo keeps that build apart from the others).
+contact-cost:
+	$(CARGO) build --release -p origami-fpm-diagnostics --features contact-probe --bin contact-cost
+	./target/release/contact-cost --out docs/results
 
 # The inverse design on analytic targets (domes, cylinder, saddle, Gaussian bump on 4 and 6
 # loops) beside the best uniform program for each: docs/results/design.{md,json} (about 20 min).

@@ -38,7 +38,7 @@ pub struct Candidate {
 
 impl Candidate {
     /// Its particles: the vertex, then the panel's corners.
-    pub(crate) fn particles(&self) -> [u32; 4] {
+    pub fn particles(&self) -> [u32; 4] {
         self.nodes
     }
 }
@@ -77,7 +77,7 @@ pub struct EdgeCandidate {
 
 impl EdgeCandidate {
     /// Its particles: the first edge's ends, then the second's.
-    pub(crate) fn particles(&self) -> [u32; 4] {
+    pub fn particles(&self) -> [u32; 4] {
         self.nodes
     }
 }
@@ -296,6 +296,11 @@ impl CandidateList {
             (cand.distance, cand.bound, cand.particles())
         };
         (distance, bound, ps.map(|p| p as usize))
+    }
+
+    /// List builds so far.
+    pub fn builds(&self) -> u64 {
+        self.builds
     }
 
     /// The trigger tier of candidate k of a layer (as in `CandidateList::pair`): 0 for a near

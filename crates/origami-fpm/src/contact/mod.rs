@@ -54,11 +54,14 @@
 //! * [`broad_phase`], [`narrow_phase`], `response`, `solve`, `impact_zones`: the candidate
 //!   lists, the swept geometry, eqs. (6)–(9), the coupled solve, the fail-safe;
 //! * `gaps`: the pairs' and closing hinges' gaps linearised at a step's start, on which the
-//!   implicit method puts its penalty (docs/design/implicit.md, "Contact").
+//!   implicit method puts its penalty (docs/design/implicit.md, "Contact");
+//! * [`probe`]: counters and phase timers of the passes, compiled in only for the
+//!   contact-cost study (the `contact-probe` feature).
 
 pub mod broad_phase;
 pub(crate) mod impact_zones;
 pub mod narrow_phase;
+pub mod probe;
 pub(crate) mod response;
 pub(crate) mod solve;
 

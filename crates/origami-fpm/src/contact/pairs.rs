@@ -7,6 +7,7 @@
 use super::broad_phase::CandidateList;
 use super::events::{edge_depth, pair_depth, Event};
 use super::narrow_phase::{EdgeSweep, Sweep, Swept};
+use super::probe::{count, Count};
 use super::round::{Pass, Round};
 use super::sweep_event::pair_event;
 use super::visit::{check_all, collect, on_pool, Selection};
@@ -161,6 +162,14 @@ pub(crate) fn detect_pairs(
             std::mem::swap(ids, merged);
         }
     }
+    if all {
+        let layer = if edges {
+            Count::FirstPassEdgeEdge
+        } else {
+            Count::FirstPassVertexPanel
+        };
+        count(layer, ids.len());
+    }
     let rest = (all && !exhaustive).then_some(cm.thickness + 2.0 * list.far_share);
     let check = |list: &CandidateList, k: usize| check_candidate(model, cm, (x0, x1), list, k, (all, edges, rest));
     let mut record = |list: &mut CandidateList, clear: &mut Clearances, k: usize, found: Checked| {
@@ -229,6 +238,7 @@ fn check_candidate(
     k: usize,
     (all, edges, rest): (bool, bool, Option<f64>),
 ) -> Checked {
+    count(Count::Checks, 1);
     let near = cm.thickness;
     let (distance, bound, ps) = list.pair(edges, k);
     let [p0, p1, p2, p3] = ps;
@@ -240,6 +250,7 @@ fn check_candidate(
         reach[p0] + reach[p1].max(reach[p2]).max(reach[p3])
     };
     if distance > far + near {
+        count(Count::ReachClear, 1);
         // (The first pass re-takes every bound it passes: the triggers it reset need them.)
         return Checked::clear(all, lower.max(distance - far), false, distance - far - near);
     }
@@ -250,6 +261,7 @@ fn check_candidate(
         relative_motion([d(p0)], [d(p1), d(p2), d(p3)])
     };
     if lower - motion >= near {
+        count(Count::TravelClear, 1);
         return Checked::clear(all, lower, false, lower - motion - near);
     }
     let at = |v: usize| [x0[v], x1[v]];
@@ -298,6 +310,7 @@ fn swept_check<S: Swept>(
     deep: impl Fn(S::At, Vector3<f64>) -> Option<Event>,
 ) -> Checked {
     if let Some(sep) = sep.filter(|&sep| sep >= near) {
+        count(Count::PlaneClear, 1);
         if rest.is_some_and(|below| d0 < below) && normal.is_some() {
             return Checked {
                 refer: None,
@@ -310,6 +323,7 @@ fn swept_check<S: Swept>(
     }
     let end = sweep.closest(1.0);
     if end.1 >= near && d0 + end.1 - motion >= 2.0 * near {
+        count(Count::EndsClear, 1);
         return Checked::clear(all, d0, true, (end.1 - near).min(0.5 * (d0 + end.1 - motion) - near));
     }
     let event = normal.and_then(|normal| pair_event(sweep, (normal, d0), end, motion, near, deep));

@@ -7,6 +7,7 @@ use super::broad_phase::CandidateList;
 use super::events::{apply, depth, event_key, event_particles, Event};
 use super::hinge::detect_hinges;
 use super::pairs::{detect_pairs, Clearances};
+use super::probe::{Clock, Phase};
 use super::solve::Mobility;
 use super::workspace::ContactWorkspace;
 use crate::model::{ContactModel, Model};
@@ -143,10 +144,13 @@ pub(crate) fn resolve_round(
     cw: &mut ContactWorkspace,
     mut mobility: Option<&mut dyn Mobility>,
 ) -> StepContact {
+    let mut clock = Clock::start();
     let mut built = false;
     if cm.vertex_panel {
         built = cw.list.maintain(model, cm, x0, x1);
+        clock.lap(Phase::Build);
         cw.fire();
+        clock.lap(Phase::Select);
     }
     cw.round.start();
     let mut restart = false;
@@ -167,10 +171,12 @@ pub(crate) fn resolve_round(
         events.clear();
         if cm.hinge {
             detect_hinges(model, cm, x1, theta0, cw, &mut events);
+            clock.lap(Phase::Hinges);
         }
         if cm.vertex_panel {
             detect_pairs(model, cm, (x0, x1), cw, &mut events, false);
             detect_pairs(model, cm, (x0, x1), cw, &mut events, true);
+            clock.lap(Phase::Pairs);
         }
         cw.events = events;
         if cw.events.is_empty() {
@@ -191,6 +197,7 @@ pub(crate) fn resolve_round(
                 break;
             }
             restart = cm.vertex_panel && cw.rebuild_if_overreached(model, cm, x0, x1, &mut built);
+            clock.lap(Phase::Events);
             continue;
         }
         let constrained = mobility.is_some();
@@ -230,7 +237,9 @@ pub(crate) fn resolve_round(
             let ContactWorkspace { round, events, .. } = &mut *cw;
             round.kept.extend_from_slice(events);
         }
+        clock.lap(Phase::Events);
         restart = cm.vertex_panel && cw.rebuild_if_overreached(model, cm, x0, x1, &mut built);
+        clock.lap(Phase::Build);
     }
     cw.zones.clear();
     cw.pass.clear_dirty();

@@ -19,6 +19,7 @@
 //! That limits how far a pass undoes the last one's events (to the regularisation's share,
 //! along their linearised normals).
 
+use super::probe::{count, Count};
 use nalgebra::Vector3;
 
 /// How particles respond to a push when something else constrains their motion (rigid bars):
@@ -162,6 +163,8 @@ impl Rows {
         mut apply: impl FnMut(u32, Vector3<f64>, Vector3<f64>),
     ) {
         let n = inv_mass.len();
+        count(Count::Solves, 1);
+        count(Count::Rows, self.rows.len());
         if self.u.len() != n {
             self.u = vec![Vector3::zeros(); n];
             self.force = vec![Vector3::zeros(); n];
@@ -336,6 +339,7 @@ impl Rows {
             if rr.sqrt() <= tolerance * bnorm {
                 break;
             }
+            count(Count::Iterations, 1);
             let Rows {
                 rows,
                 entries,
