@@ -5,8 +5,8 @@
 //! 48 s (sustained late contacts). Writes `contact-cost.md` into DIR (default docs/results).
 //!
 //! Per window it steps the scene with contact `auto` and with contact off to the window's
-//! start, then times the window from there three times for each and keeps each one's fastest
-//! repeat. For the contact run it reports the contact passes' phase times and counts (the
+//! start, then times the window from there five times for each, alternating, and keeps each
+//! one's fastest repeat. For the contact run it reports the contact passes' phase times and counts (the
 //! `contact-probe` feature's counters, of the fastest repeat), and from a fourth, untimed
 //! repeat the pairs that no bound from a pair's exact distance at the step's start can clear:
 //! those whose start distance less their features' relative motion over the step is below the
@@ -27,7 +27,7 @@ use std::time::Instant;
 const USAGE: &str = "usage: contact-cost [--out DIR]";
 
 /// Timed repeats of each window; the fastest counts.
-const REPEATS: usize = 3;
+const REPEATS: usize = 5;
 
 /// A window of steps.
 struct Window {
@@ -129,13 +129,15 @@ fn main() -> ExitCode {
         )
     };
     let page = page(&provenance(&command, &today(), &commit(), &machine()), &costs);
-    if let Err(e) =
-        std::fs::create_dir_all(&out).and_then(|()| write_atomic(&out.join("contact-cost.md"), page.as_bytes()))
-    {
+    let path = out.join("contact-cost.md");
+    let written = std::fs::create_dir_all(&out)
+        .map_err(|e| e.to_string())
+        .and_then(|()| write_atomic(&path, page.as_bytes()).map_err(|e| e.to_string()));
+    if let Err(e) = written {
         eprintln!("contact-cost: --out {}: {e}", out.display());
         return ExitCode::FAILURE;
     }
-    eprintln!("wrote {}", out.join("contact-cost.md").display());
+    eprintln!("wrote {}", path.display());
     ExitCode::SUCCESS
 }
 
@@ -163,32 +165,37 @@ fn start(model: &Model, w: &Window) -> (State, Workspace) {
     (state, ws)
 }
 
-/// The fastest of `REPEATS` runs of the window from `at`, µs per step, with the probe's
-/// figures and the end state and workspace of that run.
+/// A run of the window from `at`: µs per step, the probe's figures, and the end state and
+/// workspace.
 fn timed(model: &Model, w: &Window, at: &(State, Workspace)) -> (f64, Figures, State, Workspace) {
-    let mut best: Option<(f64, Figures, State, Workspace)> = None;
-    for _ in 0..REPEATS {
-        let (mut state, mut ws) = at.clone();
-        probe::reset();
-        let t = Instant::now();
-        for _ in 0..w.steps {
-            step(model, &mut state, &mut ws);
-        }
-        let us = t.elapsed().as_secs_f64() * 1e6 / w.steps as f64;
-        if best.as_ref().is_none_or(|b| us < b.0) {
-            best = Some((us, probe::figures(), state, ws));
-        }
+    let (mut state, mut ws) = at.clone();
+    probe::reset();
+    let t = Instant::now();
+    for _ in 0..w.steps {
+        step(model, &mut state, &mut ws);
     }
-    best.expect("at least one repeat")
+    let us = t.elapsed().as_secs_f64() * 1e6 / w.steps as f64;
+    (us, probe::figures(), state, ws)
 }
 
 fn measure(w: &Window) -> Cost {
     eprintln!("contact-cost: {}", w.label);
     let off_model = model(w, ContactMode::Off);
-    let (off, ..) = timed(&off_model, w, &start(&off_model, w));
+    let off_at = start(&off_model, w);
     let model = model(w, ContactMode::Auto);
     let at = start(&model, w);
-    let (on, figures, end, end_ws) = timed(&model, w, &at);
+    // The repeats alternate without and with contact, so that both meet the machine's drift;
+    // each keeps its fastest.
+    let mut off = f64::INFINITY;
+    let mut best: Option<(f64, Figures, State, Workspace)> = None;
+    for _ in 0..REPEATS {
+        off = off.min(timed(&off_model, w, &off_at).0);
+        let run = timed(&model, w, &at);
+        if best.as_ref().is_none_or(|b| run.0 < b.0) {
+            best = Some(run);
+        }
+    }
+    let (on, figures, end, end_ws) = best.expect("at least one repeat");
     let n = w.steps as f64;
     let (state0, ws0) = &at;
     let cw0 = ws0.contact.as_ref().expect("contact auto");
@@ -244,8 +251,9 @@ fn page(header: &str, costs: &[Cost]) -> String {
     let _ = writeln!(
         t,
         "The Resch pattern on one thread, per step. Each window starts from the state the scene \
-         reaches at its start and is timed {REPEATS} times with contact `auto` and {REPEATS} \
-         times with contact off; each figure is from the fastest repeat. Phase times and counts \
+         reaches at its start with contact `auto`, and without contact from the state that \
+         scene reaches without it; each is timed {REPEATS} times, the two alternating, and each \
+         figure is from its fastest repeat. Phase times and counts \
          come from counters in the contact passes (the `contact-probe` feature, built for this \
          study only). The last rows come from one more, untimed repeat: *must test* counts the \
          pairs whose exact distance at the step's start less the largest relative motion of \
@@ -288,6 +296,17 @@ fn page(header: &str, costs: &[Cost]) -> String {
     row(&mut t, "events alone / step without contact", &|w, c| {
         format!("{:.1}×", us(w, c, Phase::Events) / c.off)
     });
+    row(
+        &mut t,
+        "contact without its pair checks / step without contact",
+        &|w, c| {
+            let rest: f64 = [Phase::Build, Phase::Select, Phase::Hinges, Phase::Events]
+                .iter()
+                .map(|&p| us(w, c, p))
+                .sum();
+            format!("{:.1}×", rest / c.off)
+        },
+    );
     row(&mut t, "events; passes", &|_, c| {
         format!("{:.1}; {:.2}", c.events, c.passes)
     });
