@@ -33,6 +33,7 @@ const REPEATS: usize = 5;
 struct Window {
     /// Column head.
     label: &'static str,
+    /// Loops of the Resch pattern.
     loops: u32,
     /// The paper's regime (else physical masses).
     paper: bool,
@@ -42,6 +43,8 @@ struct Window {
     steps: u64,
 }
 
+/// The step benchmarks' windows (`benches/step.rs`): physical masses from 1 ms (200 steps of
+/// 5 µs), the paper's regime from 3 s, 20 s and 48 s (steps of 1 ms).
 const WINDOWS: [Window; 5] = [
     Window {
         label: "3 loops, physical, 1 ms",
@@ -83,21 +86,26 @@ const WINDOWS: [Window; 5] = [
 /// What one window measured (per step, except `builds`).
 #[derive(Default)]
 struct Cost {
-    /// The step without contact and with it, µs.
+    /// The step without contact, µs.
     off: f64,
+    /// The step with contact, µs.
     on: f64,
     /// The contact passes' figures over the fastest repeat.
     figures: Figures,
+    /// Contact events (first passes) and detection passes.
     events: f64,
     passes: f64,
     /// List builds in the window.
     builds: u64,
-    /// Resting pairs (tested on their planes in a first pass) and those woken.
+    /// Resting pairs (each tested on its plane in a first pass).
     resting: f64,
+    /// Resting pairs a first pass found no longer held by their planes.
     woken: f64,
-    /// Pairs no start-distance bound clears; pairs within 100 h at the step's start; candidates.
+    /// Pairs no start-distance bound clears (they must be tested).
     must_test: f64,
+    /// Pairs within 100 h at the step's start.
     within_100h: f64,
+    /// Candidate pairs in the list.
     candidates: f64,
 }
 

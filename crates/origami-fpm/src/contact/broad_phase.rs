@@ -184,7 +184,7 @@ pub(super) fn set_bit(words: &mut [u64], k: usize, on: bool) {
 const FAR_SHARE: f64 = 1.0 / 128.0;
 
 /// Trigger tiers: tier 0 holds the near pairs (shares below `far_share`); tiers 1 and up the
-/// far ones, from `far_share` up, each [`TIER_RATIO`] times the shares of the last, the top
+/// far ones, from `far_share` up, each `TIER_RATIO` times the shares of the last, the top
 /// tier unbounded. A particle that reaches the trigger of one tier visits only that tier's
 /// pairs, so the travel that fires a particle's pairs a few µm away no longer fires those a
 /// millimetre away with them. Four: a fifth tier visits as many pairs. More near tiers (below
