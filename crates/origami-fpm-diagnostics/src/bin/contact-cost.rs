@@ -128,7 +128,7 @@ fn main() -> ExitCode {
         .build()
         .expect("a pool of one thread");
     let costs: Vec<Cost> = pool.install(|| WINDOWS.iter().map(measure).collect());
-    let command = if args.is_empty() {
+    let command = if args.is_empty() || args == ["--out", "docs/results"] {
         "make contact-cost".to_string()
     } else {
         format!(
