@@ -292,17 +292,15 @@ impl SparseSystem {
             let kl = model.crease_stiffness[c] * model.crease_length[c];
             let p = nodes.map(|n| x[n as usize]);
             let (g, h) = dihedral_hessian(&p[0], &p[1], &p[2], &p[3]);
+            let spring = |r: usize, col: usize| crease_hessian_entry((&g, &h), offset, kl, (r, col));
             if definite == Definite::Projected {
-                let full = crease_hessian((&g, &h), offset, kl);
-                let mut eig = full.symmetric_eigen();
+                let mut eig = Matrix12::from_fn(spring).symmetric_eigen();
                 eig.eigenvalues.iter_mut().for_each(|v| *v = v.max(0.0));
                 let h = eig.recompose();
                 add_block(&mut self.values, entry, 12, |r, col| h[(r, col)]);
             } else {
-                // Only the stored entries of k·ℓ·(∇θ·∇θᵀ + (θ − θN)·∇²θ) are formed.
-                add_block(&mut self.values, entry, 12, |r, col| {
-                    kl * (g[r / 3][r % 3] * g[col / 3][col % 3] + offset * h[(r, col)])
-                });
+                // Only the stored entries are formed.
+                add_block(&mut self.values, entry, 12, spring);
             }
         }
     }
@@ -416,12 +414,9 @@ fn for_entries(dofs: &Dofs, nodes: &[u32], mut f: impl FnMut((usize, usize), u32
     }
 }
 
-/// A crease spring's Hessian k·ℓ·(∇θ·∇θᵀ + (θ − θN)·∇²θ) over (i, j, k, l), N/m, from the
-/// dihedral's gradient and Hessian, `offset` θ − θN (rad) and `kl` = k·ℓ (N·m/rad).
-fn crease_hessian((g, h): (&[Vector3<f64>; 4], &Matrix12), offset: f64, kl: f64) -> Matrix12 {
-    let mut grad = nalgebra::SVector::<f64, 12>::zeros();
-    for (a, ga) in g.iter().enumerate() {
-        grad.fixed_rows_mut::<3>(3 * a).copy_from(ga);
-    }
-    (grad * grad.transpose() + h * offset) * kl
+/// Entry (r, c) of a crease spring's Hessian k·ℓ·(∇θ·∇θᵀ + (θ − θN)·∇²θ) over (i, j, k, l),
+/// N/m, from the dihedral's gradient and Hessian, `offset` θ − θN (rad) and `kl` = k·ℓ
+/// (N·m/rad).
+fn crease_hessian_entry((g, h): (&[Vector3<f64>; 4], &Matrix12), offset: f64, kl: f64, (r, c): (usize, usize)) -> f64 {
+    kl * (g[r / 3][r % 3] * g[c / 3][c % 3] + offset * h[(r, c)])
 }
