@@ -12,13 +12,14 @@
 //! those whose start distance less their features' relative motion over the step is below the
 //! contact thickness h. Any detection that keeps contact exact must test those pairs that step.
 
-use origami_fpm::contact::narrow_phase::{closest_point, segment_closest};
+use origami_fpm::contact::narrow_phase::{closest_point, relative_motion, segment_closest};
 use origami_fpm::contact::probe::{self, Count, Figures, Phase, PHASES};
 use origami_fpm::integrator::{step, Workspace};
 use origami_fpm::io::write_atomic;
 use origami_fpm::model::ContactMode;
-use origami_fpm::{compile, Model, Scene, State};
+use origami_fpm::{compile, Model, State};
 use origami_fpm_diagnostics::provenance::{commit, machine, provenance, today};
+use origami_fpm_diagnostics::scenes::{resch, resch_paper};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -92,8 +93,9 @@ struct Cost {
     on: f64,
     /// The contact passes' figures over the fastest repeat.
     figures: Figures,
-    /// Contact events (first passes) and detection passes.
+    /// Contact events (found in first passes).
     events: f64,
+    /// Detection passes.
     passes: f64,
     /// List builds in the window.
     builds: u64,
@@ -149,17 +151,11 @@ fn main() -> ExitCode {
     ExitCode::SUCCESS
 }
 
-/// The window's scene: the Resch pattern with `w.loops` loops, contact `mode`.
+/// The window's scene: the physics tests' Resch scene with `w.loops` loops (physical masses,
+/// or the paper's regime), contact `mode`.
 fn model(w: &Window, mode: ContactMode) -> Model {
-    let mut scene = Scene::default();
-    scene.pattern.loops = Some(w.loops);
+    let mut scene = if w.paper { resch_paper(w.loops) } else { resch(w.loops) };
     scene.contact.mode = mode;
-    if w.paper {
-        scene.solver.mass_scaling = 4e4.into();
-        scene.solver.dt = 1e-3.into();
-    } else {
-        scene.solver.dt = 5e-6.into();
-    }
     compile(&scene).expect("the study's scenes compile")
 }
 
@@ -237,14 +233,12 @@ fn measure(w: &Window) -> Cost {
             } else {
                 (a - closest_point(&a, &b, &c, &d).1).norm()
             };
-            let moved = |p: u32| x1[p as usize] - x0[p as usize];
-            let split = if edges { 2 } else { 1 };
-            let mut motion: f64 = 0.0;
-            for &i in &ps[..split] {
-                for &j in &ps[split..] {
-                    motion = motion.max((moved(i) - moved(j)).norm());
-                }
-            }
+            let [ma, mb, mc, md] = ps.map(|p| x1[p as usize] - x0[p as usize]);
+            let motion = if edges {
+                relative_motion([ma, mb], [mc, md])
+            } else {
+                relative_motion([ma], [mb, mc, md])
+            };
             cost.must_test += f64::from(u8::from(d0 - motion < h)) / n;
             cost.within_100h += f64::from(u8::from(d0 < 100.0 * h)) / n;
             cost.candidates += 1.0 / n;

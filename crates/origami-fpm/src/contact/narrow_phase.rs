@@ -223,6 +223,19 @@ impl EdgeSweep {
     }
 }
 
+/// A bound on the relative displacement over the step of two features whose particles move by
+/// `a` and by `b` (m): the largest |a_i − b_j|, as a distance changes at most by it. (One square
+/// root, of the largest square: the same number as the largest of the norms.)
+pub fn relative_motion<const N: usize, const M: usize>(a: [Vector3<f64>; N], b: [Vector3<f64>; M]) -> f64 {
+    let mut largest: f64 = 0.0;
+    for da in &a {
+        for db in &b {
+            largest = largest.max((da - db).norm_squared());
+        }
+    }
+    largest.sqrt()
+}
+
 /// Parameters (s, u) of the closest points of two segments (`segment_params`) and their
 /// distance, m.
 pub fn segment_closest(p0: &Vector3<f64>, p1: &Vector3<f64>, q0: &Vector3<f64>, q1: &Vector3<f64>) -> (f64, f64, f64) {

@@ -6,7 +6,7 @@
 
 use super::broad_phase::CandidateList;
 use super::events::{edge_depth, pair_depth, Event};
-use super::narrow_phase::{EdgeSweep, Sweep, Swept};
+use super::narrow_phase::{relative_motion, EdgeSweep, Sweep, Swept};
 use super::probe::{count, Count};
 use super::round::{Pass, Round};
 use super::sweep_event::pair_event;
@@ -333,19 +333,6 @@ fn swept_check<S: Swept>(
         event,
         rest: None,
     }
-}
-
-/// A bound on the relative displacement over the step of two features whose particles move by
-/// `a` and by `b` (m): the largest |a_i − b_j|, as a distance changes at most by it. (One square
-/// root, of the largest square: the same number as the largest of the norms.)
-fn relative_motion<const N: usize, const M: usize>(a: [Vector3<f64>; N], b: [Vector3<f64>; M]) -> f64 {
-    let mut largest: f64 = 0.0;
-    for da in &a {
-        for db in &b {
-            largest = largest.max((da - db).norm_squared());
-        }
-    }
-    largest.sqrt()
 }
 
 /// The least separation along the unit vector `n` of two features over the step, m: the
