@@ -194,6 +194,7 @@ pub(crate) fn resolve_round(
                     .iter()
                     .map(|e| depth(model, cm, x1, theta0, &cw.list, e))
                     .fold(0.0, f64::max);
+                clock.lap(Phase::Events);
                 break;
             }
             restart = cm.vertex_panel && cw.rebuild_if_overreached(model, cm, x0, x1, &mut built);
